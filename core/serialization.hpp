@@ -1,0 +1,64 @@
+// Boost.Serialization support for the matrix types the trained objects hold
+// (Eigen dense matrices, cv::Mat), in one place. Include it in a type's
+// header where its serialize() archives such members.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+
+#include <Eigen/Core>
+#include <boost/serialization/array_wrapper.hpp>
+#include <boost/serialization/nvp.hpp>
+#include <boost/serialization/split_free.hpp>
+#include <boost/serialization/string.hpp>
+#include <boost/serialization/vector.hpp>
+#include <opencv2/core.hpp>
+
+namespace boost::serialization {
+
+template <class Archive, typename S, int R, int C, int O, int MR, int MC>
+void serialize(Archive& ar, Eigen::Matrix<S, R, C, O, MR, MC>& m, const unsigned int /*version*/) {
+  Eigen::Index rows = m.rows();
+  Eigen::Index cols = m.cols();
+  ar& make_nvp("rows", rows);
+  ar& make_nvp("cols", cols);
+  if (Archive::is_loading::value) {
+    if (rows < 0 || cols < 0 || (R != Eigen::Dynamic && rows != R) || (C != Eigen::Dynamic && cols != C) ||
+        (rows > 0 && cols > (Eigen::Index{1} << 40) / rows)) {
+      throw std::runtime_error("matrix with invalid shape in archive");
+    }
+    m.resize(rows, cols);
+  }
+  ar& make_nvp("data", make_array(m.data(), static_cast<std::size_t>(m.size())));
+}
+
+template <class Archive>
+void save(Archive& ar, const cv::Mat& m, const unsigned int /*version*/) {
+  int rows = m.rows, cols = m.cols, type = m.type();
+  ar& make_nvp("rows", rows);
+  ar& make_nvp("cols", cols);
+  ar& make_nvp("type", type);
+  const cv::Mat c = m.isContinuous() ? m : m.clone();
+  const std::size_t bytes = c.total() * c.elemSize();
+  ar& make_nvp("data", make_array(c.ptr<std::uint8_t>(), bytes));
+}
+
+template <class Archive>
+void load(Archive& ar, cv::Mat& m, const unsigned int /*version*/) {
+  int rows = 0, cols = 0, type = 0;
+  ar& make_nvp("rows", rows);
+  ar& make_nvp("cols", cols);
+  ar& make_nvp("type", type);
+  if (rows < 0 || cols < 0 || static_cast<long long>(rows) * cols > (1LL << 34)) {
+    throw std::runtime_error("cv::Mat with invalid shape in archive");
+  }
+  m.create(rows, cols, type);
+  ar& make_nvp("data", make_array(m.ptr<std::uint8_t>(), m.total() * m.elemSize()));
+}
+
+template <class Archive>
+void serialize(Archive& ar, cv::Mat& m, const unsigned int version) {
+  split_free(ar, m, version);
+}
+
+}  // namespace boost::serialization

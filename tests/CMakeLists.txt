@@ -1,0 +1,31 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Where tests look for the 15-scene images; tests that need them skip with a
+# message when the folder is absent. Overridable at run time with the
+# CENTRIST_SCENE15 environment variable.
+set(CENTRIST_SCENE15_DIR "${PROJECT_SOURCE_DIR}/../shared/datasets/scene15" CACHE PATH
+    "15-scene dataset used by the tests that need real images")
+
+add_library(centrist_test_support STATIC support/test_support.cpp)
+target_include_directories(centrist_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(centrist_test_support PUBLIC centrist::core GTest::gtest)
+target_compile_definitions(centrist_test_support PRIVATE
+  CENTRIST_SCENE15_DIR="${CENTRIST_SCENE15_DIR}"
+  CENTRIST_BINARY_DIR="${PROJECT_BINARY_DIR}")
+centrist_target_defaults(centrist_test_support)
+
+# centrist_add_test_suite(<name> <sources...> LIBS <libs...>)
+function(centrist_add_test_suite name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE centrist_test_support GTest::gtest_main ${ARG_LIBS})
+  centrist_target_defaults(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(module core kernels codebook classifiers tools)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

@@ -1,0 +1,8 @@
+centrist_add_test_suite(centrist_core_tests
+  census_transform_test.cpp
+  dataset_test.cpp
+  dense_grid_test.cpp
+  image_test.cpp
+  model_file_test.cpp
+  spatial_pyramid_test.cpp
+  LIBS centrist::core)

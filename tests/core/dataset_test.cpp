@@ -1,0 +1,103 @@
+#include "core/dataset.hpp"
+
+#include <fstream>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "core/errors.hpp"
+#include "core/random.hpp"
+#include "support/test_support.hpp"
+
+namespace centrist::core {
+namespace {
+namespace fs = std::filesystem;
+
+void touch(const fs::path& p) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << "x";
+}
+
+TEST(Dataset, ScanSortsClassesAndFilesAndIgnoresOthers) {
+  testing::ScratchDir dir("dataset-scan");
+  touch(dir / "b/2.jpg");
+  touch(dir / "b/10.png");
+  touch(dir / "a/x.JPG");
+  touch(dir / "a/readme.txt");
+  touch(dir / "a/.hidden.jpg");
+  touch(dir / "stray.jpg");
+  const Dataset d = scan_dataset(dir.path());
+  ASSERT_EQ(d.class_names, (std::vector<std::string>{"a", "b"}));
+  ASSERT_EQ(d.images.size(), 3u);
+  EXPECT_EQ(d.images[0].path.filename(), "x.JPG");
+  EXPECT_EQ(d.images[1].path.filename(), "10.png");
+  EXPECT_EQ(d.images[2].path.filename(), "2.jpg");
+  EXPECT_EQ(d.images[2].label, 1);
+  EXPECT_EQ(d.class_counts(), (std::vector<std::size_t>{1, 2}));
+}
+
+TEST(Dataset, ErrorsNameTheFolder) {
+  testing::ScratchDir dir("dataset-errors");
+  EXPECT_THROW(scan_dataset(dir / "missing"), InputError);
+  EXPECT_THROW(scan_dataset(dir.path()), InputError);  // no class folders
+  touch(dir / "a/1.jpg");
+  fs::create_directories(dir / "empty");
+  try {
+    scan_dataset(dir.path());
+    FAIL() << "empty class folder accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("empty"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("no image"), std::string::npos);
+  }
+}
+
+Dataset fake_dataset(std::vector<int> counts) {
+  Dataset d;
+  for (std::size_t c = 0; c < counts.size(); ++c) {
+    d.class_names.push_back("c" + std::to_string(c));
+    for (int i = 0; i < counts[c]; ++i) d.images.push_back({"c" + std::to_string(c) + "/" + std::to_string(i), static_cast<int>(c)});
+  }
+  return d;
+}
+
+TEST(Split, DeterministicDisjointAndComplete) {
+  const Dataset d = fake_dataset({210, 410, 300});
+  const Split a = random_split(d, 100, 42);
+  const Split b = random_split(d, 100, 42);
+  EXPECT_EQ(a.train, b.train);
+  EXPECT_EQ(a.test, b.test);
+  EXPECT_EQ(a.train.size(), 300u);
+  EXPECT_EQ(a.test.size(), 620u);
+  std::set<std::size_t> all(a.train.begin(), a.train.end());
+  for (auto i : a.test) EXPECT_TRUE(all.insert(i).second) << "index in both train and test";
+  EXPECT_EQ(all.size(), d.images.size());
+  std::vector<int> per_class(3, 0);
+  for (auto i : a.train) ++per_class[d.images[i].label];
+  EXPECT_EQ(per_class, (std::vector<int>{100, 100, 100}));
+  EXPECT_NE(random_split(d, 100, 43).train, a.train);
+}
+
+TEST(Split, KnownValuesDoNotDependOnThePlatform) {
+  // Pinned: these come from our own xoshiro256** + Fisher-Yates, so they must
+  // be the same on every machine and standard library.
+  Rng rng(12345);
+  EXPECT_EQ(rng.next(), 13720838825685603483ULL);
+  EXPECT_EQ(rng.next(), 2398916695208396998ULL);
+  // Class 0 of seed 1 shuffles 0..9 to 8 6 1 5 4 2 0 9 3 7: the first three train.
+  const Split s = random_split(fake_dataset({10}), 3, 1);
+  EXPECT_EQ(s.train, (std::vector<std::size_t>{1, 6, 8}));
+  EXPECT_EQ(s.test, (std::vector<std::size_t>{0, 2, 3, 4, 5, 7, 9}));
+}
+
+TEST(Split, TooFewImagesIsAnError) {
+  EXPECT_THROW(random_split(fake_dataset({5, 100}), 5, 1), std::invalid_argument);
+}
+
+TEST(Split, FirstPerClass) {
+  const Dataset d = fake_dataset({3, 5});
+  EXPECT_EQ(first_per_class(d, 2), (std::vector<std::size_t>{0, 1, 3, 4}));
+  EXPECT_EQ(first_per_class(d, 4), (std::vector<std::size_t>{0, 1, 2, 3, 4, 5, 6}));
+}
+
+}  // namespace
+}  // namespace centrist::core

@@ -1,0 +1,10 @@
+add_executable(centrist
+  main.cpp
+  cli_common.cpp
+  cmd_describe.cpp
+  terminal_progress.cpp
+)
+target_link_libraries(centrist PRIVATE centrist::core nlohmann_json::nlohmann_json)
+target_compile_definitions(centrist PRIVATE CENTRIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+centrist_target_defaults(centrist)
+install(TARGETS centrist RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,45 @@
+#include "tools/cli_common.hpp"
+
+#include <stdexcept>
+
+#include <tbb/info.h>
+
+namespace centrist::tools {
+namespace fs = std::filesystem;
+
+void add_common_options(CLI::App& command, CommonOptions& options) {
+  command.add_option("--threads", options.threads, "worker threads (0: all cores); results do not depend on it")
+      ->check(CLI::Range(0, 1024));
+  command.add_flag("--quiet,-q", options.quiet, "no progress output");
+}
+
+ThreadLimit::ThreadLimit(int threads) {
+  if (threads > 0) {
+    control_ = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                     static_cast<std::size_t>(threads));
+  }
+}
+
+fs::path resolve_data_dir(const std::string& data_option) {
+  if (!data_option.empty()) return data_option;
+  const fs::path candidates[] = {fs::path("../shared/datasets/scene15"),
+                                 fs::path(CENTRIST_SOURCE_DIR) / ".." / "shared" / "datasets" / "scene15"};
+  std::error_code ec;
+  for (const fs::path& c : candidates) {
+    if (fs::is_directory(c, ec)) return fs::weakly_canonical(c, ec);
+  }
+  throw std::runtime_error(
+      "no dataset given and the default ../shared/datasets/scene15 was not found: pass --data DIR "
+      "(a folder with one sub-folder of images per class)");
+}
+
+OutputFormat output_format_from_string(const std::string& name) {
+  if (name == "table") return OutputFormat::table;
+  if (name == "json") return OutputFormat::json;
+  if (name == "csv") return OutputFormat::csv;
+  throw std::invalid_argument("--format must be table, json or csv, got '" + name + "'");
+}
+
+CLI::Validator format_validator() { return CLI::IsMember({"table", "json", "csv"}); }
+
+}  // namespace centrist::tools

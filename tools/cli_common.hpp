@@ -1,0 +1,45 @@
+// Options and helpers every subcommand shares, so that flags mean the same
+// everywhere (--data, --out, --seed, --threads, --format, --quiet).
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+
+namespace centrist::tools {
+
+struct CommonOptions {
+  int threads = 0;  ///< 0: all cores
+  bool quiet = false;
+};
+
+/// Adds --threads and --quiet to a subcommand.
+void add_common_options(CLI::App& command, CommonOptions& options);
+
+/// Limits TBB to the requested number of threads for the scope's lifetime.
+class ThreadLimit {
+ public:
+  explicit ThreadLimit(int threads);
+
+ private:
+  std::unique_ptr<tbb::global_control> control_;
+};
+
+/// --data when given, else the 15-scene dataset beside the project
+/// (../shared/datasets/scene15 from the working directory or from the
+/// source tree).
+/// @throws std::runtime_error naming --data when none is found.
+std::filesystem::path resolve_data_dir(const std::string& data_option);
+
+/// Output formats of the report-like commands.
+enum class OutputFormat { table, json, csv };
+OutputFormat output_format_from_string(const std::string& name);
+
+/// Validator for --format.
+CLI::Validator format_validator();
+
+}  // namespace centrist::tools

@@ -1,0 +1,126 @@
+// `centrist describe`: dense CENTRIST descriptors of a dataset and their
+// statistics — the quickest check that images load and descriptors look sane.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <numeric>
+
+#include <nlohmann/json.hpp>
+
+#include "core/dataset.hpp"
+#include "core/describe.hpp"
+#include "tools/cli_common.hpp"
+#include "tools/commands.hpp"
+#include "tools/terminal_progress.hpp"
+
+namespace centrist::tools {
+namespace {
+
+struct DescribeOptions {
+  std::string data;
+  core::DenseParams dense;
+  std::size_t limit = 0;
+  std::string format = "table";
+  CommonOptions common;
+};
+
+int run_describe(const DescribeOptions& o) {
+  ThreadLimit threads(o.common.threads);
+  TerminalProgress progress(o.common.quiet);
+  const auto root = resolve_data_dir(o.data);
+  const core::Dataset data = core::scan_dataset(root);
+  std::vector<std::filesystem::path> files;
+  std::vector<int> labels;
+  std::vector<std::size_t> taken(data.class_names.size(), 0);
+  for (const auto& image : data.images) {
+    auto& n = taken[static_cast<std::size_t>(image.label)];
+    if (o.limit == 0 || n < o.limit) {
+      files.push_back(image.path);
+      labels.push_back(image.label);
+      ++n;
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const core::BatchDescriptors batch = core::describe_files(files, o.dense, progress);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // Statistics per class: images, patches, mean size, share of nearly
+  // uniform patches (pixel variance < 5, the libHIK threshold), and the CT
+  // values most frequent overall.
+  const std::size_t classes = data.class_names.size();
+  std::vector<std::size_t> images(classes, 0), patches(classes, 0), flat(classes, 0);
+  std::vector<double> width(classes, 0), height(classes, 0);
+  std::vector<std::uint64_t> bins(256, 0);
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const auto& d = batch.images[i];
+    if (d.count() == 0) continue;
+    const auto c = static_cast<std::size_t>(labels[i]);
+    ++images[c];
+    patches[c] += d.count();
+    width[c] += d.image_width;
+    height[c] += d.image_height;
+    flat[c] += static_cast<std::size_t>(std::count_if(d.variances.begin(), d.variances.end(), [](float v) { return v < 5.0f; }));
+    for (std::size_t p = 0; p < d.count(); ++p)
+      for (int b = 0; b < 256; ++b) bins[static_cast<std::size_t>(b)] += d.row(p)[b];
+  }
+  const std::size_t total_images = std::accumulate(images.begin(), images.end(), std::size_t{0});
+  const std::size_t total_patches = std::accumulate(patches.begin(), patches.end(), std::size_t{0});
+  std::vector<int> order(256);
+  std::iota(order.begin(), order.end(), 0);
+  std::partial_sort(order.begin(), order.begin() + 5, order.end(), [&](int a, int b) { return bins[static_cast<std::size_t>(a)] > bins[static_cast<std::size_t>(b)]; });
+  const std::uint64_t all_bins = std::accumulate(bins.begin(), bins.end(), std::uint64_t{0});
+
+  if (o.format == "json") {
+    nlohmann::json j;
+    j["data"] = root.string();
+    j["patch_size"] = o.dense.patch_size;
+    j["step"] = o.dense.step;
+    j["images"] = total_images;
+    j["patches"] = total_patches;
+    j["failures"] = nlohmann::json::array();
+    for (const auto& f : batch.failures) j["failures"].push_back(f.message);
+    j["seconds"] = seconds;
+    j["images_per_second"] = total_images / seconds;
+    for (std::size_t c = 0; c < classes; ++c) {
+      j["classes"].push_back({{"name", data.class_names[c]}, {"images", images[c]}, {"patches", patches[c]},
+                              {"mean_width", images[c] ? width[c] / images[c] : 0.0},
+                              {"mean_height", images[c] ? height[c] / images[c] : 0.0},
+                              {"uniform_patch_fraction", patches[c] ? double(flat[c]) / patches[c] : 0.0}});
+    }
+    for (int k = 0; k < 5; ++k) j["top_ct_values"].push_back({{"value", order[static_cast<std::size_t>(k)]}, {"share", double(bins[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])]) / all_bins}});
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("dataset %s: %zu classes, %zu images, %zu patches (%dx%d every %d px)\n", root.string().c_str(), classes,
+                total_images, total_patches, o.dense.patch_size, o.dense.patch_size, o.dense.step);
+    std::printf("%-16s %7s %9s %12s %9s\n", "class", "images", "patches", "mean size", "uniform");
+    for (std::size_t c = 0; c < classes; ++c) {
+      std::printf("%-16s %7zu %9zu %5.0f x %-5.0f %8.1f%%\n", data.class_names[c].c_str(), images[c], patches[c],
+                  images[c] ? width[c] / images[c] : 0.0, images[c] ? height[c] / images[c] : 0.0,
+                  patches[c] ? 100.0 * flat[c] / patches[c] : 0.0);
+    }
+    std::printf("most frequent CT values:");
+    for (int k = 0; k < 5; ++k) std::printf(" %d (%.1f%%)", order[static_cast<std::size_t>(k)], 100.0 * bins[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] / all_bins);
+    std::printf("\ndescribed %zu images in %.2f s (%.0f images/s, decode included)\n", total_images, seconds, total_images / seconds);
+  }
+  for (const auto& f : batch.failures) std::fprintf(stderr, "centrist: skipped %s\n", f.message.c_str());
+  return batch.failures.empty() ? 0 : 3;
+}
+
+}  // namespace
+
+void add_describe_command(CLI::App& app) {
+  auto options = std::make_shared<DescribeOptions>();
+  CLI::App* cmd = app.add_subcommand("describe", "compute dense CENTRIST descriptors of a dataset and print their statistics");
+  cmd->add_option("--data", options->data, "dataset folder, one sub-folder per class (default ../shared/datasets/scene15)");
+  cmd->add_option("--patch", options->dense.patch_size, "patch side in pixels")->capture_default_str()->check(CLI::Range(2, 255));
+  cmd->add_option("--step", options->dense.step, "grid step in pixels")->capture_default_str()->check(CLI::Range(1, 1024));
+  cmd->add_option("--limit", options->limit, "at most this many images per class (0: all)")->capture_default_str();
+  cmd->add_option("--format", options->format, "table or json")->check(CLI::IsMember({"table", "json"}))->capture_default_str();
+  add_common_options(*cmd, options->common);
+  cmd->callback([options] {
+    const int code = run_describe(*options);
+    if (code != 0) throw CLI::RuntimeError(code);
+  });
+}
+
+}  // namespace centrist::tools

@@ -1,0 +1,12 @@
+// Registration of the `centrist` subcommands: each lives in its own
+// cmd_<name>.cpp and adds itself to the app. Commands are thin: parse, call
+// the libraries, print.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace centrist::tools {
+
+void add_describe_command(CLI::App& app);
+
+}  // namespace centrist::tools

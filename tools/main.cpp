@@ -1,0 +1,33 @@
+// The `centrist` command-line program.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "centrist_version.hpp"
+#include "core/errors.hpp"
+#include "tools/commands.hpp"
+#include "tools/terminal_progress.hpp"
+
+int main(int argc, char** argv) {
+  using namespace centrist::tools;
+  CLI::App app{"centrist: scene classification with the CENTRIST descriptor (Wu & Rehg)", "centrist"};
+  app.set_version_flag("--version", std::string("centrist ") + CENTRIST_VERSION_STRING);
+  app.require_subcommand(1);
+  app.fallthrough(false);
+  add_describe_command(app);
+
+  install_interrupt_handlers();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);  // usage errors: exit code 2 (CLI11's own codes), help: 0
+  } catch (const centrist::Cancelled&) {
+    std::fprintf(stderr, "\ncentrist: interrupted; no partial output was written\n");
+    return 130;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "centrist: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

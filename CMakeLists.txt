@@ -49,3 +49,39 @@ endif()
 if(CENTRIST_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+
+# ---- install + package config: find_package(centrist) / centrist::centrist ----
+include(CMakePackageConfigHelpers)
+set(centrist_libraries)
+foreach(lib centrist_core centrist_kernels centrist_codebook centrist_classifiers centrist_model)
+  if(TARGET ${lib})
+    list(APPEND centrist_libraries ${lib})
+  endif()
+endforeach()
+add_library(centrist_all INTERFACE)
+set_target_properties(centrist_all PROPERTIES EXPORT_NAME centrist)
+target_link_libraries(centrist_all INTERFACE ${centrist_libraries})
+add_library(centrist::centrist ALIAS centrist_all)
+
+foreach(lib ${centrist_libraries})
+  string(REPLACE "centrist_" "" short ${lib})
+  set_target_properties(${lib} PROPERTIES EXPORT_NAME ${short})
+endforeach()
+install(TARGETS ${centrist_libraries} centrist_all EXPORT centristTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/centrist)
+foreach(module core kernels codebook classifiers)
+  install(DIRECTORY ${module}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/centrist/${module}
+          FILES_MATCHING PATTERN "*.hpp")
+endforeach()
+install(FILES ${PROJECT_BINARY_DIR}/core/generated/centrist_version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/centrist)
+set(centrist_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/centrist)
+install(EXPORT centristTargets NAMESPACE centrist:: DESTINATION ${centrist_cmake_dir})
+configure_package_config_file(cmake/centristConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/centristConfig.cmake INSTALL_DESTINATION ${centrist_cmake_dir})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/centristConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/centristConfig.cmake ${PROJECT_BINARY_DIR}/centristConfigVersion.cmake
+        cmake/FindFlann.cmake DESTINATION ${centrist_cmake_dir})

@@ -2,6 +2,7 @@ add_executable(centrist
   main.cpp
   cli_common.cpp
   cmd_describe.cpp
+  draw_confusion.cpp
   terminal_progress.cpp
 )
 target_link_libraries(centrist PRIVATE centrist::core nlohmann_json::nlohmann_json)

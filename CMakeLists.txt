@@ -15,6 +15,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(CENTRIST_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CENTRIST_BUILD_BENCHMARKS "Build benchmarks/ (Google Benchmark, peer comparisons)" ON)
 option(CENTRIST_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(CENTRIST_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
 option(CENTRIST_NATIVE "Optimise for the build machine (-march=native)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -23,6 +24,12 @@ include(GNUInstallDirs)
 
 if(CENTRIST_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(CENTRIST_FUZZ)
+  # Instrument our libraries for coverage; the fuzz targets link libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -48,6 +55,9 @@ if(CENTRIST_BUILD_TESTS)
 endif()
 if(CENTRIST_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(CENTRIST_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # ---- install + package config: find_package(centrist) / centrist::centrist ----

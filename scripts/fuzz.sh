@@ -10,7 +10,6 @@ build=build-fuzz
 
 CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCENTRIST_FUZZ=ON -DCENTRIST_BUILD_TESTS=OFF -DCENTRIST_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build "$build" -j "$(nproc)" --target make_fuzz_seeds $(cd "$build/tests/fuzz" 2>/dev/null; ls -d fuzz_* 2>/dev/null || true)
 cmake --build "$build" -j "$(nproc)"
 
 corpus="$build/corpus"

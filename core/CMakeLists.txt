@@ -21,3 +21,10 @@ target_link_libraries(centrist_core PUBLIC
   opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen TBB::tbb Boost::serialization)
 target_include_directories(centrist_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 centrist_target_defaults(centrist_core)
+
+# Spatial PACT (helper D): pyramid levels + block CENTRIST, zero-mean PCA, encoder.
+target_sources(centrist_core PRIVATE
+  pact_levels.cpp
+  pca.cpp
+  spatial_pact.cpp
+)

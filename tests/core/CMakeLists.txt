@@ -6,3 +6,10 @@ centrist_add_test_suite(centrist_core_tests
   model_file_test.cpp
   spatial_pyramid_test.cpp
   LIBS centrist::core)
+
+# Spatial PACT (helper D).
+centrist_add_test_suite(centrist_pact_tests
+  pact_levels_test.cpp
+  pca_test.cpp
+  spatial_pact_test.cpp
+  LIBS centrist::core)

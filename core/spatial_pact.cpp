@@ -1,0 +1,210 @@
+#include "core/spatial_pact.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include "core/centrist.hpp"
+#include "core/spatial_pyramid.hpp"
+
+namespace centrist::core {
+namespace {
+
+// Images per leaf of the deterministic reduction: the split tree depends on
+// this and on the image count only, never on the number of threads.
+constexpr std::size_t kMomentGrain = 8;
+
+struct Moments {
+  Eigen::MatrixXd gray;   // lower triangle of sum x x^T
+  Eigen::MatrixXd sobel;  // same on the Sobel image (0 x 0 without Sobel)
+};
+
+void check_image(const cv::Mat1b& image, int levels, const char* where, std::size_t index) {
+  try {
+    if (image.empty()) throw std::invalid_argument("empty image");
+    (void)pact_geometry(image.size(), levels);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(where) + ": image " + std::to_string(index) + ": " + e.what());
+  }
+}
+
+// Adds the blocks' second moments (lower triangle) of one image's channel.
+void add_moments(const PactBlocks& blocks, Eigen::MatrixXd& acc) {
+  const Eigen::Map<const RowMatrixF> x(blocks.centrist.data(), blocks.count, kPactBins);
+  acc.selfadjointView<Eigen::Lower>().rankUpdate(x.transpose().cast<double>());
+}
+
+std::string percent(double part, double whole) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f%%", whole > 0 ? 100.0 * part / whole : 0.0);
+  return text;
+}
+
+}  // namespace
+
+void PactParams::validate() const {
+  if (levels < 0 || levels > 6) {
+    throw std::invalid_argument("PactParams: levels must be in [0, 6], got " + std::to_string(levels));
+  }
+  if (components < 1 || components > kPactBins - 1) {
+    throw std::invalid_argument("PactParams: components must be in [1, " + std::to_string(kPactBins - 1) +
+                                "], got " + std::to_string(components));
+  }
+  if (pca_images_per_class < 1) {
+    throw std::invalid_argument("PactParams: pca_images_per_class must be >= 1, got " +
+                                std::to_string(pca_images_per_class));
+  }
+}
+
+int SpatialPact::dimension_for(const PactParams& params) {
+  params.validate();
+  return (params.sobel ? 2 : 1) * pyramid_block_count(params.levels) *
+         (params.components + (params.block_stats ? 2 : 0));
+}
+
+int SpatialPact::block_count() const { return pyramid_block_count(params_.levels); }
+
+SpatialPact SpatialPact::train(const std::vector<cv::Mat1b>& images, const PactParams& params, Progress& progress) {
+  params.validate();
+  if (images.empty()) throw std::invalid_argument("SpatialPact::train: no training images");
+  for (std::size_t i = 0; i < images.size(); ++i) check_image(images[i], params.levels, "SpatialPact::train", i);
+
+  const Eigen::Index d = kPactBins;
+  Moments identity;
+  identity.gray = Eigen::MatrixXd::Zero(d, d);
+  if (params.sobel) identity.sobel = Eigen::MatrixXd::Zero(d, d);
+
+  Moments total;
+  {
+    ProgressTask task(progress, "PACT: PCA moments", images.size());
+    total = tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<std::size_t>(0, images.size(), kMomentGrain), identity,
+        [&](const tbb::blocked_range<std::size_t>& r, Moments acc) {
+          PactBlocks blocks;
+          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            pact_blocks(images[i], params.levels, blocks);
+            add_moments(blocks, acc.gray);
+            if (params.sobel) {
+              pact_blocks(sobel_magnitude(images[i]), params.levels, blocks);
+              add_moments(blocks, acc.sobel);
+            }
+            task.advance();
+          }
+          return acc;
+        },
+        [](Moments a, const Moments& b) {
+          a.gray += b.gray;
+          if (b.sobel.size() != 0) a.sobel += b.sobel;
+          return a;
+        });
+  }
+
+  SpatialPact pact;
+  pact.params_ = params;
+  pact.basis_ = PcaBasis::fit(total.gray, params.components);
+  std::string summary = "PACT basis: " + std::to_string(params.components) + " components keep " +
+                        percent(pact.basis_.eigenvalues().sum(), pact.basis_.total_energy()) +
+                        " of the block energy";
+  if (params.sobel) {
+    pact.sobel_basis_ = PcaBasis::fit(total.sobel, params.components);
+    summary += " (Sobel: " + percent(pact.sobel_basis_.eigenvalues().sum(), pact.sobel_basis_.total_energy()) + ")";
+  }
+  progress.note(summary);
+  return pact;
+}
+
+void SpatialPact::describe_channel(const cv::Mat1b& image, const PcaBasis& basis, float* out,
+                                   PactBlocks& scratch) const {
+  pact_blocks(image, params_.levels, scratch);
+  const int c = params_.components;
+  const int stride = block_dimension();
+  const Eigen::Map<const RowMatrixF> x(scratch.centrist.data(), scratch.count, kPactBins);
+  Eigen::Map<RowMatrixF, 0, Eigen::OuterStride<>> coords(out, scratch.count, c, Eigen::OuterStride<>(stride));
+  coords.noalias() = x * basis.basis().transpose();
+  if (params_.block_stats) {
+    for (int b = 0; b < scratch.count; ++b) {
+      out[static_cast<std::size_t>(b) * stride + c] = scratch.mean[static_cast<std::size_t>(b)];
+      out[static_cast<std::size_t>(b) * stride + c + 1] = scratch.stddev[static_cast<std::size_t>(b)];
+    }
+  }
+}
+
+void SpatialPact::describe(const cv::Mat1b& gray, float* out) const {
+  if (!trained()) throw std::invalid_argument("SpatialPact::describe: the encoder is not trained");
+  if (gray.empty()) throw std::invalid_argument("SpatialPact::describe: empty image");
+  PactBlocks scratch;
+  describe_channel(gray, basis_, out, scratch);
+  if (params_.sobel) {
+    const std::size_t half = static_cast<std::size_t>(block_count()) * block_dimension();
+    describe_channel(sobel_magnitude(gray), sobel_basis_, out + half, scratch);
+  }
+}
+
+std::vector<float> SpatialPact::describe(const cv::Mat1b& gray) const {
+  std::vector<float> out(static_cast<std::size_t>(dimension()));
+  describe(gray, out.data());
+  return out;
+}
+
+RowMatrixF SpatialPact::describe_all(const std::vector<cv::Mat1b>& images, Progress& progress) const {
+  if (!trained()) throw std::invalid_argument("SpatialPact::describe_all: the encoder is not trained");
+  for (std::size_t i = 0; i < images.size(); ++i) check_image(images[i], params_.levels, "SpatialPact::describe_all", i);
+  RowMatrixF features(static_cast<Eigen::Index>(images.size()), dimension());
+  ProgressTask task(progress, "PACT: describing images", images.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, images.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      describe(images[i], features.row(static_cast<Eigen::Index>(i)).data());
+      task.advance();
+    }
+  });
+  return features;
+}
+
+void SpatialPact::save(const std::filesystem::path& file, ArchiveFormat archive) const {
+  if (!trained()) throw std::invalid_argument("SpatialPact::save: cannot save an untrained encoder");
+  save_object(file, kPactKind, *this, archive);
+}
+
+SpatialPact SpatialPact::load(const std::filesystem::path& file) { return load_object<SpatialPact>(file, kPactKind); }
+
+void SpatialPact::check_loaded() const {
+  params_.validate();
+  const auto fits = [&](const PcaBasis& b) { return b.components() == params_.components && b.dimension() == kPactBins; };
+  if (!fits(basis_)) {
+    throw std::runtime_error("SpatialPact: basis is " + std::to_string(basis_.components()) + "x" +
+                             std::to_string(basis_.dimension()) + ", expected " + std::to_string(params_.components) +
+                             "x" + std::to_string(kPactBins));
+  }
+  if (params_.sobel ? !fits(sobel_basis_) : !sobel_basis_.empty()) {
+    throw std::runtime_error("SpatialPact: Sobel basis does not match the sobel flag and components");
+  }
+}
+
+std::vector<std::size_t> pca_training_indices(const Dataset& data, const std::vector<std::size_t>& candidates,
+                                              std::size_t per_class) {
+  if (per_class == 0) throw std::invalid_argument("pca_training_indices: per_class must be >= 1");
+  std::vector<std::size_t> sorted = candidates;
+  std::sort(sorted.begin(), sorted.end());
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  std::vector<std::size_t> taken(data.class_names.size(), 0);
+  std::vector<std::size_t> out;
+  for (const std::size_t i : sorted) {
+    if (i >= data.images.size()) {
+      throw std::invalid_argument("pca_training_indices: index " + std::to_string(i) + " outside the dataset (" +
+                                  std::to_string(data.images.size()) + " images)");
+    }
+    const auto label = static_cast<std::size_t>(data.images[i].label);
+    if (label >= taken.size()) taken.resize(label + 1, 0);
+    if (taken[label] < per_class) {
+      ++taken[label];
+      out.push_back(i);
+    }
+  }
+  return out;
+}
+
+}  // namespace centrist::core

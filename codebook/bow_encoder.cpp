@@ -1,0 +1,74 @@
+#include "codebook/bow_encoder.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+namespace centrist::codebook {
+
+BowEncoder::BowEncoder(const Codebook& codebook, const BowParams& params, const AssignOptions& assign)
+    : codebook_(codebook), params_(params), assign_(assign) {
+  params_.validate();
+  assign_.validate();
+  if (codebook_.empty()) throw std::invalid_argument("BowEncoder: the codebook is empty (not trained or not loaded)");
+  dimension_ = bow_dimension(codebook_.size(), params_.levels);
+}
+
+void BowEncoder::encode_words(const std::vector<int>& words, const std::vector<cv::Point>& centres, int width,
+                              int height, float* out) const {
+  if (words.size() != centres.size()) {
+    throw std::invalid_argument("BowEncoder::encode_words: " + std::to_string(words.size()) + " words for " +
+                                std::to_string(centres.size()) + " patches");
+  }
+  const PyramidAccumulator acc(params_.levels, width, height);
+  std::fill(out, out + dimension_, 0.0f);
+  acc.accumulate(words.data(), centres.data(), words.size(), codebook_.size(), out);
+  normalize_pyramid(out, codebook_.size(), params_);
+}
+
+void BowEncoder::encode(const core::DenseDescriptors& d, float* out, std::vector<int>& words) const {
+  if (d.count() == 0) throw std::invalid_argument("BowEncoder::encode: descriptors without patches");
+  if (d.patch_size != codebook_.dense_params().patch_size) {
+    throw std::invalid_argument("BowEncoder::encode: descriptors of " + std::to_string(d.patch_size) + "x" +
+                                std::to_string(d.patch_size) + " patches, but the codebook was trained on " +
+                                std::to_string(codebook_.dense_params().patch_size) + "x" +
+                                std::to_string(codebook_.dense_params().patch_size) + " patches");
+  }
+  codebook_.assign(d, words, assign_);
+  encode_words(words, d.centres, d.image_width, d.image_height, out);
+}
+
+std::vector<float> BowEncoder::encode(const core::DenseDescriptors& d) const {
+  std::vector<float> v(dimension_);
+  std::vector<int> words;
+  encode(d, v.data(), words);
+  return v;
+}
+
+std::vector<float> BowEncoder::encode_image(const cv::Mat1b& gray) const {
+  return encode(core::dense_centrist(gray, codebook_.dense_params()));
+}
+
+RowMatrixXf BowEncoder::encode_all(const PackedDescriptors& set, Progress& progress) const {
+  RowMatrixXf out(static_cast<Eigen::Index>(set.image_count()), static_cast<Eigen::Index>(dimension_));
+  struct Scratch {
+    core::DenseDescriptors descriptors;
+    std::vector<int> words;
+  };
+  tbb::enumerable_thread_specific<Scratch> scratch;
+  ProgressTask task(progress, "encoding images", set.image_count());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, set.image_count()), [&](const tbb::blocked_range<std::size_t>& r) {
+    Scratch& s = scratch.local();
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      set.unpack(i, s.descriptors);
+      encode(s.descriptors, out.row(static_cast<Eigen::Index>(i)).data(), s.words);
+    }
+    task.advance(r.size());
+  });
+  return out;
+}
+
+}  // namespace centrist::codebook

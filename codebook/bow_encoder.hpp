@@ -1,0 +1,81 @@
+// Bag-of-visual-words encoder (Wu & Rehg section VI, SPEC 4): an image's
+// dense CENTRIST patches are assigned to their nearest codewords (Codebook,
+// Euclidean or HIK, exact or FLANN) and counted in the spatial pyramid of
+// bow_pyramid.hpp: K x 31 values for a level-2 pyramid (6200 for K = 200).
+//
+//   const Codebook codebook = Codebook::load("words.cnt");
+//   const BowEncoder encoder(codebook, BowParams{});        // level 2, per-level L1, spm weights
+//   std::vector<float> v = encoder.encode(core::dense_centrist(gray, codebook.dense_params()));
+//   RowMatrixXf all = encoder.encode_all(packed_set, progress);   // one image per row, parallel
+//
+// Layout: one image per row, float, block-major inside a row (v[b*K + k]);
+// see bow_pyramid.hpp for the block order and the normalisations.
+//
+// Cost per image with n patches: the codebook's assignment (O(n z K), z ~ 75
+// non-zero bins per patch; see codebook.hpp) plus the pyramid, O(n * 5) adds
+// and O(K * 31) for the normalisation: the pyramid is well under 1% of the
+// assignment. encode_all runs one TBB task per image and reuses per-thread
+// scratch (the unpacked descriptors: 0.5 MB, the words); rows do not depend on
+// the number of threads. Memory: the result, rows x dimension() floats
+// (111 MB for 4485 images at 6200 dimensions).
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "codebook/bow_pyramid.hpp"
+#include "codebook/cache_packed_descriptors.hpp"
+#include "codebook/codebook.hpp"
+#include "core/dense_grid.hpp"
+#include "core/progress.hpp"
+
+namespace centrist::codebook {
+
+/// One sample per row, row-major (the classifiers' input layout).
+using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+class BowEncoder {
+ public:
+  /// Keeps a copy of the codebook (cheap: its tables are shared).
+  /// @throws std::invalid_argument for invalid params or options, or an empty codebook.
+  BowEncoder(const Codebook& codebook, const BowParams& params = {}, const AssignOptions& assign = {});
+
+  const Codebook& codebook() const noexcept { return codebook_; }
+  const BowParams& params() const noexcept { return params_; }
+  const AssignOptions& assign_options() const noexcept { return assign_; }
+  int words() const noexcept { return codebook_.size(); }
+  /// K * pyramid_block_count(levels).
+  std::size_t dimension() const noexcept { return dimension_; }
+
+  /// Encodes one image's descriptors into `out` (dimension() floats,
+  /// overwritten). `words` is scratch (resized as needed).
+  /// @throws std::invalid_argument when the descriptors were computed with
+  ///         another patch size than the codebook's, or have no patch.
+  void encode(const core::DenseDescriptors& d, float* out, std::vector<int>& words) const;
+  std::vector<float> encode(const core::DenseDescriptors& d) const;
+
+  /// The pyramid of already assigned words (-1: left out) of patches
+  /// centred at `centres` on a width x height image, into `out`.
+  void encode_words(const std::vector<int>& words, const std::vector<cv::Point>& centres, int width, int height,
+                    float* out) const;
+
+  /// Dense descriptors with the codebook's grid (codebook().dense_params()),
+  /// then encode().
+  /// @throws std::invalid_argument when the image is smaller than one patch.
+  std::vector<float> encode_image(const cv::Mat1b& gray) const;
+
+  /// Every image of `set`, in parallel: row i encodes set image i.
+  /// Cancelled from `progress` propagates.
+  RowMatrixXf encode_all(const PackedDescriptors& set, Progress& progress = no_progress()) const;
+
+ private:
+  Codebook codebook_;
+  BowParams params_;
+  AssignOptions assign_;
+  std::size_t dimension_ = 0;
+};
+
+}  // namespace centrist::codebook

@@ -1,0 +1,155 @@
+#include "codebook/patch_set.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace centrist::codebook {
+
+std::string to_string(PatchNormalization n) {
+  switch (n) {
+    case PatchNormalization::none: return "none";
+    case PatchNormalization::l1: return "l1";
+    case PatchNormalization::sqrt: return "sqrt";
+  }
+  return "?";
+}
+
+PatchNormalization patch_normalization_from_string(std::string_view name) {
+  if (name == "none") return PatchNormalization::none;
+  if (name == "l1") return PatchNormalization::l1;
+  if (name == "sqrt") return PatchNormalization::sqrt;
+  throw std::invalid_argument("patch normalization must be none, l1 or sqrt, not '" + std::string(name) + "'");
+}
+
+void PatchParams::validate() const {
+  if (scale < 1 || scale > 4096)
+    throw std::invalid_argument("PatchParams: scale must be in [1, 4096], got " + std::to_string(scale));
+  if (!(min_variance >= 0.0f))
+    throw std::invalid_argument("PatchParams: min_variance must be >= 0, got " + std::to_string(min_variance));
+}
+
+int preprocess_patch(const std::uint16_t* raw, float variance, const PatchParams& params, std::uint8_t* bins,
+                     std::uint16_t* values) {
+  if (variance >= 0.0f && variance < params.min_variance) return -1;
+  std::uint64_t sum = 0;
+  for (int d = 0; d < kPatchDims; ++d) sum += raw[d];
+  if (sum == 0) return -1;
+  int nnz = 0;
+  switch (params.normalization) {
+    case PatchNormalization::none:
+      for (int d = 0; d < kPatchDims; ++d) {
+        if (raw[d] == 0) continue;
+        bins[nnz] = static_cast<std::uint8_t>(d);
+        values[nnz++] = raw[d];
+      }
+      break;
+    case PatchNormalization::l1: {
+      // round(scale * h / sum), halves up, in exact integer arithmetic.
+      const std::uint64_t twice_scale = 2 * static_cast<std::uint64_t>(params.scale);
+      for (int d = 0; d < kPatchDims; ++d) {
+        if (raw[d] == 0) continue;
+        const std::uint64_t v = (twice_scale * raw[d] + sum) / (2 * sum);
+        if (v == 0) continue;
+        bins[nnz] = static_cast<std::uint8_t>(d);
+        values[nnz++] = static_cast<std::uint16_t>(v);
+      }
+      break;
+    }
+    case PatchNormalization::sqrt: {
+      // IEEE sqrt and division are correctly rounded: the same values on every machine.
+      const double inv = 1.0 / static_cast<double>(sum);
+      for (int d = 0; d < kPatchDims; ++d) {
+        if (raw[d] == 0) continue;
+        const double v = std::floor(params.scale * std::sqrt(static_cast<double>(raw[d]) * inv) + 0.5);
+        if (v < 1.0) continue;
+        bins[nnz] = static_cast<std::uint8_t>(d);
+        values[nnz++] = static_cast<std::uint16_t>(v);
+      }
+      break;
+    }
+  }
+  return nnz > 0 ? nnz : -1;
+}
+
+std::uint32_t PatchSet::row_sum(std::size_t i) const noexcept {
+  std::uint32_t s = 0;
+  const std::uint16_t* v = values(i);
+  for (int k = 0, n = nnz(i); k < n; ++k) s += v[k];
+  return s;
+}
+
+void PatchSet::push_back(const std::uint8_t* bins, const std::uint16_t* values, int nnz) {
+  if (nnz < 0 || nnz > kPatchDims) throw std::invalid_argument("PatchSet::push_back: bad number of bins");
+  std::uint32_t sum = 0;
+  for (int k = 0; k < nnz; ++k) {
+    if (values[k] == 0 || (k > 0 && bins[k] <= bins[k - 1]))
+      throw std::invalid_argument("PatchSet::push_back: bins must ascend and values be positive");
+    bins_.push_back(bins[k]);
+    values_.push_back(values[k]);
+    sum += values[k];
+    if (values[k] > max_value_) max_value_ = values[k];
+  }
+  if (sum > max_row_sum_) max_row_sum_ = sum;
+  offsets_.push_back(bins_.size());
+}
+
+void PatchSet::push_back_dense(const std::uint16_t* row) {
+  std::uint8_t b[kPatchDims];
+  std::uint16_t v[kPatchDims];
+  int n = 0;
+  for (int d = 0; d < kPatchDims; ++d) {
+    if (row[d] == 0) continue;
+    b[n] = static_cast<std::uint8_t>(d);
+    v[n++] = row[d];
+  }
+  push_back(b, v, n);
+}
+
+void PatchSet::dense_row(std::size_t i, std::uint16_t* out) const {
+  for (int d = 0; d < kPatchDims; ++d) out[d] = 0;
+  const std::uint8_t* b = bins(i);
+  const std::uint16_t* v = values(i);
+  for (int k = 0, n = nnz(i); k < n; ++k) out[b[k]] = v[k];
+}
+
+void PatchSet::reserve(std::size_t rows, std::size_t nnz) {
+  offsets_.reserve(rows + 1);
+  bins_.reserve(nnz);
+  values_.reserve(nnz);
+}
+
+std::size_t PatchSet::bytes() const noexcept {
+  return offsets_.capacity() * sizeof(std::uint64_t) + bins_.capacity() + values_.capacity() * sizeof(std::uint16_t);
+}
+
+std::size_t append_patches(const core::DenseDescriptors& d, const PatchParams& params, PatchSet& out,
+                           std::vector<bool>* kept) {
+  params.validate();
+  const bool has_var = d.variances.size() == d.count();
+  std::uint8_t b[kPatchDims];
+  std::uint16_t v[kPatchDims];
+  std::size_t added = 0;
+  if (kept) kept->assign(d.count(), false);
+  for (std::size_t i = 0; i < d.count(); ++i) {
+    const int n = preprocess_patch(d.row(i), has_var ? d.variances[i] : -1.0f, params, b, v);
+    if (n < 0) continue;
+    out.push_back(b, v, n);
+    ++added;
+    if (kept) (*kept)[i] = true;
+  }
+  return added;
+}
+
+PatchSet preprocess_rows(const std::uint16_t* rows, std::size_t n, const PatchParams& params) {
+  params.validate();
+  PatchSet out;
+  std::uint8_t b[kPatchDims];
+  std::uint16_t v[kPatchDims];
+  for (std::size_t i = 0; i < n; ++i) {
+    const int z = preprocess_patch(rows + i * kPatchDims, -1.0f, params, b, v);
+    if (z >= 0) out.push_back(b, v, z);
+  }
+  return out;
+}
+
+}  // namespace centrist::codebook

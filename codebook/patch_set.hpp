@@ -1,0 +1,107 @@
+// Patch preprocessing shared by codebook training and encoding, and the
+// compact sparse store of preprocessed patches that k-means runs on.
+//
+// A dense CENTRIST patch is a 256-bin histogram of census-transform values
+// (core/dense_grid.hpp). Before clustering or assignment each patch is
+//  1. flagged and left out when its pixel variance is below `min_variance`
+//     (libHIK leaves out nearly uniform patches, variance < 5: SPEC 4);
+//  2. normalised to small integers (PatchNormalization):
+//       none : the raw counts (a 16x16 patch sums to 256);
+//       l1   : round(scale * h_d / sum(h)), half up: sums to about `scale`
+//              (libHIK: about 128, so HIK tables need 129 entries);
+//       sqrt : round(scale * sqrt(h_d / sum(h))): the square-rooted
+//              (Hellinger) histogram, unit L2 norm times `scale`.
+// Values stay integers so that the HIK tables are small and every distance
+// of k-means is computed exactly (see kmeans.hpp).
+//
+//   PatchParams pp;                                       // l1, 128, variance >= 5
+//   PatchSet set;
+//   append_patches(descriptors, pp, set);                 // keeps the valid patches
+//   for (std::size_t i = 0; i < set.size(); ++i) use(set.bins(i), set.values(i), set.nnz(i));
+//
+// Layout: CSR, one patch per row: for row i, nnz(i) non-zero bins in
+// ascending order (`bins`, uint8) and their values (`values`, uint16).
+// CENTRIST patches have ~75 non-zero bins of 256 on 15-scene, so a row costs
+// ~230 bytes instead of 512 for a dense uint16 row. Preprocessing costs
+// O(256) per patch.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/dense_grid.hpp"
+
+namespace centrist::codebook {
+
+enum class PatchNormalization { none, l1, sqrt };
+std::string to_string(PatchNormalization n);
+/// @throws std::invalid_argument for a name other than none, l1, sqrt.
+PatchNormalization patch_normalization_from_string(std::string_view name);
+
+struct PatchParams {
+  PatchNormalization normalization = PatchNormalization::l1;  ///< libHIK (SPEC 4)
+  int scale = 128;             ///< l1: target sum; sqrt: target L2 norm (libHIK: ~128)
+  float min_variance = 5.0f;   ///< patches with pixel variance below are left out (libHIK); 0 keeps all
+  /// @throws std::invalid_argument unless 1 <= scale <= 4096 and min_variance >= 0.
+  void validate() const;
+  bool operator==(const PatchParams&) const = default;
+};
+
+inline constexpr int kPatchDims = core::kCentristBins;  // 256
+
+/// Preprocesses one raw 256-bin histogram. Writes the non-zero bins
+/// (ascending) and values to `bins`/`values` (each of room for 256) and
+/// returns their count, or -1 when the patch is left out (variance below
+/// params.min_variance, or an all-zero histogram). `variance` < 0 means
+/// unknown: the variance test is skipped.
+int preprocess_patch(const std::uint16_t* raw, float variance, const PatchParams& params, std::uint8_t* bins,
+                     std::uint16_t* values);
+
+/// Sparse store of preprocessed patches (see the file comment).
+class PatchSet {
+ public:
+  std::size_t size() const noexcept { return offsets_.size() - 1; }
+  bool empty() const noexcept { return size() == 0; }
+  int nnz(std::size_t i) const noexcept { return static_cast<int>(offsets_[i + 1] - offsets_[i]); }
+  const std::uint8_t* bins(std::size_t i) const noexcept { return bins_.data() + offsets_[i]; }
+  const std::uint16_t* values(std::size_t i) const noexcept { return values_.data() + offsets_[i]; }
+  /// Sum of the values of row i (the HIK self-similarity k(x, x)).
+  std::uint32_t row_sum(std::size_t i) const noexcept;
+  /// Largest value of any row (0 when empty).
+  std::uint16_t max_value() const noexcept { return max_value_; }
+  /// Largest row sum (0 when empty).
+  std::uint32_t max_row_sum() const noexcept { return max_row_sum_; }
+  std::size_t total_nnz() const noexcept { return bins_.size(); }
+
+  /// Appends a sparse row (bins strictly ascending, values > 0).
+  void push_back(const std::uint8_t* bins, const std::uint16_t* values, int nnz);
+  /// Appends a dense 256-value row as it is (zeros dropped, no preprocessing).
+  void push_back_dense(const std::uint16_t* row);
+  /// The dense 256 values of row i.
+  void dense_row(std::size_t i, std::uint16_t* out) const;
+  void reserve(std::size_t rows, std::size_t nnz);
+  /// Memory held, in bytes.
+  std::size_t bytes() const noexcept;
+
+ private:
+  std::vector<std::uint64_t> offsets_{0};
+  std::vector<std::uint8_t> bins_;
+  std::vector<std::uint16_t> values_;
+  std::uint16_t max_value_ = 0;
+  std::uint32_t max_row_sum_ = 0;
+};
+
+/// Preprocesses every patch of `d` and appends the kept ones to `out`.
+/// @param kept when not null, receives for each patch of d whether it was kept.
+/// @return the number of patches appended.
+std::size_t append_patches(const core::DenseDescriptors& d, const PatchParams& params, PatchSet& out,
+                           std::vector<bool>* kept = nullptr);
+
+/// A PatchSet of raw dense rows (n x 256 uint16, row-major) preprocessed
+/// with `params` (variances unknown: only all-zero rows are left out).
+PatchSet preprocess_rows(const std::uint16_t* rows, std::size_t n, const PatchParams& params);
+
+}  // namespace centrist::codebook

@@ -1,0 +1,197 @@
+#include "kernels/fast_hik.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace centrist::kernels {
+namespace {
+
+struct Entry {
+  float value;
+  std::uint32_t row;
+};
+
+}  // namespace
+
+HikSumEvaluator::HikSumEvaluator(const SparseRows& X, const RowMatrixXd& A) {
+  if (static_cast<std::size_t>(A.rows()) != X.rows()) {
+    throw std::invalid_argument("HikSumEvaluator: " + std::to_string(X.rows()) + " vectors but " +
+                                std::to_string(A.rows()) + " coefficient rows");
+  }
+  if (X.rows() == 0) throw std::invalid_argument("HikSumEvaluator: no vectors");
+  if (A.cols() < 1) throw std::invalid_argument("HikSumEvaluator: no output (A has no column)");
+  if (!A.allFinite()) throw std::invalid_argument("HikSumEvaluator: non-finite coefficient");
+  for (float v : X.values()) {
+    if (!std::isfinite(v)) throw std::invalid_argument("HikSumEvaluator: non-finite vector entry");
+  }
+  dimension_ = X.cols();
+  outputs_ = static_cast<std::size_t>(A.cols());
+  const std::size_t M = outputs_;
+  const std::size_t D = dimension_;
+  const std::size_t n = X.rows();
+  const SparseRows columns = X.transposed();
+
+  std::vector<double> total(M, 0.0);  // sum_j A(j, m), in row order
+  for (std::size_t j = 0; j < n; ++j)
+    for (std::size_t m = 0; m < M; ++m) total[m] += A(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(m));
+
+  // Pass 1: each dimension's entries sorted by (value, row); count of
+  // distinct values including the implicit zero (always present when a row
+  // lacks the dimension, and for an empty dimension).
+  std::vector<Entry> sorted(columns.nnz());
+  std::vector<std::size_t> distinct(D, 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, D, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t d = r.begin(); d < r.end(); ++d) {
+      const std::size_t s = columns.row_start()[d];
+      const std::size_t e = columns.row_start()[d + 1];
+      for (std::size_t p = s; p < e; ++p) sorted[p] = {columns.values()[p], columns.indices()[p]};
+      std::sort(sorted.begin() + static_cast<std::ptrdiff_t>(s), sorted.begin() + static_cast<std::ptrdiff_t>(e),
+                [](const Entry& a, const Entry& b) { return a.value < b.value || (a.value == b.value && a.row < b.row); });
+      std::size_t u = (e - s < n) ? 1 : 0;  // the zero group
+      for (std::size_t p = s; p < e; ++p) u += (p == s || sorted[p].value != sorted[p - 1].value);
+      distinct[d] = u;
+    }
+  });
+  value_start_.assign(D + 1, 0);
+  row_start_.assign(D, 0);
+  std::size_t rows_total = 0;
+  for (std::size_t d = 0; d < D; ++d) {
+    value_start_[d + 1] = value_start_[d] + distinct[d];
+    row_start_[d] = rows_total;
+    rows_total += distinct[d] + 1;
+  }
+  values_.assign(value_start_[D], 0.0f);
+  table_.assign(rows_total * 2 * M, 0.0);
+  std::vector<double> h0(D * M, 0.0);
+
+  // Pass 2: group sums, prefix sums below, suffix sums of the slopes.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, D, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+    std::vector<double> sa;   // per group, per output: sum of A
+    std::vector<double> sax;  // sum of A x
+    for (std::size_t d = r.begin(); d < r.end(); ++d) {
+      const std::size_t s = columns.row_start()[d];
+      const std::size_t e = columns.row_start()[d + 1];
+      const std::size_t G = distinct[d];
+      sa.assign(G * M, 0.0);
+      sax.assign(G * M, 0.0);
+      float* u = values_.data() + value_start_[d];
+      const bool has_zero = (e - s < n);
+      // Sum of A over the rows that have the dimension, in row order, for
+      // the zero group's slope contribution.
+      std::vector<double> zero_sa(total);
+      for (std::size_t p = s; p < e; ++p) {
+        const auto row = static_cast<Eigen::Index>(columns.indices()[p]);
+        for (std::size_t m = 0; m < M; ++m) zero_sa[m] -= A(row, static_cast<Eigen::Index>(m));
+      }
+      // Groups in ascending value order; the zero group (values are never
+      // stored as 0 in sparse rows) goes between the negatives and positives.
+      std::size_t g = 0;
+      bool zero_pending = has_zero;
+      const auto emit_zero = [&] {
+        u[g] = 0.0f;
+        for (std::size_t m = 0; m < M; ++m) sa[g * M + m] = zero_sa[m];
+        ++g;
+        zero_pending = false;
+      };
+      for (std::size_t p = s; p < e; ++p) {
+        const float v = sorted[p].value;
+        if (zero_pending && v > 0.0f) emit_zero();
+        if (g == 0 || u[g - 1] != v) u[g++] = v;
+        const std::size_t gi = g - 1;
+        const auto row = static_cast<Eigen::Index>(sorted[p].row);
+        for (std::size_t m = 0; m < M; ++m) {
+          const double a = A(row, static_cast<Eigen::Index>(m));
+          sa[gi * M + m] += a;
+          sax[gi * M + m] += a * static_cast<double>(v);
+        }
+      }
+      if (zero_pending) emit_zero();
+      // Rows k = 0..G of this dimension.
+      double* rows = table_.data() + row_start_[d] * 2 * M;
+      for (std::size_t m = 0; m < M; ++m) {
+        double below = 0.0;
+        for (std::size_t k = 0; k <= G; ++k) {
+          rows[k * 2 * M + m] = below;
+          if (k < G) below += sax[k * M + m];
+        }
+        double slope = 0.0;
+        for (std::size_t k = G + 1; k-- > 0;) {
+          if (k < G) slope += sa[k * M + m];
+          rows[k * 2 * M + M + m] = slope;
+        }
+      }
+      // h(0) = below at the first value >= 0, minus nothing (0 * slope).
+      const std::size_t k0 = static_cast<std::size_t>(std::lower_bound(u, u + G, 0.0f) - u);
+      for (std::size_t m = 0; m < M; ++m) {
+        const double z = rows[k0 * 2 * M + m];
+        h0[d * M + m] = z;
+        for (std::size_t k = 0; k <= G; ++k) rows[k * 2 * M + m] -= z;
+      }
+    }
+  });
+  constant_.assign(M, 0.0);
+  for (std::size_t d = 0; d < D; ++d)
+    for (std::size_t m = 0; m < M; ++m) constant_[m] += h0[d * M + m];
+}
+
+void HikSumEvaluator::evaluate(const float* q, double* out) const noexcept {
+  const std::size_t M = outputs_;
+  for (std::size_t m = 0; m < M; ++m) out[m] = constant_[m];
+  for (std::size_t d = 0; d < dimension_; ++d) {
+    const float s = q[d];
+    if (s == 0.0f) continue;
+    const float* u = values_.data() + value_start_[d];
+    const float* u_end = values_.data() + value_start_[d + 1];
+    const auto k = static_cast<std::size_t>(std::lower_bound(u, u_end, s) - u);
+    const double* row = table_.data() + (row_start_[d] + k) * 2 * M;
+    const double sd = s;
+    for (std::size_t m = 0; m < M; ++m) out[m] += row[m] + sd * row[M + m];
+  }
+}
+
+void HikSumEvaluator::evaluate_sparse(const std::uint32_t* indices, const float* values, std::size_t nnz,
+                                      double* out) const noexcept {
+  const std::size_t M = outputs_;
+  for (std::size_t m = 0; m < M; ++m) out[m] = constant_[m];
+  for (std::size_t e = 0; e < nnz; ++e) {
+    const std::size_t d = indices[e];
+    const float s = values[e];
+    const float* u = values_.data() + value_start_[d];
+    const float* u_end = values_.data() + value_start_[d + 1];
+    const auto k = static_cast<std::size_t>(std::lower_bound(u, u_end, s) - u);
+    const double* row = table_.data() + (row_start_[d] + k) * 2 * M;
+    const double sd = s;
+    for (std::size_t m = 0; m < M; ++m) out[m] += row[m] + sd * row[M + m];
+  }
+}
+
+double HikSumEvaluator::dimension_term(std::size_t d, std::size_t m, double s) const noexcept {
+  const float* u = values_.data() + value_start_[d];
+  const float* u_end = values_.data() + value_start_[d + 1];
+  const auto k = static_cast<std::size_t>(
+      std::lower_bound(u, u_end, s, [](float a, double b) { return static_cast<double>(a) < b; }) - u);
+  const double* row = table_.data() + (row_start_[d] + k) * 2 * outputs_;
+  return row[m] + s * row[outputs_ + m];
+}
+
+const float* HikSumEvaluator::dimension_values(std::size_t d, std::size_t* count) const noexcept {
+  *count = value_start_[d + 1] - value_start_[d];
+  return values_.data() + value_start_[d];
+}
+
+double HikSumEvaluator::slope(std::size_t d, std::size_t m, std::size_t k) const noexcept {
+  return table_[(row_start_[d] + k) * 2 * outputs_ + outputs_ + m];
+}
+
+std::size_t HikSumEvaluator::memory_bytes() const noexcept {
+  return values_.size() * sizeof(float) + table_.size() * sizeof(double) +
+         (value_start_.size() + row_start_.size()) * sizeof(std::size_t) + constant_.size() * sizeof(double);
+}
+
+}  // namespace centrist::kernels

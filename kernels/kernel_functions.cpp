@@ -1,0 +1,129 @@
+#include "kernels/kernel_functions.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "core/simd.hpp"
+
+namespace centrist::kernels {
+namespace {
+
+// Sixteen independent partial sums: GCC vectorises the lane loop at every
+// ISA level (no reassociation needed), and the final reduction order is fixed
+// in the source, so every instruction-set clone returns the same bits.
+constexpr std::size_t kLanes = 16;
+
+template <typename Term>
+[[gnu::always_inline]] inline float lane_sum(const float* a, const float* b, std::size_t n, Term term) noexcept {
+  float acc[kLanes] = {};
+  std::size_t i = 0;
+  for (; i + kLanes <= n; i += kLanes) {
+    for (std::size_t k = 0; k < kLanes; ++k) acc[k] += term(a[i + k], b[i + k]);
+  }
+  float tail = 0.0f;
+  for (; i < n; ++i) tail += term(a[i], b[i]);
+  float s = 0.0f;
+  for (std::size_t k = 0; k < kLanes; ++k) s += acc[k];
+  return s + tail;
+}
+
+struct MinTerm {
+  float operator()(float x, float y) const noexcept { return y < x ? y : x; }
+};
+struct ProductTerm {
+  float operator()(float x, float y) const noexcept { return x * y; }
+};
+struct SquaredDifferenceTerm {
+  float operator()(float x, float y) const noexcept {
+    const float t = x - y;
+    return t * t;
+  }
+};
+struct Chi2Term {
+  float operator()(float x, float y) const noexcept {
+    // Division done unconditionally on a safe denominator so that the loop
+    // stays branch-free (vectorisable under the default -ftrapping-math).
+    const float s = x + y;
+    const float q = (2.0f * x * y) / (s > 0.0f ? s : 1.0f);
+    return s > 0.0f ? q : 0.0f;
+  }
+};
+
+}  // namespace
+
+std::string to_string(KernelKind kind) {
+  switch (kind) {
+    case KernelKind::linear: return "linear";
+    case KernelKind::hik: return "hik";
+    case KernelKind::rbf: return "rbf";
+    case KernelKind::chi2: return "chi2";
+  }
+  return "unknown";
+}
+
+KernelKind kernel_kind_from_string(std::string_view name) {
+  for (KernelKind k : {KernelKind::linear, KernelKind::hik, KernelKind::rbf, KernelKind::chi2}) {
+    if (name == to_string(k)) return k;
+  }
+  throw std::invalid_argument("kernel_kind_from_string: unknown kernel '" + std::string(name) +
+                              "' (expected linear, hik, rbf or chi2)");
+}
+
+void KernelParams::validate() const {
+  if (kind == KernelKind::rbf && !(std::isfinite(gamma) && gamma > 0.0)) {
+    throw std::invalid_argument("KernelParams: RBF gamma must be finite and > 0, got " + std::to_string(gamma));
+  }
+}
+
+CENTRIST_MULTIVERSION
+float hik(const float* a, const float* b, std::size_t n) noexcept { return lane_sum(a, b, n, MinTerm{}); }
+
+CENTRIST_MULTIVERSION
+float dot(const float* a, const float* b, std::size_t n) noexcept { return lane_sum(a, b, n, ProductTerm{}); }
+
+CENTRIST_MULTIVERSION
+float squared_distance(const float* a, const float* b, std::size_t n) noexcept {
+  return lane_sum(a, b, n, SquaredDifferenceTerm{});
+}
+
+float rbf(const float* a, const float* b, std::size_t n, double gamma) noexcept {
+  return static_cast<float>(std::exp(-gamma * static_cast<double>(squared_distance(a, b, n))));
+}
+
+CENTRIST_MULTIVERSION
+float chi2(const float* a, const float* b, std::size_t n) noexcept { return lane_sum(a, b, n, Chi2Term{}); }
+
+float kernel_value(const KernelParams& params, const float* a, const float* b, std::size_t n) noexcept {
+  switch (params.kind) {
+    case KernelKind::linear: return dot(a, b, n);
+    case KernelKind::hik: return hik(a, b, n);
+    case KernelKind::rbf: return rbf(a, b, n, params.gamma);
+    case KernelKind::chi2: return chi2(a, b, n);
+  }
+  return 0.0f;
+}
+
+void kernel_row(const KernelParams& params, const float* q, const RowsRef& X, float* out) {
+  params.validate();
+  const auto rows = static_cast<std::size_t>(X.rows());
+  const auto cols = static_cast<std::size_t>(X.cols());
+  const auto body = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t j = begin; j < end; ++j) {
+      out[j] = kernel_value(params, q, X.row(static_cast<Eigen::Index>(j)).data(), cols);
+    }
+  };
+  // Below ~256k multiply-adds a task costs more than it saves.
+  if (rows * std::max<std::size_t>(cols, 1) < (std::size_t{1} << 18)) {
+    body(0, rows);
+    return;
+  }
+  const std::size_t grain = std::max<std::size_t>(1, (std::size_t{1} << 15) / std::max<std::size_t>(cols, 1));
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, grain),
+                    [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+}
+
+}  // namespace centrist::kernels

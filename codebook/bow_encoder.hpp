@@ -23,19 +23,16 @@
 #include <cstddef>
 #include <vector>
 
-#include <Eigen/Core>
 #include <opencv2/core.hpp>
 
 #include "codebook/bow_pyramid.hpp"
 #include "codebook/cache_packed_descriptors.hpp"
 #include "codebook/codebook.hpp"
+#include "codebook/feature_matrix.hpp"
 #include "core/dense_grid.hpp"
 #include "core/progress.hpp"
 
 namespace centrist::codebook {
-
-/// One sample per row, row-major (the classifiers' input layout).
-using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 class BowEncoder {
  public:

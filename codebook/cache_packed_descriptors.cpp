@@ -160,6 +160,13 @@ std::size_t PackedDescriptors::memory_bytes() const noexcept {
          entries_.capacity() * sizeof(std::uint16_t) + variances_.capacity() * sizeof(float);
 }
 
+void PackedDescriptors::shrink_to_fit() {
+  images_.shrink_to_fit();
+  nnz_minus_one_.shrink_to_fit();
+  entries_.shrink_to_fit();
+  variances_.shrink_to_fit();
+}
+
 PackedDescriptors PackedDescriptors::from_parts(std::vector<PackedImageInfo> images,
                                                 std::vector<std::uint8_t> nnz_minus_one,
                                                 std::vector<std::uint16_t> entries, std::vector<float> variances) {

@@ -75,6 +75,8 @@ class PackedDescriptors {
 
   /// Bytes held by the buffers (capacity, not size).
   std::size_t memory_bytes() const noexcept;
+  /// Releases spare capacity (after appends without a matching reserve).
+  void shrink_to_fit();
 
   /// Raw views, for serialisation (descriptor_cache.cpp) and tests.
   const std::vector<PackedImageInfo>& images() const noexcept { return images_; }

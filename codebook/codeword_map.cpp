@@ -1,0 +1,355 @@
+#include "codebook/codeword_map.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "core/census_transform.hpp"
+#include "core/random.hpp"
+#include "core/simd.hpp"
+
+namespace centrist::codebook {
+namespace {
+
+constexpr int kLanes = 16;
+constexpr std::int32_t kPadDistance = std::numeric_limits<std::int32_t>::max() / 2;
+
+// d[k] += add[t][k] - sub[t][k] for every update t. uint32 arithmetic: the
+// true sums are bounded (see the constructor), wrap-around cannot change
+// them and is not undefined behaviour.
+CENTRIST_MULTIVERSION
+void apply_updates(std::uint32_t* __restrict d, const std::int32_t* const* add, const std::int32_t* const* sub, int m,
+                   int kpad) {
+  for (int t = 0; t < m; ++t) {
+    const std::int32_t* __restrict a = add[t];
+    const std::int32_t* __restrict s = sub[t];
+    for (int k = 0; k < kpad; ++k) d[k] += static_cast<std::uint32_t>(a[k]) - static_cast<std::uint32_t>(s[k]);
+  }
+}
+
+CENTRIST_MULTIVERSION
+std::int32_t min_of(const std::int32_t* __restrict d, int k) {
+  std::int32_t m = std::numeric_limits<std::int32_t>::max();
+  for (int j = 0; j < k; ++j) m = d[j] < m ? d[j] : m;
+  return m;
+}
+
+CENTRIST_MULTIVERSION
+int count_at_most(const std::int32_t* __restrict d, int k, std::int32_t limit) {
+  int n = 0;
+  for (int j = 0; j < k; ++j) n += d[j] <= limit ? 1 : 0;
+  return n;
+}
+
+// Variance of `count` pixels from exact integer sums, written exactly as
+// core/dense_grid.cpp computes patch variances (so the low-variance test
+// agrees bit for bit).
+float variance_of(double sum, double sum_sq, double count) {
+  const double mean = sum / count;
+  return static_cast<float>(std::max(0.0, sum_sq / count - mean * mean));
+}
+
+// Window geometry for a patch of side p: pixel x is valid when its window
+// [x - p/2, x - p/2 + p) lies within image columns [1, W - 1), the pixels
+// that have a census value.
+struct Window {
+  int p, half;
+  int first(int) const { return core::kCensusBorder + half; }
+  int last(int side) const { return side - core::kCensusBorder - p + half; }  // inclusive
+};
+
+}  // namespace
+
+CodewordMapper::CodewordMapper(const Codebook& codebook) : codebook_(codebook) {
+  if (codebook_.empty()) throw std::invalid_argument("CodewordMapper: the codebook is empty");
+  window_ = codebook_.dense_params().patch_size;
+  k_ = codebook_.size();
+  kpad_ = (k_ + kLanes - 1) / kLanes * kLanes;
+  const int area = window_ * window_;
+  const PatchParams& pp = codebook_.patch_params();
+
+  // Preprocessed value of a bin holding h of the window's `area` counts:
+  // preprocess_patch is per bin once the total is fixed, so a two-bin
+  // histogram {h, area - h} gives it exactly as assignment computes it.
+  std::vector<int> value_of(static_cast<std::size_t>(area) + 1, 0);
+  {
+    std::uint16_t raw[kPatchDims] = {};
+    std::uint8_t bins[kPatchDims];
+    std::uint16_t values[kPatchDims];
+    for (int h = 1; h <= area; ++h) {
+      raw[0] = static_cast<std::uint16_t>(h);
+      raw[1] = static_cast<std::uint16_t>(area - h);
+      const int z = preprocess_patch(raw, -1.0f, pp, bins, values);
+      for (int t = 0; t < z; ++t)
+        if (bins[t] == 0) value_of[static_cast<std::size_t>(h)] = values[t];
+    }
+  }
+  std::vector<int> distinct(value_of.begin(), value_of.end());
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  if (distinct.front() != 0) distinct.insert(distinct.begin(), 0);
+  values_ = static_cast<int>(distinct.size());
+  value_index_.resize(value_of.size());
+  for (std::size_t h = 0; h < value_of.size(); ++h) {
+    value_index_[h] = static_cast<int>(std::lower_bound(distinct.begin(), distinct.end(), value_of[h]) - distinct.begin());
+  }
+
+  // g_j(b, v) = d({b: v}, j) - d({}, j): the codebook's own distances.
+  const auto K = static_cast<std::size_t>(k_);
+  std::vector<double> base(K);
+  codebook_.distances(nullptr, nullptr, 0, base.data());
+  auto bin_rows = [&](int b, std::vector<double>& rows) {  // (V x K) for bin b; row 0 is zero
+    rows.assign(static_cast<std::size_t>(values_) * K, 0.0);
+    const auto bin = static_cast<std::uint8_t>(b);
+    for (int vi = 1; vi < values_; ++vi) {
+      const auto value = static_cast<std::uint16_t>(distinct[static_cast<std::size_t>(vi)]);
+      double* row = rows.data() + static_cast<std::size_t>(vi) * K;
+      codebook_.distances(&bin, &value, 1, row);
+      for (std::size_t j = 0; j < K; ++j) row[j] -= base[j];
+    }
+  };
+  // Pass 1: a bound on |sum| of one entry per bin, for the fixed-point scale.
+  std::vector<double> max_abs(kPatchDims, 0.0);
+  tbb::parallel_for(0, kPatchDims, [&](int b) {
+    std::vector<double> rows;
+    bin_rows(b, rows);
+    double m = 0.0;
+    for (const double g : rows) m = std::max(m, std::abs(g));
+    max_abs[static_cast<std::size_t>(b)] = m;
+  });
+  double bound = 1.0;
+  for (const double a : base) bound = std::max(bound, std::abs(a) + 1.0);
+  for (const double m : max_abs) bound += m + 1.0;  // summed in bin order: deterministic
+  // Largest s with bound * 2^s <= 2^29 (room for one update in flight).
+  scale_bits_ = static_cast<int>(std::floor(29.0 - std::log2(bound)));
+  scale_bits_ = std::clamp(scale_bits_, -30, 30);
+  const double scale = std::ldexp(1.0, scale_bits_);
+  // Each entry is off by at most 1/2 unit; a window has at most 256
+  // non-zero bins plus the base: two distances closer than 257 units (plus
+  // a margin for the codebook's own double rounding) may be in either order.
+  tolerance_ = 260;
+
+  base_.assign(static_cast<std::size_t>(kpad_), kPadDistance);
+  for (std::size_t j = 0; j < K; ++j) base_[j] = static_cast<std::int32_t>(std::llround(base[j] * scale));
+  table_.assign(static_cast<std::size_t>(kPatchDims) * static_cast<std::size_t>(values_) * static_cast<std::size_t>(kpad_), 0);
+  tbb::parallel_for(0, kPatchDims, [&](int b) {
+    std::vector<double> rows;
+    bin_rows(b, rows);
+    for (int vi = 1; vi < values_; ++vi) {
+      std::int32_t* out = table_.data() + (static_cast<std::size_t>(b) * static_cast<std::size_t>(values_) +
+                                            static_cast<std::size_t>(vi)) * static_cast<std::size_t>(kpad_);
+      const double* row = rows.data() + static_cast<std::size_t>(vi) * K;
+      for (std::size_t j = 0; j < K; ++j) out[j] = static_cast<std::int32_t>(std::llround(row[j] * scale));
+    }
+  });
+
+  // The table is only right if the distances are additive over bins: check
+  // it on a few random sparse patches (deterministic) against the codebook.
+  core::Rng rng(20090929);
+  std::vector<double> direct(K);
+  for (int trial = 0; trial < 8; ++trial) {
+    std::uint8_t bins[24];
+    std::uint16_t values[24];
+    int z = 0;
+    for (int b = static_cast<int>(rng.below(11)); b < kPatchDims && z < 24; b += 1 + static_cast<int>(rng.below(20))) {
+      const int vi = 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(std::max(1, values_ - 1))));
+      if (vi >= values_) continue;
+      bins[z] = static_cast<std::uint8_t>(b);
+      values[z] = static_cast<std::uint16_t>(distinct[static_cast<std::size_t>(vi)]);
+      ++z;
+    }
+    codebook_.distances(bins, values, z, direct.data());
+    for (std::size_t j = 0; j < K; ++j) {
+      double sum = base_[j];
+      for (int t = 0; t < z; ++t) {
+        const int vi = static_cast<int>(std::lower_bound(distinct.begin(), distinct.end(), values[t]) - distinct.begin());
+        sum += table_[(static_cast<std::size_t>(bins[t]) * static_cast<std::size_t>(values_) + static_cast<std::size_t>(vi)) *
+                          static_cast<std::size_t>(kpad_) + j];
+      }
+      if (std::abs(sum - direct[j] * scale) > 0.5 * (z + 1) + 1e-6 * std::abs(direct[j] * scale) + 1.0) {
+        throw std::invalid_argument("CodewordMapper: the codebook's distances are not additive over bins");
+      }
+    }
+  }
+}
+
+void CodewordMapper::map_row(const cv::Mat1b& gray, const cv::Mat1b& ct, const cv::Mat1i& sums,
+                             const cv::Mat1d& squares, int y, cv::Mat1i& out, CodewordMapStats& stats) const {
+  const Window w{window_, window_ / 2};
+  const int x_first = w.first(gray.cols);
+  const int x_last = w.last(gray.cols);
+  const int p = window_;
+  const int cy0 = y - w.half - core::kCensusBorder;  // first CT row of the window
+  const int y0 = y - w.half;                          // first image row of the window
+  const float min_variance = codebook_.patch_params().min_variance;
+  const double area = static_cast<double>(p) * p;
+  const auto V = static_cast<std::size_t>(values_);
+  const auto kpad = static_cast<std::size_t>(kpad_);
+  auto row_of = [&](int bin, int count) {
+    return table_.data() + (static_cast<std::size_t>(bin) * V + static_cast<std::size_t>(value_index_[static_cast<std::size_t>(count)])) * kpad;
+  };
+  const std::int32_t* zero_row = table_.data();  // bin 0, value index 0: all zeros
+
+  std::uint16_t hist[kPatchDims] = {};
+  int old_count[kPatchDims];
+  int stamp[kPatchDims];
+  std::fill(std::begin(stamp), std::end(stamp), -1);
+  int touched[kPatchDims];
+  const std::int32_t* add[2 * kPatchDims];
+  const std::int32_t* sub[2 * kPatchDims];
+  std::vector<std::uint32_t> dist(kpad);
+  std::uint8_t bins[kPatchDims];
+  std::uint16_t values[kPatchDims];
+  int* line = out.ptr<int>(y);
+
+  // The first window of the row, from scratch.
+  for (int r = 0; r < p; ++r) {
+    const std::uint8_t* c = ct.ptr(cy0 + r) + (x_first - w.half - core::kCensusBorder);
+    for (int k = 0; k < p; ++k) ++hist[c[k]];
+  }
+  for (std::size_t j = 0; j < kpad; ++j) dist[j] = static_cast<std::uint32_t>(base_[j]);
+  {
+    int m = 0;
+    for (int b = 0; b < kPatchDims; ++b) {
+      if (value_index_[hist[b]] == 0) continue;
+      add[m] = row_of(b, hist[b]);
+      sub[m] = zero_row;
+      ++m;
+    }
+    apply_updates(dist.data(), add, sub, m, kpad_);
+  }
+
+  std::size_t windows = 0, excluded = 0, fallbacks = 0;
+  for (int x = x_first; x <= x_last; ++x) {
+    if (x > x_first) {
+      // Slide: CT column x_first-... leaving, one entering.
+      const int out_col = x - 1 - w.half - core::kCensusBorder;
+      const int in_col = out_col + p;
+      int n_touched = 0;
+      for (int r = 0; r < p; ++r) {
+        const std::uint8_t* c = ct.ptr(cy0 + r);
+        const int a = c[out_col];
+        const int b = c[in_col];
+        if (a == b) continue;
+        if (stamp[a] != x) {
+          stamp[a] = x;
+          old_count[a] = hist[a];
+          touched[n_touched++] = a;
+        }
+        if (stamp[b] != x) {
+          stamp[b] = x;
+          old_count[b] = hist[b];
+          touched[n_touched++] = b;
+        }
+        --hist[a];
+        ++hist[b];
+      }
+      int m = 0;
+      for (int t = 0; t < n_touched; ++t) {
+        const int b = touched[t];
+        if (value_index_[hist[b]] == value_index_[static_cast<std::size_t>(old_count[b])]) continue;
+        add[m] = row_of(b, hist[b]);
+        sub[m] = row_of(b, old_count[b]);
+        ++m;
+      }
+      if (m > 0) apply_updates(dist.data(), add, sub, m, kpad_);
+    }
+    ++windows;
+    if (min_variance > 0.0f) {
+      const int x0 = x - w.half;
+      const double s = static_cast<double>(sums(y0 + p, x0 + p)) - sums(y0, x0 + p) - sums(y0 + p, x0) + sums(y0, x0);
+      const double q = squares(y0 + p, x0 + p) - squares(y0, x0 + p) - squares(y0 + p, x0) + squares(y0, x0);
+      if (variance_of(s, q, area) < min_variance) {
+        line[x] = kMapExcluded;
+        ++excluded;
+        continue;
+      }
+    }
+    const auto* d = reinterpret_cast<const std::int32_t*>(dist.data());
+    const std::int32_t best = min_of(d, k_);
+    if (count_at_most(d, k_, best + tolerance_) == 1) {
+      int j = 0;
+      while (d[j] != best) ++j;
+      line[x] = j;
+    } else {
+      ++fallbacks;
+      const int z = preprocess_patch(hist, -1.0f, codebook_.patch_params(), bins, values);
+      line[x] = z < 0 ? kMapExcluded : codebook_.nearest(bins, values, z);
+    }
+  }
+  stats.windows += windows;
+  stats.excluded += excluded;
+  stats.fallbacks += fallbacks;
+}
+
+cv::Mat1i CodewordMapper::map(const cv::Mat1b& gray, CodewordMapStats* stats) const {
+  cv::Mat1i out(gray.rows, gray.cols, kMapOutside);
+  CodewordMapStats total;
+  const Window w{window_, window_ / 2};
+  if (gray.rows < window_ + 2 * core::kCensusBorder || gray.cols < window_ + 2 * core::kCensusBorder) {
+    if (stats) *stats = total;
+    return out;  // no pixel has a full window
+  }
+  const cv::Mat1b ct = core::census_transform(gray);
+  cv::Mat1i sums;
+  cv::Mat1d squares;
+  if (codebook_.patch_params().min_variance > 0.0f) cv::integral(gray, sums, squares, CV_32S, CV_64F);
+  const int y_first = w.first(gray.rows);
+  const int y_last = w.last(gray.rows);
+  std::atomic<std::size_t> windows{0}, excluded{0}, fallbacks{0};
+  tbb::parallel_for(tbb::blocked_range<int>(y_first, y_last + 1, 4), [&](const tbb::blocked_range<int>& r) {
+    CodewordMapStats local;
+    for (int y = r.begin(); y != r.end(); ++y) map_row(gray, ct, sums, squares, y, out, local);
+    windows += local.windows;
+    excluded += local.excluded;
+    fallbacks += local.fallbacks;
+  });
+  total.windows = windows;
+  total.excluded = excluded;
+  total.fallbacks = fallbacks;
+  if (stats) *stats = total;
+  return out;
+}
+
+int codeword_at(const Codebook& codebook, const cv::Mat1b& gray, const cv::Mat1b& ct, cv::Point p) {
+  const int side = codebook.dense_params().patch_size;
+  const Window w{side, side / 2};
+  if (p.x < w.first(gray.cols) || p.x > w.last(gray.cols) || p.y < w.first(gray.rows) || p.y > w.last(gray.rows)) {
+    return kMapOutside;
+  }
+  std::uint16_t hist[kPatchDims] = {};
+  double sum = 0.0, sum_sq = 0.0;
+  for (int r = 0; r < side; ++r) {
+    for (int c = 0; c < side; ++c) {
+      const int y = p.y - w.half + r;
+      const int x = p.x - w.half + c;
+      ++hist[ct(y - core::kCensusBorder, x - core::kCensusBorder)];
+      const double v = gray(y, x);
+      sum += v;
+      sum_sq += v * v;
+    }
+  }
+  const float variance = variance_of(sum, sum_sq, static_cast<double>(side) * side);
+  std::vector<int> words;
+  codebook.assign_histograms(hist, 1, words, &variance);
+  return words[0] < 0 ? kMapExcluded : words[0];
+}
+
+cv::Mat1i codeword_map_naive(const Codebook& codebook, const cv::Mat1b& gray) {
+  cv::Mat1i out(gray.rows, gray.cols, kMapOutside);
+  if (gray.rows < 3 || gray.cols < 3) return out;
+  const cv::Mat1b ct = core::census_transform(gray);
+  tbb::parallel_for(0, gray.rows, [&](int y) {
+    for (int x = 0; x < gray.cols; ++x) out(y, x) = codeword_at(codebook, gray, ct, {x, y});
+  });
+  return out;
+}
+
+}  // namespace centrist::codebook

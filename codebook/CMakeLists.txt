@@ -4,8 +4,22 @@
 add_library(centrist_codebook
   assign_kernels.cpp
   codebook.cpp
+  kmeans.cpp
+  kmeans_spaces.cpp
   patch_set.cpp
+  train_codebook.cpp
 )
 add_library(centrist::codebook ALIAS centrist_codebook)
 target_link_libraries(centrist_codebook PUBLIC centrist::core PRIVATE Flann::Flann)
 centrist_target_defaults(centrist_codebook)
+
+# Bag-of-words encoding, descriptor cache, codeword maps, feature files (helper C).
+target_sources(centrist_codebook PRIVATE
+  bow_encoder.cpp
+  bow_pyramid.cpp
+  cache_packed_descriptors.cpp
+  codeword_map.cpp
+  codeword_map_render.cpp
+  descriptor_cache.cpp
+  feature_file.cpp
+)

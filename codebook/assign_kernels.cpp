@@ -1,30 +1,96 @@
 #include "codebook/assign_kernels.hpp"
 
+#include <cstring>
+
 #include "core/simd.hpp"
 
 namespace centrist::codebook::detail {
 
+namespace {
+
+// GCC vector types of 16 lanes: one zmm register with AVX-512, two ymm with
+// AVX2, four xmm otherwise (each target_clones version lowers them itself).
+// Accumulators live in registers across the loop over non-zero bins.
+typedef float v16f __attribute__((vector_size(64)));
+typedef std::uint32_t v16u __attribute__((vector_size(64)));
+// The same for unaligned loads and stores through any pointer.
+typedef float v16f_u __attribute__((vector_size(64), aligned(4), may_alias));
+typedef std::uint32_t v16u_u __attribute__((vector_size(64), aligned(4), may_alias));
+
+#define CENTRIST_LOADF(p) (*reinterpret_cast<const v16f_u*>(p))
+#define CENTRIST_LOADU(p) (*reinterpret_cast<const v16u_u*>(p))
+#define CENTRIST_STORE16(p, v) std::memcpy((p), &(v), sizeof(v))
+
+}  // namespace
+
 CENTRIST_MULTIVERSION
 void dot_float(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const float* table, int kpad,
                float* acc) {
-  for (int k = 0; k < kpad; ++k) acc[k] = 0.0f;
-  for (int t = 0; t < nnz; ++t) {
-    const float x = values[t];
-    const float* __restrict row = table + static_cast<std::ptrdiff_t>(bins[t]) * kpad;
-    float* __restrict a = acc;
-    for (int k = 0; k < kpad; ++k) a[k] += x * row[k];
+  int c = 0;
+  for (; c + 4 * kLanes <= kpad; c += 4 * kLanes) {
+    v16f a0 = {}, a1 = {}, a2 = {}, a3 = {};
+    for (int t = 0; t < nnz; ++t) {
+      const float x = values[t];
+      const float* row = table + static_cast<std::ptrdiff_t>(bins[t]) * kpad + c;
+      a0 += x * CENTRIST_LOADF(row);
+      a1 += x * CENTRIST_LOADF(row + kLanes);
+      a2 += x * CENTRIST_LOADF(row + 2 * kLanes);
+      a3 += x * CENTRIST_LOADF(row + 3 * kLanes);
+    }
+    CENTRIST_STORE16(acc + c, a0);
+    CENTRIST_STORE16(acc + c + kLanes, a1);
+    CENTRIST_STORE16(acc + c + 2 * kLanes, a2);
+    CENTRIST_STORE16(acc + c + 3 * kLanes, a3);
   }
+  for (; c < kpad; c += kLanes) {
+    v16f a0 = {};
+    for (int t = 0; t < nnz; ++t)
+      a0 += static_cast<float>(values[t]) * CENTRIST_LOADF(table + static_cast<std::ptrdiff_t>(bins[t]) * kpad + c);
+    CENTRIST_STORE16(acc + c, a0);
+  }
+}
+
+CENTRIST_MULTIVERSION
+void dot_float16(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const float* table, int kpad, int col,
+                 float* acc16) {
+  v16f a0 = {};
+  for (int t = 0; t < nnz; ++t)
+    a0 += static_cast<float>(values[t]) * CENTRIST_LOADF(table + static_cast<std::ptrdiff_t>(bins[t]) * kpad + col);
+  CENTRIST_STORE16(acc16, a0);
+}
+
+CENTRIST_MULTIVERSION
+void table_sum_u32_16(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const std::uint32_t* table,
+                      int stride_v, int kpad, int col, std::uint32_t* acc16) {
+  v16u a0 = {};
+  for (int t = 0; t < nnz; ++t)
+    a0 += CENTRIST_LOADU(table + (static_cast<std::ptrdiff_t>(bins[t]) * stride_v + values[t]) * kpad + col);
+  CENTRIST_STORE16(acc16, a0);
 }
 
 CENTRIST_MULTIVERSION
 void table_sum_u32(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const std::uint32_t* table,
                    int stride_v, int kpad, std::uint32_t* acc) {
-  for (int k = 0; k < kpad; ++k) acc[k] = 0;
-  for (int t = 0; t < nnz; ++t) {
-    const std::uint32_t* __restrict row =
-        table + (static_cast<std::ptrdiff_t>(bins[t]) * stride_v + values[t]) * kpad;
-    std::uint32_t* __restrict a = acc;
-    for (int k = 0; k < kpad; ++k) a[k] += row[k];
+  int c = 0;
+  for (; c + 4 * kLanes <= kpad; c += 4 * kLanes) {
+    v16u a0 = {}, a1 = {}, a2 = {}, a3 = {};
+    for (int t = 0; t < nnz; ++t) {
+      const std::uint32_t* row = table + (static_cast<std::ptrdiff_t>(bins[t]) * stride_v + values[t]) * kpad + c;
+      a0 += CENTRIST_LOADU(row);
+      a1 += CENTRIST_LOADU(row + kLanes);
+      a2 += CENTRIST_LOADU(row + 2 * kLanes);
+      a3 += CENTRIST_LOADU(row + 3 * kLanes);
+    }
+    CENTRIST_STORE16(acc + c, a0);
+    CENTRIST_STORE16(acc + c + kLanes, a1);
+    CENTRIST_STORE16(acc + c + 2 * kLanes, a2);
+    CENTRIST_STORE16(acc + c + 3 * kLanes, a3);
+  }
+  for (; c < kpad; c += kLanes) {
+    v16u a0 = {};
+    for (int t = 0; t < nnz; ++t)
+      a0 += CENTRIST_LOADU(table + (static_cast<std::ptrdiff_t>(bins[t]) * stride_v + values[t]) * kpad + c);
+    CENTRIST_STORE16(acc + c, a0);
   }
 }
 

@@ -25,9 +25,17 @@ constexpr int padded(int k) noexcept { return (k + kLanes - 1) / kLanes * kLanes
 void dot_float(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const float* table, int kpad,
                float* acc);
 
+/// The same for the 16 columns [col, col + 16) only (one SIMD block of codewords).
+void dot_float16(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const float* table, int kpad, int col,
+                 float* acc16);
+
 /// acc[k] = sum_t table[(bins[t] * stride_v + values[t]) * kpad + k], k in [0, kpad).
 void table_sum_u32(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const std::uint32_t* table,
                    int stride_v, int kpad, std::uint32_t* acc);
+
+/// The same for the 16 columns [col, col + 16) only.
+void table_sum_u32_16(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const std::uint32_t* table,
+                      int stride_v, int kpad, int col, std::uint32_t* acc16);
 
 /// HIK tables from value counts, for every bin d and value v in
 /// [0, stride_v), all entries over k contiguous (kpad of them):

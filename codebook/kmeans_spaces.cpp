@@ -1,0 +1,353 @@
+#include "codebook/kmeans_spaces.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "codebook/assign_kernels.hpp"
+#include "core/random.hpp"
+
+namespace centrist::codebook::detail {
+namespace {
+
+__extension__ using int128 = __int128;
+
+// Rounding directions for the bounds: a value that is certainly >= / <= the
+// exact one despite one rounding error.
+inline double up(double x) { return x * (1.0 + 0x1.0p-50); }
+
+}  // namespace
+
+void SlotLayout::build(int k_in, const std::function<double(int, int)>& dist2) {
+  k = k_in;
+  kpad = padded(k);
+  groups = kpad / kLanes;
+  centre_of_slot.assign(static_cast<std::size_t>(kpad), -1);
+  slot_of.assign(static_cast<std::size_t>(k), -1);
+  std::vector<bool> placed(static_cast<std::size_t>(k), false);
+  std::vector<std::pair<double, int>> near;
+  int slot = 0;
+  for (int lead = 0; lead < k; ++lead) {
+    if (placed[static_cast<std::size_t>(lead)]) continue;
+    near.clear();
+    for (int j = 0; j < k; ++j)
+      if (!placed[static_cast<std::size_t>(j)] && j != lead) near.emplace_back(dist2(lead, j), j);
+    const std::size_t take = std::min<std::size_t>(near.size(), kLanes - 1);
+    std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(take), near.end());
+    std::vector<int> members{lead};
+    for (std::size_t t = 0; t < take; ++t) members.push_back(near[t].second);
+    std::sort(members.begin(), members.end());
+    for (int j : members) {
+      placed[static_cast<std::size_t>(j)] = true;
+      centre_of_slot[static_cast<std::size_t>(slot)] = j;
+      slot_of[static_cast<std::size_t>(j)] = slot++;
+    }
+  }
+}
+
+// ---- Euclidean -------------------------------------------------------------
+
+EuclideanSpace::EuclideanSpace(const PatchSet& data, int k, const std::vector<std::size_t>& seeds)
+    : data_(data), k_(k), kpad_(padded(k)) {
+  layout_.build(k, [&](int a, int b) {
+    std::uint16_t x[kPatchDims], y[kPatchDims];
+    data.dense_row(seeds[static_cast<std::size_t>(a)], x);
+    data.dense_row(seeds[static_cast<std::size_t>(b)], y);
+    double d2 = 0;
+    for (int d = 0; d < kPatchDims; ++d) d2 += (double(x[d]) - y[d]) * (double(x[d]) - y[d]);
+    return d2;
+  });
+  // Largest F with max_row_sum * max_value * 2^F < 2^24: then every dot
+  // product x . q (q <= 2^F max_value) and its partial sums are exact floats.
+  const double bound = static_cast<double>(data.max_row_sum()) * std::max<int>(data.max_value(), 1);
+  frac_bits_ = -1;
+  for (int f = 16; f >= 0; --f) {
+    if (std::ldexp(bound, f) < 16777216.0) {
+      frac_bits_ = f;
+      break;
+    }
+  }
+  if (frac_bits_ < 0)
+    throw std::invalid_argument("kmeans: patch values too large for exact arithmetic (max row sum " +
+                                std::to_string(data.max_row_sum()) + " x max value " +
+                                std::to_string(data.max_value()) + " >= 2^24); normalise the patches");
+  const std::size_t n = data.size();
+  xx4_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::int64_t xx = 0;
+    const std::uint16_t* v = data.values(i);
+    for (int t = 0; t < data.nnz(i); ++t) xx += static_cast<std::int64_t>(v[t]) * v[t];
+    xx4_[i] = std::ldexp(static_cast<double>(xx), 2 * frac_bits_);
+  }
+  const auto K = static_cast<std::size_t>(k);
+  q_.assign(K * kPatchDims, 0);
+  qt_.assign(kPatchDims * static_cast<std::size_t>(kpad_), 0.0f);
+  qq_.assign(static_cast<std::size_t>(kpad_), 0.0);
+  sum_.assign(K * kPatchDims, 0);
+  sumxx_.assign(K, 0);
+  n_.assign(K, 0);
+  std::vector<std::int32_t> q(kPatchDims);
+  std::vector<std::uint16_t> dense(kPatchDims);
+  for (std::size_t j = 0; j < K; ++j) {
+    data.dense_row(seeds[j], dense.data());
+    for (int d = 0; d < kPatchDims; ++d) q[static_cast<std::size_t>(d)] = static_cast<std::int32_t>(dense[static_cast<std::size_t>(d)]) << frac_bits_;
+    set_centre(static_cast<int>(j), q.data());
+  }
+}
+
+void EuclideanSpace::set_centre(int j, const std::int32_t* q) {
+  const auto J = static_cast<std::size_t>(j);
+  const auto slot = static_cast<std::size_t>(layout_.slot_of[J]);
+  double qq = 0;
+  for (std::size_t d = 0; d < kPatchDims; ++d) {
+    q_[J * kPatchDims + d] = q[d];
+    qt_[d * static_cast<std::size_t>(kpad_) + slot] = static_cast<float>(q[d]);
+    qq += static_cast<double>(q[d]) * q[d];
+  }
+  qq_[slot] = qq;
+}
+
+void EuclideanSpace::all(std::size_t i, Scratch& s, double* dist) const {
+  dot_float(data_.bins(i), data_.values(i), data_.nnz(i), qt_.data(), kpad_, s.acc.data());
+  const double xx4 = xx4_[i];
+  for (std::size_t t = 0; t < static_cast<std::size_t>(kpad_); ++t)
+    dist[t] = layout_.centre_of_slot[t] < 0 ? std::numeric_limits<double>::infinity()
+                                            : euclid_distance2_scaled(xx4, s.acc[t], qq_[t], frac_bits_);
+}
+
+void EuclideanSpace::group(std::size_t i, int g, double* dist) const {
+  float acc[kLanes];
+  const int col = g * kLanes;
+  dot_float16(data_.bins(i), data_.values(i), data_.nnz(i), qt_.data(), kpad_, col, acc);
+  const double xx4 = xx4_[i];
+  for (int t = 0; t < kLanes; ++t) {
+    const auto slot = static_cast<std::size_t>(col + t);
+    dist[t] = layout_.centre_of_slot[slot] < 0 ? std::numeric_limits<double>::infinity()
+                                               : euclid_distance2_scaled(xx4, acc[t], qq_[slot], frac_bits_);
+  }
+}
+
+double EuclideanSpace::one(std::size_t i, int j) const {
+  const std::int32_t* q = q_.data() + static_cast<std::size_t>(j) * kPatchDims;
+  const std::uint8_t* b = data_.bins(i);
+  const std::uint16_t* v = data_.values(i);
+  std::int64_t dot = 0;
+  for (int t = 0; t < data_.nnz(i); ++t) dot += static_cast<std::int64_t>(v[t]) * q[b[t]];
+  return euclid_distance2_scaled(xx4_[i], static_cast<double>(dot),
+                                 qq_[static_cast<std::size_t>(layout_.slot_of[static_cast<std::size_t>(j)])], frac_bits_);
+}
+
+void EuclideanSpace::move(const Move& m) {
+  const std::uint8_t* b = data_.bins(m.point);
+  const std::uint16_t* v = data_.values(m.point);
+  const int z = data_.nnz(m.point);
+  std::int64_t xx = 0;
+  for (int t = 0; t < z; ++t) xx += static_cast<std::int64_t>(v[t]) * v[t];
+  if (m.from >= 0) {
+    const auto f = static_cast<std::size_t>(m.from);
+    for (int t = 0; t < z; ++t) sum_[f * kPatchDims + b[t]] -= v[t];
+    sumxx_[f] -= xx;
+    --n_[f];
+  }
+  const auto to = static_cast<std::size_t>(m.to);
+  for (int t = 0; t < z; ++t) sum_[to * kPatchDims + b[t]] += v[t];
+  sumxx_[to] += xx;
+  ++n_[to];
+}
+
+void EuclideanSpace::update(std::vector<double>& movement) {
+  movement.assign(static_cast<std::size_t>(k_), 0.0);
+  std::vector<std::int32_t> q(kPatchDims);
+  for (int j = 0; j < k_; ++j) {
+    const auto J = static_cast<std::size_t>(j);
+    const std::int64_t n = n_[J];
+    if (n == 0) continue;  // repaired by the caller before; keep the old centre
+    std::int64_t moved2 = 0;
+    bool same = true;
+    for (std::size_t d = 0; d < kPatchDims; ++d) {
+      // round(2^F sum / n), halves up, exactly.
+      const std::int64_t num = (sum_[J * kPatchDims + d] << (frac_bits_ + 1)) + n;
+      q[d] = static_cast<std::int32_t>(num / (2 * n));
+      const std::int64_t diff = q[d] - q_[J * kPatchDims + d];
+      moved2 += diff * diff;
+      same &= diff == 0;
+    }
+    if (same) continue;
+    set_centre(j, q.data());
+    movement[J] = up(std::sqrt(static_cast<double>(moved2)));
+  }
+}
+
+double EuclideanSpace::objective() const {
+  // sum_j [4^F sum ||x||^2 - 2^(F+1) q_j . S_j + n_j ||q_j||^2], exactly.
+  int128 total = 0;
+  for (std::size_t j = 0; j < static_cast<std::size_t>(k_); ++j) {
+    int128 qs = 0, qq = 0;
+    for (std::size_t d = 0; d < kPatchDims; ++d) {
+      const int128 q = q_[j * kPatchDims + d];
+      qs += q * sum_[j * kPatchDims + d];
+      qq += q * q;
+    }
+    total += (static_cast<int128>(sumxx_[j]) << (2 * frac_bits_)) - (qs << (frac_bits_ + 1)) +
+             static_cast<int128>(n_[j]) * qq;
+  }
+  return std::ldexp(static_cast<double>(total), -2 * frac_bits_) / static_cast<double>(data_.size());
+}
+
+Codebook EuclideanSpace::make_codebook(const PatchParams& params) const {
+  return Codebook::euclidean(params, q_, k_, frac_bits_);
+}
+
+// ---- HIK ----------------------------------------------------------------
+
+HikSpace::HikSpace(const PatchSet& data, int k, const std::vector<std::size_t>& seeds)
+    : data_(data), k_(k), kpad_(padded(k)), stride_v_(static_cast<int>(data.max_value()) + 1), seeds_(seeds) {
+  if (static_cast<double>(data.size()) * data.max_row_sum() >= 4294967295.0)
+    throw std::invalid_argument("kmeans (hik): N x max row sum must stay below 2^32 for the exact uint32 tables (" +
+                                std::to_string(data.size()) + " patches of sum up to " +
+                                std::to_string(data.max_row_sum()) + "); cluster a smaller sample");
+  for (std::size_t i = 0; i < data.size(); ++i) total_kxx_ += data.row_sum(i);
+  eps2_ = 1e-11 * (static_cast<double>(data.max_row_sum()) + 1.0);
+  layout_.build(k, [&](int a, int b) {
+    std::uint16_t x[kPatchDims], y[kPatchDims];
+    data.dense_row(seeds[static_cast<std::size_t>(a)], x);
+    data.dense_row(seeds[static_cast<std::size_t>(b)], y);
+    double d2 = 0;
+    for (int d = 0; d < kPatchDims; ++d) d2 += double(x[d]) + y[d] - 2.0 * std::min(x[d], y[d]);
+    return d2;
+  });
+  const auto K = static_cast<std::size_t>(k);
+  const std::size_t entries = kPatchDims * static_cast<std::size_t>(stride_v_) * static_cast<std::size_t>(kpad_);
+  counts_.assign(entries, 0);
+  table_.assign(entries, 0);
+  n_.assign(K, 0);
+  // Initial centres: the seed points themselves (clusters of one).
+  for (std::size_t j = 0; j < K; ++j) {
+    const std::size_t i = seeds[j];
+    const auto slot = static_cast<std::size_t>(layout_.slot_of[j]);
+    for (int t = 0; t < data.nnz(i); ++t)
+      ++counts_[(static_cast<std::size_t>(data.bins(i)[t]) * stride_v_ + data.values(i)[t]) * kpad_ + slot];
+    n_[j] = 1;
+  }
+  finish_tables();
+  n_old_ = n_;
+  b_old_ = b_;
+  // The first moves rebuild the clusters from nothing.
+  std::fill(counts_.begin(), counts_.end(), 0u);
+  std::fill(n_.begin(), n_.end(), 0u);
+}
+
+void HikSpace::finish_tables() {
+  hik_tables_from_counts(counts_.data(), stride_v_, kpad_, table_.data());
+  std::vector<std::uint64_t> b(static_cast<std::size_t>(kpad_));
+  hik_self_sums(counts_.data(), table_.data(), stride_v_, kpad_, b.data());
+  b_.assign(static_cast<std::size_t>(k_), 0);
+  c_.assign(static_cast<std::size_t>(kpad_), 0.0);
+  inv_n_.assign(static_cast<std::size_t>(kpad_), 0.0);
+  for (std::size_t j = 0; j < static_cast<std::size_t>(k_); ++j) {
+    const auto slot = static_cast<std::size_t>(layout_.slot_of[j]);
+    b_[j] = b[slot];
+    if (n_[j] == 0) continue;
+    const double n = n_[j];
+    c_[slot] = static_cast<double>(b_[j]) / n;
+    inv_n_[slot] = 1.0 / n;
+  }
+}
+
+std::uint64_t HikSpace::kernel_sum(std::size_t i, int j) const {
+  const std::uint8_t* b = data_.bins(i);
+  const std::uint16_t* v = data_.values(i);
+  const auto slot = static_cast<std::size_t>(layout_.slot_of[static_cast<std::size_t>(j)]);
+  std::uint64_t a = 0;
+  for (int t = 0; t < data_.nnz(i); ++t) a += table_[(static_cast<std::size_t>(b[t]) * stride_v_ + v[t]) * kpad_ + slot];
+  return a;
+}
+
+void HikSpace::all(std::size_t i, Scratch& s, double* dist) const {
+  table_sum_u32(data_.bins(i), data_.values(i), data_.nnz(i), table_.data(), stride_v_, kpad_, s.acc.data());
+  const double kxx = data_.row_sum(i);
+  for (std::size_t t = 0; t < static_cast<std::size_t>(kpad_); ++t)
+    dist[t] = layout_.centre_of_slot[t] < 0 ? std::numeric_limits<double>::infinity()
+                                            : hik_distance2(kxx, static_cast<double>(s.acc[t]), c_[t], inv_n_[t]);
+}
+
+void HikSpace::group(std::size_t i, int g, double* dist) const {
+  std::uint32_t acc[kLanes];
+  const int col = g * kLanes;
+  table_sum_u32_16(data_.bins(i), data_.values(i), data_.nnz(i), table_.data(), stride_v_, kpad_, col, acc);
+  const double kxx = data_.row_sum(i);
+  for (int t = 0; t < kLanes; ++t) {
+    const auto slot = static_cast<std::size_t>(col + t);
+    dist[t] = layout_.centre_of_slot[slot] < 0 ? std::numeric_limits<double>::infinity()
+                                               : hik_distance2(kxx, static_cast<double>(acc[t]), c_[slot], inv_n_[slot]);
+  }
+}
+
+double HikSpace::one(std::size_t i, int j) const {
+  const auto slot = static_cast<std::size_t>(layout_.slot_of[static_cast<std::size_t>(j)]);
+  return hik_distance2(data_.row_sum(i), static_cast<double>(kernel_sum(i, j)), c_[slot], inv_n_[slot]);
+}
+
+void HikSpace::move(const Move& m) {
+  const std::uint8_t* b = data_.bins(m.point);
+  const std::uint16_t* v = data_.values(m.point);
+  const int z = data_.nnz(m.point);
+  const auto kp = static_cast<std::size_t>(kpad_);
+  if (m.from >= 0) {
+    const auto slot = static_cast<std::size_t>(layout_.slot_of[static_cast<std::size_t>(m.from)]);
+    for (int t = 0; t < z; ++t) --counts_[(static_cast<std::size_t>(b[t]) * stride_v_ + v[t]) * kp + slot];
+    --n_[static_cast<std::size_t>(m.from)];
+  }
+  const auto slot = static_cast<std::size_t>(layout_.slot_of[static_cast<std::size_t>(m.to)]);
+  for (int t = 0; t < z; ++t) ++counts_[(static_cast<std::size_t>(b[t]) * stride_v_ + v[t]) * kp + slot];
+  ++n_[static_cast<std::size_t>(m.to)];
+  if (!first_) moves_.push_back(m);
+}
+
+void HikSpace::update(std::vector<double>& movement) {
+  const auto K = static_cast<std::size_t>(k_);
+  finish_tables();
+  // cross[j] = sum_{i in old j} sum_{i' in new j} k(x_i, x_i') with the new tables:
+  // = b_new - sum_{i entered j} a_j(x_i) + sum_{i left j} a_j(x_i).
+  std::vector<int128> cross(K);
+  if (first_) {
+    for (std::size_t j = 0; j < K; ++j) cross[j] = kernel_sum(seeds_[j], static_cast<int>(j));
+  } else {
+    for (std::size_t j = 0; j < K; ++j) cross[j] = b_[j];
+    for (const Move& m : moves_) {
+      cross[static_cast<std::size_t>(m.to)] -= kernel_sum(m.point, m.to);
+      cross[static_cast<std::size_t>(m.from)] += kernel_sum(m.point, m.from);
+    }
+  }
+  // ||m_new - m_old||^2 = b/n^2 + b'/n'^2 - 2 cross/(n n'), numerator exact.
+  movement.assign(K, 0.0);
+  for (std::size_t j = 0; j < K; ++j) {
+    const int128 n = n_[j], no = n_old_[j];
+    if (n == 0 || no == 0) continue;
+    const int128 num = static_cast<int128>(b_[j]) * no * no + static_cast<int128>(b_old_[j]) * n * n - 2 * cross[j] * n * no;
+    if (num <= 0) continue;
+    const double den = static_cast<double>(n * n) * static_cast<double>(no * no);
+    movement[j] = up(up(std::sqrt(static_cast<double>(num) / den)));
+  }
+  first_ = false;
+  moves_.clear();
+  n_old_ = n_;
+  b_old_ = b_;
+}
+
+double HikSpace::objective() const {
+  double within = 0;
+  for (std::size_t j = 0; j < static_cast<std::size_t>(k_); ++j)
+    if (n_[j] > 0) within += static_cast<double>(b_[j]) / n_[j];
+  return (static_cast<double>(total_kxx_) - within) / static_cast<double>(data_.size());
+}
+
+Codebook HikSpace::make_codebook(const PatchParams& params, const std::vector<int>& labels) const {
+  return Codebook::hik(params, data_, labels, k_);
+}
+
+}  // namespace centrist::codebook::detail

@@ -1,0 +1,122 @@
+// The two spaces k-means runs in (internal to the codebook library): each
+// holds the current centres and cluster statistics and computes
+// point-to-centre squared distances exactly as assignment compares them.
+// kmeans.cpp drives them with one Lloyd / bounded loop.
+//
+// Centres are stored in "slots": groups of kLanes (16) centres that are
+// close to each other (chosen greedily from the seeds), each group one SIMD
+// block of the transposed tables, so that the distances to one group cost
+// z vector operations. The bounds of kmeans.cpp are kept per group.
+// Not thread-safe except the const distance functions.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "codebook/assign_kernels.hpp"
+#include "codebook/codebook.hpp"
+#include "codebook/patch_set.hpp"
+
+namespace centrist::codebook::detail {
+
+struct Move {
+  std::size_t point;
+  int from;  // -1 on the first iteration
+  int to;
+};
+
+/// Centres (original indices 0..k) in slots 0..kpad, groups of kLanes slots.
+struct SlotLayout {
+  int k = 0, kpad = 0, groups = 0;
+  std::vector<int> centre_of_slot;  // kpad entries, -1 for padding
+  std::vector<int> slot_of;         // k entries
+  int group_of(int j) const noexcept { return slot_of[static_cast<std::size_t>(j)] / kLanes; }
+  /// Greedy grouping: the lowest unplaced centre and its kLanes - 1 nearest
+  /// unplaced ones (by dist2, ties to the lower index) form the next group.
+  void build(int k, const std::function<double(int, int)>& dist2);
+};
+
+/// Centres on the grid 2^-F; distances in units of 4^-F, exact integers.
+class EuclideanSpace {
+ public:
+  struct Scratch {
+    std::vector<float> acc;
+  };
+  EuclideanSpace(const PatchSet& data, int k, const std::vector<std::size_t>& seeds);
+  const SlotLayout& layout() const noexcept { return layout_; }
+  Scratch scratch() const { return Scratch{std::vector<float>(static_cast<std::size_t>(layout_.kpad))}; }
+  /// Squared distances of point i to the centres of every slot (kpad values; padding unspecified).
+  void all(std::size_t i, Scratch& s, double* dist) const;
+  /// Squared distances to the kLanes slots of group g.
+  void group(std::size_t i, int g, double* dist) const;
+  /// Squared distance to centre j (original index).
+  double one(std::size_t i, int j) const;
+  /// Margin for the bounds (distances are exact: 0).
+  double eps2() const noexcept { return 0.0; }
+  void move(const Move& m);
+  std::uint32_t size(int j) const noexcept { return n_[static_cast<std::size_t>(j)]; }
+  /// New centres from the current members; movement[j] >= how far centre j moved.
+  void update(std::vector<double>& movement);
+  /// J, mean squared distance per patch in the patches' units.
+  double objective() const;
+  int frac_bits() const noexcept { return frac_bits_; }
+  Codebook make_codebook(const PatchParams& params) const;
+
+ private:
+  void set_centre(int j, const std::int32_t* q);
+  const PatchSet& data_;
+  SlotLayout layout_;
+  int k_, kpad_, frac_bits_;
+  std::vector<double> xx4_;          // per point: 4^F ||x||^2
+  std::vector<std::int32_t> q_;      // K x 256, original order
+  std::vector<float> qt_;            // 256 x kpad, slot order
+  std::vector<double> qq_;           // ||q_j||^2, slot order
+  std::vector<std::int64_t> sum_;    // K x 256 member sums
+  std::vector<std::int64_t> sumxx_;  // per cluster: sum ||x||^2
+  std::vector<std::uint32_t> n_;
+};
+
+/// Implicit centres in the HIK feature space; squared distances
+/// k(x,x) - 2 a/n + b/n^2 with a, b exact integers (tables of uint32).
+class HikSpace {
+ public:
+  struct Scratch {
+    std::vector<std::uint32_t> acc;
+  };
+  HikSpace(const PatchSet& data, int k, const std::vector<std::size_t>& seeds);
+  const SlotLayout& layout() const noexcept { return layout_; }
+  Scratch scratch() const { return Scratch{std::vector<std::uint32_t>(static_cast<std::size_t>(layout_.kpad))}; }
+  void all(std::size_t i, Scratch& s, double* dist) const;
+  void group(std::size_t i, int g, double* dist) const;
+  double one(std::size_t i, int j) const;
+  /// Margin on squared distances, far above their rounding error.
+  double eps2() const noexcept { return eps2_; }
+  void move(const Move& m);
+  std::uint32_t size(int j) const noexcept { return n_[static_cast<std::size_t>(j)]; }
+  void update(std::vector<double>& movement);
+  double objective() const;
+  Codebook make_codebook(const PatchParams& params, const std::vector<int>& labels) const;
+
+ private:
+  std::uint64_t kernel_sum(std::size_t i, int j) const;  // sum_d T_jd[x_id]
+  void finish_tables();  // tables, b, c, inv from counts_
+  const PatchSet& data_;
+  SlotLayout layout_;
+  int k_, kpad_, stride_v_;
+  std::vector<std::size_t> seeds_;
+  bool first_ = true;
+  double eps2_ = 0;
+  std::uint64_t total_kxx_ = 0;
+  std::vector<std::uint32_t> counts_;  // 256 x stride_v x kpad, slot order
+  std::vector<std::uint32_t> table_;   // same layout: T
+  // per centre, original order:
+  std::vector<std::uint64_t> b_, b_old_;
+  std::vector<std::uint32_t> n_, n_old_;
+  // per slot:
+  std::vector<double> c_, inv_n_;
+  std::vector<Move> moves_;
+};
+
+}  // namespace centrist::codebook::detail

@@ -1,0 +1,14 @@
+centrist_add_test_suite(centrist_codebook_tests
+  codebook_test_data.cpp
+  kmeans_test.cpp
+  LIBS centrist::codebook)
+
+# Bag-of-words encoding, descriptor cache, codeword maps, feature files (helper C).
+centrist_add_test_suite(centrist_encoding_tests
+  bow_encoder_test.cpp
+  bow_pyramid_test.cpp
+  cache_packed_descriptors_test.cpp
+  codeword_map_test.cpp
+  descriptor_cache_test.cpp
+  feature_file_test.cpp
+  LIBS centrist::codebook)

@@ -1,4 +1,5 @@
 centrist_add_test_suite(centrist_codebook_tests
+  codebook_test.cpp
   codebook_test_data.cpp
   kmeans_test.cpp
   LIBS centrist::codebook)

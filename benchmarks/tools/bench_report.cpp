@@ -74,7 +74,7 @@ int main(int argc, char** argv) try {
       std::snprintf(ratio, sizeof ratio, "%.3g", r.ratio());
       md << "| " << program << " | " << r.stage << " | " << centrist::bench::format_seconds(r.ours_s) << " | "
          << r.peer << " | " << centrist::bench::format_seconds(r.peer_s) << " | " << ratio << " |\n";
-      bars.push_back({program + ": " + r.stage + " vs " + r.peer, r.ratio()});
+      bars.push_back({program, r.stage, r.peer, r.ratio()});
     }
   }
   md << "\nChart: `" << o.png.filename().string() << "` (bars left of 1: ours faster).\n";

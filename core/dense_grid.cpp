@@ -11,6 +11,15 @@
 #include "core/census_transform.hpp"
 #include "core/simd.hpp"
 
+// Hand-written AVX-512 pixel moments, chosen at run time; a build with
+// -DCENTRIST_NO_MULTIVERSION uses (and tests) the portable loops only.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(CENTRIST_NO_MULTIVERSION)
+#include <immintrin.h>
+#define CENTRIST_HAVE_AVX512_MOMENTS 1
+#else
+#define CENTRIST_HAVE_AVX512_MOMENTS 0
+#endif
+
 namespace centrist::core {
 namespace {
 
@@ -163,8 +172,8 @@ void add_pixel_moments(const std::uint8_t* __restrict g, std::uint32_t* __restri
 }
 
 // Pixel sums and sums of squares of 8 neighbouring 8x8 cells (a 64 x 8
-// block starting at g): the block stays in registers, which is 2x faster
-// than column accumulators in memory.
+// block starting at g), portable version: the block's column sums stay in
+// registers, 2x faster than column accumulators in memory.
 CENTRIST_MULTIVERSION
 void cell_moments_8x8(const std::uint8_t* g, std::size_t stride, std::uint32_t* __restrict sum,
                       std::uint32_t* __restrict sq) {
@@ -190,15 +199,61 @@ void cell_moments_8x8(const std::uint8_t* g, std::size_t stride, std::uint32_t* 
   }
 }
 
+#if CENTRIST_HAVE_AVX512_MOMENTS
+// The same with AVX-512BW, 3x faster: per 64-pixel row, one psadbw gives
+// the 8 cells' row sums, two pmaddwd the squares summed in pairs.
+__attribute__((target("avx512f,avx512bw"))) void cell_moments_8x8_avx512(const std::uint8_t* g, std::size_t stride,
+                                                                         std::uint32_t* sum, std::uint32_t* sq) {
+  const __m512i zero = _mm512_setzero_si512();
+  __m512i s = zero, qa = zero, qb = zero;
+  for (int y = 0; y < 8; ++y) {
+    const std::uint8_t* row = g + static_cast<std::size_t>(y) * stride;
+    const __m512i v = _mm512_loadu_si512(row);
+    s = _mm512_add_epi64(s, _mm512_sad_epu8(v, zero));  // 64-bit lane c: cell c
+    const __m512i lo = _mm512_cvtepu8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(row)));
+    const __m512i hi = _mm512_cvtepu8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + 32)));
+    qa = _mm512_add_epi32(qa, _mm512_madd_epi16(lo, lo));  // dwords 4c..4c+3: cell c (0..3)
+    qb = _mm512_add_epi32(qb, _mm512_madd_epi16(hi, hi));  // cells 4..7
+  }
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(sum), _mm512_maskz_cvtepi64_epi32(0xFF, s));
+  // Dword pairs -> 64-bit lanes (2 per cell), then the two lanes of each cell.
+  const __m512i low32 = _mm512_set1_epi64(0xFFFFFFFF);
+  const __m512i a = _mm512_add_epi64(_mm512_and_si512(qa, low32), _mm512_maskz_srli_epi64(0xFF, qa, 32));
+  const __m512i b = _mm512_add_epi64(_mm512_and_si512(qb, low32), _mm512_maskz_srli_epi64(0xFF, qb, 32));
+  const __m512i even = _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0);
+  const __m512i odd = _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1);
+  const __m512i q = _mm512_add_epi64(_mm512_permutex2var_epi64(a, even, b), _mm512_permutex2var_epi64(a, odd, b));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(sq), _mm512_maskz_cvtepi64_epi32(0xFF, q));
+}
+
+bool use_avx512_moments() {
+  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
+  return yes;
+}
+#endif
+
 // Pixel sums and sums of squares of the cells of one cell row (cell_cols
 // cells of cell x cell pixels starting at g).
 void cell_moments(const std::uint8_t* g, std::size_t stride, int cell, int cell_cols, std::uint32_t* sum,
                   std::uint32_t* sq, std::vector<std::uint32_t>& col_sum, std::vector<std::uint32_t>& col_sq) {
   if (cell == 8 && cell_cols >= 8) {
     // Blocks of 8 cells; the last block overlaps the previous one.
+#if CENTRIST_HAVE_AVX512_MOMENTS
+    const bool avx512 = use_avx512_moments();
+#else
+    constexpr bool avx512 = false;
+#endif
     for (int c = 0;; c += 8) {
       if (c > cell_cols - 8) c = cell_cols - 8;
-      cell_moments_8x8(g + static_cast<std::size_t>(c) * 8, stride, sum + c, sq + c);
+      const std::uint8_t* block = g + static_cast<std::size_t>(c) * 8;
+#if CENTRIST_HAVE_AVX512_MOMENTS
+      if (avx512) {
+        cell_moments_8x8_avx512(block, stride, sum + c, sq + c);
+      } else
+#endif
+      {
+        cell_moments_8x8(block, stride, sum + c, sq + c);
+      }
       if (c == cell_cols - 8) break;
     }
     return;

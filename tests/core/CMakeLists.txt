@@ -1,6 +1,8 @@
 centrist_add_test_suite(centrist_core_tests
+  census_transform_rows_test.cpp
   census_transform_test.cpp
   dataset_test.cpp
+  dense_grid_fast_path_test.cpp
   dense_grid_test.cpp
   image_test.cpp
   model_file_test.cpp

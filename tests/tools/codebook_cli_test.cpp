@@ -1,0 +1,95 @@
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "codebook/codebook.hpp"
+#include "support/test_support.hpp"
+
+namespace centrist {
+namespace {
+namespace fs = std::filesystem;
+using testing::run_command;
+
+std::string quote(const fs::path& p) {
+  std::string s = "\"";
+  s += p.string();
+  s += '"';
+  return s;
+}
+
+// `centrist codebook` with the given arguments (built with += only: GCC 12
+// warns falsely on chains of string literals and temporaries).
+std::string codebook_cmd(std::initializer_list<std::string> args) {
+  std::string s = quote(testing::centrist_executable());
+  s += " codebook";
+  for (const auto& a : args) {
+    s += ' ';
+    s += a;
+  }
+  return s;
+}
+
+TEST(CodebookCli, WritesALoadableCodebook) {
+  testing::ScratchDir dir("cli-codebook");
+  testing::write_synthetic_dataset(dir / "data", 3, 4);
+  for (const char* kernel : {"euclidean", "hik"}) {
+    const fs::path out = dir / (std::string("words-") + kernel + ".cnt");
+    std::string output;
+    const int code = run_command(codebook_cmd({"--data", quote(dir / "data"), "--out", quote(out), "--words 12",
+                                               "--kernel", kernel, "--seed 5 --threads 2"}),
+                                 &output);
+    ASSERT_EQ(code, 0) << output;
+    EXPECT_NE(output.find("iteration"), std::string::npos) << output;  // per-iteration progress
+    const codebook::Codebook cb = codebook::Codebook::load(out);
+    EXPECT_EQ(cb.size(), 12);
+    EXPECT_EQ(to_string(cb.kernel()), kernel);
+    EXPECT_GT(cb.training_info().patches, 12u);
+  }
+}
+
+TEST(CodebookCli, SameSeedSameBytesWhateverTheThreads) {
+  testing::ScratchDir dir("cli-codebook-threads");
+  testing::write_synthetic_dataset(dir / "data", 2, 4);
+  std::string files[2];
+  for (int t = 1; t <= 2; ++t) {
+    const fs::path out = dir / (t == 1 ? "w1.cnt" : "w2.cnt");
+    ASSERT_EQ(run_command(codebook_cmd({"-q --data", quote(dir / "data"), "--out", quote(out),
+                                        "--words 8 --seed 9 --train-per-class 2 --threads", std::to_string(t)})),
+              0);
+    std::ifstream in(out, std::ios::binary);
+    files[t - 1].assign(std::istreambuf_iterator<char>(in), {});
+  }
+  EXPECT_FALSE(files[0].empty());
+  EXPECT_EQ(files[0], files[1]);
+}
+
+TEST(CodebookCli, BadDataFolderFailsNamingIt) {
+  testing::ScratchDir dir("cli-codebook-bad");
+  const fs::path missing = dir / "no-such-folder";
+  std::string output;
+  const int code = run_command(codebook_cmd({"--data", quote(missing), "--out", quote(dir / "x.cnt")}), &output);
+  EXPECT_EQ(code, 1) << output;
+  EXPECT_NE(output.find("no-such-folder"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(dir / "x.cnt"));
+}
+
+TEST(CodebookCli, HelpDocumentsEveryOption) {
+  std::string output;
+  ASSERT_EQ(run_command(codebook_cmd({"--help"}), &output), 0);
+  for (const char* option : {"--data", "--out", "--words", "--kernel", "--sample", "--seed", "--threads",
+                             "--train-per-class", "--normalization", "--min-variance"})
+    EXPECT_NE(output.find(option), std::string::npos) << option;
+}
+
+TEST(CodebookCli, TooFewPatchesIsAClearError) {
+  testing::ScratchDir dir("cli-codebook-few");
+  testing::write_synthetic_dataset(dir / "data", 2, 1, 40, 40);
+  std::string output;
+  const int code =
+      run_command(codebook_cmd({"-q --data", quote(dir / "data"), "--out", quote(dir / "x.cnt"), "--words 5000"}), &output);
+  EXPECT_EQ(code, 1) << output;
+  EXPECT_NE(output.find("fewer than"), std::string::npos) << output;
+}
+
+}  // namespace
+}  // namespace centrist

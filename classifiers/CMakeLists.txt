@@ -1,0 +1,34 @@
+# centrist::classifiers: SMO and dual coordinate descent solvers, multi-class
+# SVMs (HIK with fast prediction, any kernel, linear), 1-NN, feature scaling,
+# metrics, the AnyClassifier holder, synthetic data. Model*.{hpp,cpp} (the
+# deployable Model) are the lead's and are listed by the lead.
+add_library(centrist_classifiers
+  any_classifier.cpp
+  classifier.cpp
+  feature_scaler.cpp
+  hik_svm.cpp
+  kernel_rows.cpp
+  kernel_svm.cpp
+  linear_svm.cpp
+  metrics.cpp
+  multiclass.cpp
+  nearest_neighbor.cpp
+  smo_solver.cpp
+  synthetic_data.cpp
+)
+add_library(centrist::classifiers ALIAS centrist_classifiers)
+target_include_directories(centrist_classifiers PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/centrist>)
+target_link_libraries(centrist_classifiers PUBLIC centrist::kernels centrist::core)
+centrist_target_defaults(centrist_classifiers)
+
+# centrist::model: the deployable Model and the training pipeline that joins
+# encoders (codebook/, core PACT) and classifiers (the lead's files).
+add_library(centrist_model
+  model.cpp
+  pipeline.cpp
+)
+add_library(centrist::model ALIAS centrist_model)
+target_link_libraries(centrist_model PUBLIC centrist::classifiers centrist::codebook centrist::core)
+centrist_target_defaults(centrist_model)

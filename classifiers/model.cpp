@@ -1,0 +1,208 @@
+#include "classifiers/model.hpp"
+
+#include <stdexcept>
+
+#include <boost/serialization/map.hpp>
+#include <boost/serialization/optional.hpp>
+#include <boost/serialization/string.hpp>
+#include <boost/serialization/vector.hpp>
+#include <tbb/parallel_for.h>
+
+#include "core/image.hpp"
+#include "core/pact_levels.hpp"
+
+namespace boost::serialization {
+
+// Enumerations are archived by name, so text/xml files stay readable and a
+// reordered enum cannot silently change a model's meaning.
+template <class Archive, typename Enum, typename FromString>
+void enum_by_name(Archive& ar, const char* tag, Enum& value, FromString from_string) {
+  std::string name;
+  if constexpr (Archive::is_saving::value) name = to_string(value);
+  ar& make_nvp(tag, name);
+  if constexpr (Archive::is_loading::value) value = from_string(name);
+}
+
+template <class Archive>
+void serialize(Archive& ar, centrist::codebook::BowParams& p, const unsigned int /*version*/) {
+  ar& make_nvp("levels", p.levels);
+  enum_by_name(ar, "normalization", p.normalization, centrist::codebook::bow_normalization_from_string);
+  enum_by_name(ar, "weighting", p.weighting, centrist::codebook::level_weighting_from_string);
+}
+
+template <class Archive>
+void serialize(Archive& ar, centrist::codebook::AssignOptions& o, const unsigned int /*version*/) {
+  enum_by_name(ar, "method", o.method, centrist::codebook::assign_method_from_string);
+  ar& make_nvp("checks", o.checks);
+  ar& make_nvp("branching", o.branching);
+  ar& make_nvp("candidates", o.candidates);
+}
+
+template <class Archive>
+void serialize(Archive& ar, centrist::ModelProvenance& p, const unsigned int /*version*/) {
+  ar& make_nvp("data_path", p.data_path);
+  ar& make_nvp("training_images", p.training_images);
+  ar& make_nvp("skipped_images", p.skipped_images);
+  ar& make_nvp("train_per_class", p.train_per_class);
+  ar& make_nvp("seed", p.seed);
+  ar& make_nvp("library_version", p.library_version);
+  ar& make_nvp("created", p.created);
+  ar& make_nvp("training_accuracy", p.training_accuracy);
+  ar& make_nvp("stage_seconds", p.stage_seconds);
+}
+
+}  // namespace boost::serialization
+
+BOOST_CLASS_VERSION(centrist::codebook::BowParams, 0)
+BOOST_CLASS_VERSION(centrist::codebook::AssignOptions, 0)
+
+namespace centrist {
+
+std::string to_string(EncoderKind kind) { return kind == EncoderKind::bow ? "bow" : "pact"; }
+
+EncoderKind encoder_kind_from_string(std::string_view name) {
+  if (name == "bow") return EncoderKind::bow;
+  if (name == "pact") return EncoderKind::pact;
+  throw std::invalid_argument("encoder must be bow or pact, got '" + std::string(name) + "'");
+}
+
+Model Model::bag_of_words(codebook::BowEncoder encoder, classifiers::AnyClassifier classifier,
+                          std::vector<std::string> class_names, ModelProvenance provenance) {
+  Model m;
+  m.encoder_ = EncoderKind::bow;
+  m.bow_.emplace(std::move(encoder));
+  m.classifier_ = std::move(classifier);
+  m.class_names_ = std::move(class_names);
+  m.provenance_ = std::move(provenance);
+  m.check_consistent();
+  return m;
+}
+
+Model Model::spatial_pact(core::SpatialPact encoder, classifiers::AnyClassifier classifier,
+                          std::vector<std::string> class_names, ModelProvenance provenance) {
+  Model m;
+  m.encoder_ = EncoderKind::pact;
+  m.pact_ = std::move(encoder);
+  m.classifier_ = std::move(classifier);
+  m.class_names_ = std::move(class_names);
+  m.provenance_ = std::move(provenance);
+  m.check_consistent();
+  return m;
+}
+
+void Model::check_consistent() const {
+  if (class_names_.size() < 2) throw std::invalid_argument("Model: needs at least two classes");
+  if (!classifier_.trained()) throw std::invalid_argument("Model: the classifier is not trained");
+  const classifiers::Classifier& c = classifier_.get();
+  if (c.num_classes() != num_classes()) {
+    throw std::invalid_argument("Model: classifier has " + std::to_string(c.num_classes()) + " classes but " +
+                                std::to_string(class_names_.size()) + " class names are given");
+  }
+  if (encoder_ == EncoderKind::bow && !bow_) throw std::invalid_argument("Model: bag-of-words model without codebook");
+  if (encoder_ == EncoderKind::pact && !pact_.trained()) throw std::invalid_argument("Model: PACT model without basis");
+  if (static_cast<std::size_t>(c.dimension()) != feature_dimension()) {
+    throw std::invalid_argument("Model: classifier expects " + std::to_string(c.dimension()) +
+                                "-dimensional features, the encoder gives " + std::to_string(feature_dimension()) +
+                                (encoder_ == EncoderKind::bow
+                                     ? " (codebook of " + std::to_string(bow_->words()) + " words)"
+                                     : std::string()));
+  }
+}
+
+std::size_t Model::feature_dimension() const {
+  if (encoder_ == EncoderKind::bow) return bow_ ? bow_->dimension() : 0;
+  return pact_.trained() ? static_cast<std::size_t>(pact_.dimension()) : 0;
+}
+
+int Model::min_image_side() const {
+  if (encoder_ == EncoderKind::pact) return core::pact_min_image_side(pact_.params().levels);
+  const int patch = bow_ ? bow_->codebook().dense_params().patch_size : core::DenseParams{}.patch_size;
+  return patch + 2 * 1;
+}
+
+std::vector<float> Model::features(const cv::Mat& image) const {
+  if (empty()) throw std::logic_error("Model::features: empty model");
+  const cv::Mat1b gray = core::to_gray8(image);
+  if (gray.cols < min_image_side() || gray.rows < min_image_side()) {
+    throw std::invalid_argument("Model: image " + std::to_string(gray.cols) + "x" + std::to_string(gray.rows) +
+                                " is smaller than the " + std::to_string(min_image_side()) +
+                                " pixels per side this model needs");
+  }
+  if (encoder_ == EncoderKind::bow) return bow_->encode_image(gray);
+  return pact_.describe(gray);
+}
+
+Prediction Model::predict_features(const float* features) const {
+  if (empty()) throw std::logic_error("Model::predict: empty model");
+  Prediction p;
+  p.scores.resize(class_names_.size());
+  classifier_.get().scores(features, p.scores.data());
+  p.label = 0;
+  for (int c = 1; c < num_classes(); ++c)
+    if (p.scores[static_cast<std::size_t>(c)] > p.scores[static_cast<std::size_t>(p.label)]) p.label = c;
+  p.score = p.scores[static_cast<std::size_t>(p.label)];
+  p.class_name = class_names_[static_cast<std::size_t>(p.label)];
+  return p;
+}
+
+Prediction Model::predict(const cv::Mat& image) const {
+  const std::vector<float> f = features(image);
+  return predict_features(f.data());
+}
+
+std::vector<Prediction> Model::predict(const std::vector<cv::Mat>& images) const {
+  std::vector<Prediction> out(images.size());
+  tbb::parallel_for(std::size_t{0}, images.size(), [&](std::size_t i) { out[i] = predict(images[i]); });
+  return out;
+}
+
+void Model::save(const std::filesystem::path& file, core::ArchiveFormat archive) const {
+  if (empty()) throw std::logic_error("Model::save: empty model");
+  core::save_object(file, kModelKind, *this, archive);
+}
+
+Model Model::load(const std::filesystem::path& file) {
+  Model m = core::load_object<Model>(file, kModelKind);
+  try {
+    m.check_consistent();
+  } catch (const std::invalid_argument& e) {
+    throw ModelFileError(file, std::string("inconsistent model: ") + e.what());
+  }
+  return m;
+}
+
+template <class Archive>
+void Model::serialize(Archive& ar, unsigned int /*version*/) {
+  using boost::serialization::make_nvp;
+  std::string encoder = to_string(encoder_);
+  ar& make_nvp("encoder", encoder);
+  if constexpr (Archive::is_loading::value) encoder_ = encoder_kind_from_string(encoder);
+  ar& make_nvp("class_names", class_names_);
+  if (encoder_ == EncoderKind::bow) {
+    codebook::Codebook words;
+    codebook::BowParams params;
+    codebook::AssignOptions assign;
+    if constexpr (Archive::is_saving::value) {
+      words = bow_->codebook();
+      params = bow_->params();
+      assign = bow_->assign_options();
+    }
+    ar& make_nvp("codebook", words);
+    ar& make_nvp("bow", params);
+    ar& make_nvp("assign", assign);
+    if constexpr (Archive::is_loading::value) bow_.emplace(words, params, assign);
+  } else {
+    ar& make_nvp("pact", pact_);
+  }
+  ar& make_nvp("classifier", classifier_);
+  ar& make_nvp("provenance", provenance_);
+}
+
+template void Model::serialize(boost::archive::binary_oarchive&, unsigned int);
+template void Model::serialize(boost::archive::binary_iarchive&, unsigned int);
+template void Model::serialize(boost::archive::text_oarchive&, unsigned int);
+template void Model::serialize(boost::archive::text_iarchive&, unsigned int);
+template void Model::serialize(boost::archive::xml_oarchive&, unsigned int);
+template void Model::serialize(boost::archive::xml_iarchive&, unsigned int);
+
+}  // namespace centrist

@@ -1,0 +1,249 @@
+#include "classifiers/pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <memory>
+#include <stdexcept>
+
+#include <tbb/parallel_for.h>
+
+#include "classifiers/metrics.hpp"
+#include "codebook/kmeans.hpp"
+#include "codebook/patch_set.hpp"
+#include "core/errors.hpp"
+#include "core/image.hpp"
+#include "core/random.hpp"
+
+namespace centrist {
+namespace {
+
+// TODO(lead): move next to codebook::sample_patches and share it.
+codebook::PatchSet sample_image_patches(const core::DenseDescriptors& d, const codebook::PatchSampleParams& params,
+                                        std::uint64_t stream_seed) {
+  codebook::PatchSet valid;
+  codebook::append_patches(d, params.patch, valid);
+  const std::size_t n = valid.size();
+  const auto take = static_cast<std::size_t>(std::floor(params.fraction * static_cast<double>(n) + 0.5));
+  std::vector<std::size_t> idx(n);
+  for (std::size_t i = 0; i < n; ++i) idx[i] = i;
+  core::Rng rng(stream_seed);
+  for (std::size_t i = 0; i < take; ++i) std::swap(idx[i], idx[i + rng.below(n - i)]);
+  idx.resize(take);
+  std::sort(idx.begin(), idx.end());
+  codebook::PatchSet out;
+  for (std::size_t i : idx) out.push_back(valid.bins(i), valid.values(i), valid.nnz(i));
+  return out;
+}
+
+codebook::PatchSet concatenate(std::vector<codebook::PatchSet>& parts) {
+  codebook::PatchSet all;
+  for (auto& p : parts) {
+    for (std::size_t i = 0; i < p.size(); ++i) all.push_back(p.bins(i), p.values(i), p.nnz(i));
+    p = codebook::PatchSet();
+  }
+  return all;
+}
+
+}  // namespace
+
+classifiers::ClassifierParams default_classifier(EncoderKind encoder) {
+  return classifiers::default_params(encoder == EncoderKind::bow ? classifiers::ClassifierKind::hik_svm
+                                                                 : classifiers::ClassifierKind::kernel_svm);
+}
+
+void TrainParams::validate() const {
+  codebook.validate();
+  bow.validate();
+  assign.validate();
+  pact.validate();
+  if (classifier) classifiers::validate(*classifier);
+}
+
+classifiers::ClassifierParams TrainParams::classifier_params() const {
+  return classifier ? *classifier : default_classifier(encoder);
+}
+
+std::size_t LoadedImages::usable_count() const {
+  return static_cast<std::size_t>(std::count(usable.begin(), usable.end(), true));
+}
+
+std::vector<std::size_t> LoadedImages::usable_only(const std::vector<std::size_t>& indices) const {
+  std::vector<std::size_t> out;
+  out.reserve(indices.size());
+  for (std::size_t i : indices)
+    if (usable.at(i)) out.push_back(i);
+  return out;
+}
+
+LoadedImages load_images(const core::Dataset& data, const LoadOptions& options, const core::DenseParams& dense,
+                         Progress& progress) {
+  dense.validate();
+  const std::size_t n = data.images.size();
+  LoadedImages loaded;
+  loaded.data = data;
+  loaded.dense = dense;
+  loaded.usable.assign(n, false);
+  loaded.packed_index.assign(n, 0);
+  if (options.gray) loaded.gray.resize(n);
+  std::vector<codebook::PackedDescriptors> packed(options.descriptors ? n : 0);
+  std::vector<std::string> errors(n);
+  const int min_side = std::max(options.min_side, dense.patch_size + 2);
+  {
+    ProgressTask task(progress, "loading images", n);
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+      try {
+        cv::Mat1b gray = core::load_gray(data.images[i].path, min_side);
+        if (options.descriptors) packed[i].append(core::dense_centrist(gray, dense));
+        if (options.gray) loaded.gray[i] = std::move(gray);
+      } catch (const InputError& e) {
+        errors[i] = e.what();
+      }
+      task.advance();
+    });
+  }
+  std::vector<std::size_t> usable_per_class(data.class_names.size(), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!errors[i].empty()) {
+      loaded.failures.push_back(std::move(errors[i]));
+      continue;
+    }
+    loaded.usable[i] = true;
+    ++usable_per_class[static_cast<std::size_t>(data.images[i].label)];
+    if (options.descriptors) {
+      loaded.packed_index[i] = loaded.descriptors.image_count();
+      loaded.descriptors.append(packed[i]);
+      packed[i] = codebook::PackedDescriptors();
+    }
+  }
+  for (std::size_t c = 0; c < usable_per_class.size(); ++c) {
+    if (usable_per_class[c] == 0) {
+      throw InputError(data.root / data.class_names[c], "class has no readable image (" +
+                                                            std::to_string(data.class_counts()[c]) +
+                                                            " files, none could be used)");
+    }
+  }
+  return loaded;
+}
+
+codebook::Codebook train_codebook_on(const LoadedImages& loaded, const std::vector<std::size_t>& images,
+                                     const codebook::CodebookTrainingParams& params, Progress& progress) {
+  params.validate();
+  if (loaded.descriptors.empty()) throw std::invalid_argument("train_codebook_on: images were loaded without descriptors");
+  std::vector<codebook::PatchSet> per_image(images.size());
+  {
+    ProgressTask task(progress, "sampling patches", images.size());
+    tbb::parallel_for(std::size_t{0}, images.size(), [&](std::size_t j) {
+      const std::size_t i = images[j];
+      const core::DenseDescriptors d = loaded.descriptors.unpack(loaded.packed_index.at(i));
+      // Same sampling rule as codebook::sample_patches: round(fraction * kept)
+      // patches per image, drawn with the image's own stream (its index in
+      // the dataset), so the sample depends on neither threads nor order.
+      per_image[j] = sample_image_patches(d, params.sample, core::derive_seed(params.sample.seed, i));
+      task.advance();
+    });
+  }
+  codebook::PatchSet all = concatenate(per_image);
+  codebook::KMeansResult result = codebook::kmeans(all, params.kmeans, params.sample.patch, progress);
+  result.codebook.set_dense_params(params.sample.dense);
+  return std::move(result.codebook);
+}
+
+RowMatrixXf bow_features(const codebook::BowEncoder& encoder, const LoadedImages& loaded, Progress& progress) {
+  return encoder.encode_all(loaded.descriptors, progress);
+}
+
+core::SpatialPact train_pact_on(const LoadedImages& loaded, const std::vector<std::size_t>& candidates,
+                                const core::PactParams& params, Progress& progress) {
+  if (loaded.gray.empty()) throw std::invalid_argument("train_pact_on: images were loaded without gray images");
+  const std::vector<std::size_t> chosen = core::pca_training_indices(
+      loaded.data, loaded.usable_only(candidates), static_cast<std::size_t>(params.pca_images_per_class));
+  std::vector<cv::Mat1b> images;
+  images.reserve(chosen.size());
+  for (std::size_t i : chosen) images.push_back(loaded.gray[i]);
+  return core::SpatialPact::train(images, params, progress);
+}
+
+RowMatrixXf pact_features(const core::SpatialPact& pact, const LoadedImages& loaded,
+                          const std::vector<std::size_t>& images, Progress& progress) {
+  std::vector<cv::Mat1b> gray;
+  gray.reserve(images.size());
+  for (std::size_t i : images) gray.push_back(loaded.gray.at(i));
+  return pact.describe_all(gray, progress);
+}
+
+RowMatrixXf select_rows(const RowMatrixXf& X, const std::vector<std::size_t>& rows) {
+  RowMatrixXf out(static_cast<Eigen::Index>(rows.size()), X.cols());
+  for (std::size_t r = 0; r < rows.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = X.row(static_cast<Eigen::Index>(rows[r]));
+  return out;
+}
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+}  // namespace
+
+std::string utc_timestamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& train_all, const TrainParams& params,
+                  ModelProvenance provenance, Progress& progress) {
+  params.validate();
+  const std::vector<std::size_t> train = loaded.usable_only(train_all);
+  std::vector<int> labels;
+  labels.reserve(train.size());
+  for (std::size_t i : train) labels.push_back(loaded.data.images[i].label);
+  const int classes = static_cast<int>(loaded.data.class_names.size());
+  provenance.training_images = train.size();
+  provenance.skipped_images = train_all.size() - train.size();
+  provenance.seed = params.seed;
+  provenance.library_version = core::library_version();
+  provenance.created = utc_timestamp();
+
+  auto t = std::chrono::steady_clock::now();
+  RowMatrixXf X;
+  std::optional<codebook::BowEncoder> bow;
+  core::SpatialPact pact;
+  if (params.encoder == EncoderKind::bow) {
+    codebook::CodebookTrainingParams cp = params.codebook;
+    cp.sample.seed = core::derive_seed(params.seed, 1);
+    cp.kmeans.seed = core::derive_seed(params.seed, 2);
+    cp.sample.dense = loaded.dense;
+    codebook::Codebook words = train_codebook_on(loaded, train, cp, progress);
+    provenance.stage_seconds["codebook"] = seconds_since(t);
+    t = std::chrono::steady_clock::now();
+    bow.emplace(words, params.bow, params.assign);
+    std::vector<std::size_t> rows;
+    for (std::size_t i : train) rows.push_back(loaded.packed_index[i]);
+    X = select_rows(bow_features(*bow, loaded, progress), rows);
+  } else {
+    pact = train_pact_on(loaded, train, params.pact, progress);
+    provenance.stage_seconds["pca"] = seconds_since(t);
+    t = std::chrono::steady_clock::now();
+    X = pact_features(pact, loaded, train, progress);
+  }
+  provenance.stage_seconds["encode"] = seconds_since(t);
+  t = std::chrono::steady_clock::now();
+
+  classifiers::AnyClassifier classifier = classifiers::AnyClassifier::train(params.classifier_params(), X, labels, classes, progress);
+  provenance.stage_seconds["classifier"] = seconds_since(t);
+  const std::vector<int> predicted = classifier.get().predict_all(X);
+  provenance.training_accuracy = classifiers::ConfusionMatrix(labels, predicted, classes).mean_per_class_accuracy();
+
+  if (params.encoder == EncoderKind::bow) {
+    return Model::bag_of_words(std::move(*bow), std::move(classifier), loaded.data.class_names, std::move(provenance));
+  }
+  return Model::spatial_pact(std::move(pact), std::move(classifier), loaded.data.class_names, std::move(provenance));
+}
+
+}  // namespace centrist

@@ -1,0 +1,122 @@
+// The training pipeline, in steps that `centrist train` (one model from a
+// dataset) and `centrist experiment` (many splits and configurations) share:
+//
+//   LoadedImages images = load_images(data, {.descriptors = true, .gray = true}, dense, progress);
+//   TrainParams params;                                        // bag of words, K = 200, HIK SVM
+//   Model model = train_model(images, train_indices, params, provenance, progress);
+//
+// Images are decoded and described once (LoadedImages) and reused by every
+// step. The encoders see only training images when they are fitted (patch
+// sample of the codebook, PCA images); encoding then covers whatever images
+// the caller asks for.
+//
+// Cost (15-scene, 2 cores): loading and describing 4485 images ~2 s; one
+// bag-of-words split (codebook on 1/4 of 1500 images' patches, encoding of
+// all images, 15 one-vs-rest HIK SVMs) a few seconds — see README.md.
+// Memory: the packed descriptors (~0.65 GB for 15-scene), the gray images
+// when PACT is used (~0.3 GB), and the feature matrices.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "classifiers/any_classifier.hpp"
+#include "classifiers/model.hpp"
+#include "codebook/bow_encoder.hpp"
+#include "codebook/cache_packed_descriptors.hpp"
+#include "codebook/train_codebook.hpp"
+#include "core/dataset.hpp"
+#include "core/progress.hpp"
+#include "core/spatial_pact.hpp"
+
+namespace centrist {
+
+using kernels::RowMatrixXf;
+
+/// Everything `train` can be told. Defaults: the paper's settings, with the
+/// choices that measured best on 15-scene where the paper leaves room
+/// (docs/accuracy.md).
+struct TrainParams {
+  EncoderKind encoder = EncoderKind::bow;
+  codebook::CodebookTrainingParams codebook;  ///< 16x16 / 8 px patches, 1/4 sampled, K = 200
+  codebook::BowParams bow;                    ///< level 2 pyramid (31 blocks)
+  codebook::AssignOptions assign;             ///< exact nearest codeword
+  core::PactParams pact;                      ///< L = 2, 40 components
+  /// The classifier; unset: HIK SVM for bag of words, RBF SVM (8, 2^-7) for PACT.
+  std::optional<classifiers::ClassifierParams> classifier;
+  std::uint64_t seed = 0;
+  /// @throws std::invalid_argument for invalid nested params.
+  void validate() const;
+  classifiers::ClassifierParams classifier_params() const;
+};
+
+/// The default classifier of an encoder (see TrainParams::classifier).
+classifiers::ClassifierParams default_classifier(EncoderKind encoder);
+
+struct LoadOptions {
+  bool descriptors = true;  ///< dense CENTRIST (bag of words)
+  bool gray = false;        ///< the gray images (spatial PACT)
+  /// Images smaller than this are unusable (reported, left out).
+  int min_side = 18;
+};
+
+/// The images of a dataset, decoded and described once.
+struct LoadedImages {
+  core::Dataset data;
+  /// usable[i]: image i of data.images was read (and described).
+  std::vector<bool> usable;
+  /// One line per unusable image: file and problem.
+  std::vector<std::string> failures;
+  core::DenseParams dense;
+  /// Descriptors of the usable images; packed_index[i] is image i's index
+  /// in `descriptors` (only valid when usable[i]).
+  codebook::PackedDescriptors descriptors;
+  std::vector<std::size_t> packed_index;
+  /// Gray images (empty Mat for unusable ones), when asked for.
+  std::vector<cv::Mat1b> gray;
+  std::size_t usable_count() const;
+  /// The usable subset of `indices`.
+  std::vector<std::size_t> usable_only(const std::vector<std::size_t>& indices) const;
+};
+
+/// Loads and describes every image of `data` in parallel. Unreadable images
+/// are recorded in `failures`, not thrown.
+/// @throws InputError naming the class folder when a class has no usable image.
+LoadedImages load_images(const core::Dataset& data, const LoadOptions& options, const core::DenseParams& dense,
+                         Progress& progress = no_progress());
+
+/// Codebook from the patches of the training images `images` (indices into
+/// loaded.data.images, all usable): a fraction of each image's kept patches,
+/// sampled with a per-image random stream, then k-means.
+/// @throws std::invalid_argument when the images give fewer patches than words.
+codebook::Codebook train_codebook_on(const LoadedImages& loaded, const std::vector<std::size_t>& images,
+                                     const codebook::CodebookTrainingParams& params, Progress& progress = no_progress());
+
+/// Encodes the usable images (rows in loaded.packed order: row packed_index[i]).
+RowMatrixXf bow_features(const codebook::BowEncoder& encoder, const LoadedImages& loaded,
+                         Progress& progress = no_progress());
+
+/// PCA basis on the first pact.pca_images_per_class of `candidates` per class.
+core::SpatialPact train_pact_on(const LoadedImages& loaded, const std::vector<std::size_t>& candidates,
+                                const core::PactParams& params, Progress& progress = no_progress());
+
+/// PACT features of `images` (indices into loaded.data.images), one per row.
+RowMatrixXf pact_features(const core::SpatialPact& pact, const LoadedImages& loaded,
+                          const std::vector<std::size_t>& images, Progress& progress = no_progress());
+
+/// Rows `rows` of X, in that order.
+RowMatrixXf select_rows(const RowMatrixXf& X, const std::vector<std::size_t>& rows);
+
+/// The whole pipeline on the training images `train` (indices into
+/// loaded.data.images; unusable ones are skipped): encoder, features,
+/// classifier, and the training accuracy in the provenance.
+Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& train, const TrainParams& params,
+                  ModelProvenance provenance, Progress& progress = no_progress());
+
+/// Current UTC time as ISO 8601 (for provenance).
+std::string utc_timestamp();
+
+}  // namespace centrist

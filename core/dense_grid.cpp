@@ -173,7 +173,7 @@ void add_pixel_moments(const std::uint8_t* __restrict g, std::uint32_t* __restri
 
 // Pixel sums and sums of squares of 8 neighbouring 8x8 cells (a 64 x 8
 // block starting at g), portable version: the block's column sums stay in
-// registers, 2x faster than column accumulators in memory.
+// registers (about 1.5x faster than column accumulators in memory).
 CENTRIST_MULTIVERSION
 void cell_moments_8x8(const std::uint8_t* g, std::size_t stride, std::uint32_t* __restrict sum,
                       std::uint32_t* __restrict sq) {
@@ -200,8 +200,8 @@ void cell_moments_8x8(const std::uint8_t* g, std::size_t stride, std::uint32_t* 
 }
 
 #if CENTRIST_HAVE_AVX512_MOMENTS
-// The same with AVX-512BW, 3x faster: per 64-pixel row, one psadbw gives
-// the 8 cells' row sums, two pmaddwd the squares summed in pairs.
+// The same with AVX-512BW, 2x faster again: per 64-pixel row, one psadbw
+// gives the 8 cells' row sums, two pmaddwd the squares summed in pairs.
 __attribute__((target("avx512f,avx512bw"))) void cell_moments_8x8_avx512(const std::uint8_t* g, std::size_t stride,
                                                                          std::uint32_t* sum, std::uint32_t* sq) {
   const __m512i zero = _mm512_setzero_si512();
@@ -388,6 +388,7 @@ void dense_fast(const cv::Mat1b& gray, const cv::Mat1b& ct, const DenseParams& p
       }
     }
     if (cleared) {
+      // Done above.
     } else if (cps == 1) {
       // Patch c covers cells c .. c + cpp - 1: whole-row shifted sums.
       for (int k = 0; k < cpp; ++k) cells_of_patch[static_cast<std::size_t>(k)] = cells.data() + k * bins;

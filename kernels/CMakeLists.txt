@@ -15,3 +15,7 @@ target_include_directories(centrist_kernels PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/centrist>)
 target_link_libraries(centrist_kernels PUBLIC Eigen3::Eigen TBB::tbb)
 centrist_target_defaults(centrist_kernels)
+# No fused multiply-add contraction: the AVX2/AVX-512 clones of the kernel
+# loops (core/simd.hpp) and the 4-pair variants must give the same bits as
+# the baseline code.
+target_compile_options(centrist_kernels PRIVATE -ffp-contract=off)

@@ -31,6 +31,39 @@ template <typename Term>
   return s + tail;
 }
 
+// lane_sum for four b vectors sharing a: identical arithmetic per pair.
+template <typename Term>
+[[gnu::always_inline]] inline void lane_sum4(const float* a, const float* const* b, std::size_t n, Term term,
+                                             float* out) noexcept {
+  float acc[4][kLanes] = {};
+  const float* b0 = b[0];
+  const float* b1 = b[1];
+  const float* b2 = b[2];
+  const float* b3 = b[3];
+  std::size_t i = 0;
+  for (; i + kLanes <= n; i += kLanes) {
+    for (std::size_t k = 0; k < kLanes; ++k) {
+      const float x = a[i + k];
+      acc[0][k] += term(x, b0[i + k]);
+      acc[1][k] += term(x, b1[i + k]);
+      acc[2][k] += term(x, b2[i + k]);
+      acc[3][k] += term(x, b3[i + k]);
+    }
+  }
+  float tail[4] = {};
+  for (; i < n; ++i) {
+    tail[0] += term(a[i], b0[i]);
+    tail[1] += term(a[i], b1[i]);
+    tail[2] += term(a[i], b2[i]);
+    tail[3] += term(a[i], b3[i]);
+  }
+  for (int r = 0; r < 4; ++r) {
+    float s = 0.0f;
+    for (std::size_t k = 0; k < kLanes; ++k) s += acc[r][k];
+    out[r] = s + tail[r];
+  }
+}
+
 struct MinTerm {
   float operator()(float x, float y) const noexcept { return y < x ? y : x; }
 };
@@ -97,6 +130,34 @@ float rbf(const float* a, const float* b, std::size_t n, double gamma) noexcept 
 CENTRIST_MULTIVERSION
 float chi2(const float* a, const float* b, std::size_t n) noexcept { return lane_sum(a, b, n, Chi2Term{}); }
 
+namespace {
+
+CENTRIST_MULTIVERSION
+void hik_x4(const float* a, const float* const* b, std::size_t n, float* out) noexcept { lane_sum4(a, b, n, MinTerm{}, out); }
+CENTRIST_MULTIVERSION
+void dot_x4(const float* a, const float* const* b, std::size_t n, float* out) noexcept { lane_sum4(a, b, n, ProductTerm{}, out); }
+CENTRIST_MULTIVERSION
+void squared_distance_x4(const float* a, const float* const* b, std::size_t n, float* out) noexcept {
+  lane_sum4(a, b, n, SquaredDifferenceTerm{}, out);
+}
+CENTRIST_MULTIVERSION
+void chi2_x4(const float* a, const float* const* b, std::size_t n, float* out) noexcept { lane_sum4(a, b, n, Chi2Term{}, out); }
+
+}  // namespace
+
+void kernel_values_x4(const KernelParams& params, const float* a, const float* const* b, std::size_t n,
+                      float* out) noexcept {
+  switch (params.kind) {
+    case KernelKind::linear: dot_x4(a, b, n, out); return;
+    case KernelKind::hik: hik_x4(a, b, n, out); return;
+    case KernelKind::chi2: chi2_x4(a, b, n, out); return;
+    case KernelKind::rbf:
+      squared_distance_x4(a, b, n, out);
+      for (int r = 0; r < 4; ++r) out[r] = static_cast<float>(std::exp(-params.gamma * static_cast<double>(out[r])));
+      return;
+  }
+}
+
 float kernel_value(const KernelParams& params, const float* a, const float* b, std::size_t n) noexcept {
   switch (params.kind) {
     case KernelKind::linear: return dot(a, b, n);
@@ -107,15 +168,23 @@ float kernel_value(const KernelParams& params, const float* a, const float* b, s
   return 0.0f;
 }
 
+void kernel_row_range(const KernelParams& params, const float* q, const RowsRef& X, std::size_t begin, std::size_t end,
+                      float* out) noexcept {
+  const auto cols = static_cast<std::size_t>(X.cols());
+  std::size_t j = begin;
+  for (; j + 4 <= end; j += 4) {
+    const float* b[4];
+    for (std::size_t r = 0; r < 4; ++r) b[r] = X.row(static_cast<Eigen::Index>(j + r)).data();
+    kernel_values_x4(params, q, b, cols, out + j);
+  }
+  for (; j < end; ++j) out[j] = kernel_value(params, q, X.row(static_cast<Eigen::Index>(j)).data(), cols);
+}
+
 void kernel_row(const KernelParams& params, const float* q, const RowsRef& X, float* out) {
   params.validate();
   const auto rows = static_cast<std::size_t>(X.rows());
   const auto cols = static_cast<std::size_t>(X.cols());
-  const auto body = [&](std::size_t begin, std::size_t end) {
-    for (std::size_t j = begin; j < end; ++j) {
-      out[j] = kernel_value(params, q, X.row(static_cast<Eigen::Index>(j)).data(), cols);
-    }
-  };
+  const auto body = [&](std::size_t begin, std::size_t end) { kernel_row_range(params, q, X, begin, end, out); };
   // Below ~256k multiply-adds a task costs more than it saves.
   if (rows * std::max<std::size_t>(cols, 1) < (std::size_t{1} << 18)) {
     body(0, rows);

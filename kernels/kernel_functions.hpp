@@ -71,6 +71,17 @@ float chi2(const float* a, const float* b, std::size_t n) noexcept;
 /// The kernel of `params` on one pair.
 float kernel_value(const KernelParams& params, const float* a, const float* b, std::size_t n) noexcept;
 
+/// Four pairs at once, (a, b[0]) .. (a, b[3]): the same bits as four
+/// kernel_value() calls, with a's values loaded once (what the blocked
+/// kernel matrices use).
+void kernel_values_x4(const KernelParams& params, const float* a, const float* const* b, std::size_t n,
+                      float* out) noexcept;
+
+/// out[j] = k(q, X.row(j)) for begin <= j < end only, serially (out is
+/// indexed by j). Same bits as kernel_value().
+void kernel_row_range(const KernelParams& params, const float* q, const RowsRef& X, std::size_t begin, std::size_t end,
+                      float* out) noexcept;
+
 /// out[j] = k(q, X.row(j)) for j < X.rows(); q has X.cols() floats.
 /// Parallel over rows (TBB) when X is large; each entry is computed exactly
 /// as kernel_value() computes it, so results do not depend on threads.

@@ -35,7 +35,6 @@ bool take_sparse(const KernelParams& params, const RowsRef& X, GramMethod method
 
 RowMatrixXf dense_gram(const KernelParams& params, const RowsRef& X) {
   const Eigen::Index n = X.rows();
-  const auto d = static_cast<std::size_t>(X.cols());
   RowMatrixXf K(n, n);
   // Tiles (bi, bj) with bi <= bj of the upper triangle, flattened.
   const Eigen::Index tiles = (n + kTile - 1) / kTile;
@@ -49,12 +48,10 @@ RowMatrixXf dense_gram(const KernelParams& params, const RowsRef& X) {
       const Eigen::Index i_end = std::min(n, (bi + 1) * kTile);
       const Eigen::Index j_end = std::min(n, (bj + 1) * kTile);
       for (Eigen::Index i = bi * kTile; i < i_end; ++i) {
-        const float* xi = X.row(i).data();
-        for (Eigen::Index j = std::max(i, bj * kTile); j < j_end; ++j) {
-          const float v = kernel_value(params, xi, X.row(j).data(), d);
-          K(i, j) = v;
-          K(j, i) = v;
-        }
+        const Eigen::Index j0 = std::max(i, bj * kTile);
+        float* Ki = K.row(i).data();
+        kernel_row_range(params, X.row(i).data(), X, static_cast<std::size_t>(j0), static_cast<std::size_t>(j_end), Ki);
+        for (Eigen::Index j = j0; j < j_end; ++j) K(j, i) = Ki[j];
       }
     }
   });
@@ -64,7 +61,6 @@ RowMatrixXf dense_gram(const KernelParams& params, const RowsRef& X) {
 RowMatrixXf dense_rectangular(const KernelParams& params, const RowsRef& A, const RowsRef& B) {
   const Eigen::Index m = A.rows();
   const Eigen::Index n = B.rows();
-  const auto d = static_cast<std::size_t>(A.cols());
   RowMatrixXf K(m, n);
   const Eigen::Index ti = (m + kTile - 1) / kTile;
   const Eigen::Index tj = (n + kTile - 1) / kTile;
@@ -73,10 +69,8 @@ RowMatrixXf dense_rectangular(const KernelParams& params, const RowsRef& A, cons
       const Eigen::Index bi = w / tj;
       const Eigen::Index bj = w % tj;
       for (Eigen::Index i = bi * kTile; i < std::min(m, (bi + 1) * kTile); ++i) {
-        const float* ai = A.row(i).data();
-        for (Eigen::Index j = bj * kTile; j < std::min(n, (bj + 1) * kTile); ++j) {
-          K(i, j) = kernel_value(params, ai, B.row(j).data(), d);
-        }
+        kernel_row_range(params, A.row(i).data(), B, static_cast<std::size_t>(bj * kTile),
+                         static_cast<std::size_t>(std::min(n, (bj + 1) * kTile)), K.row(i).data());
       }
     }
   });

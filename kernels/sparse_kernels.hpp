@@ -9,29 +9,41 @@
 //   SparseKernelIndex index(KernelKind::hik, S);                // one-vs-batch
 //   index.row(q_indices, q_values, q_nnz, out);                 // out[j] = k(q, x_j)
 //
-// Algorithm: an inverted index (for each dimension, the rows non-zero in it
-// with their values); the kernel row of a query is accumulated list by list,
-// out[j] += k_d(q_d, x_jd), over the query's non-zero dimensions in ascending
-// order. Each entry K(i, j) is therefore the sum over the common non-zero
-// dimensions in ascending order: the Gram matrix, the rectangular matrix and
-// index rows agree bit for bit, and K is exactly symmetric.
+// Algorithm: the columns are split by how many rows use them. Columns
+// non-zero in at least kDenseColumnShare of the rows (the frequent words of
+// the coarse pyramid levels) are copied into a compact dense matrix and
+// handled by the vectorised dense kernels; the others get an inverted index
+// (for each column, the rows non-zero in it with their values), and a
+// query's row of kernel values is accumulated list by list,
+// out[j] += k_d(q_d, x_jd), over the query's sparse non-zero columns in
+// ascending order, on top of the dense part. Each entry K(i, j) is thus
+// computed the same way by the Gram matrix, the rectangular matrix and index
+// rows: they agree bit for bit, and K is exactly symmetric.
 //
-// Cost: a row costs sum over the query's non-zero dimensions d of n_d (the
-// number of rows non-zero in d); the Gram matrix about sum_d n_d^2 / 2
-// multiply-adds instead of n^2 d / 2 (with n_d = n rho: rho^2 of the dense
-// cost). Parallel over rows with TBB, results independent of threads.
+// Cost: the sparse part of a row costs sum over the query's sparse columns d
+// of n_d (the rows non-zero in d), the dense part O(n D) vectorised for the
+// D dense columns; the Gram matrix about sum_{sparse d} n_d^2 / 2 scattered
+// multiply-adds plus n^2 D / 2 vectorised ones, instead of n^2 d / 2 (for
+// 1500 BoW vectors of 6200 dimensions with ~680 non-zeros: ~4e7 + 1e9/16).
+// Parallel over rows with TBB, results independent of threads.
 // Memory: n x n x 4 bytes for the Gram matrix (9 MB for n = 1500) plus the
-// inverted index, nnz x 8 bytes.
+// index: 8 bytes per sparse non-zero and n x D x 4 bytes for the dense part.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "kernels/kernel_functions.hpp"
 #include "kernels/matrix.hpp"
 #include "kernels/sparse_rows.hpp"
 
 namespace centrist::kernels {
+
+/// Columns non-zero in at least this share of the rows are evaluated densely
+/// (our measurement: a scattered update costs ~20-30 times a vectorised
+/// dense term, and sqrt(1/25) = 0.2).
+inline constexpr double kDenseColumnShare = 0.2;
 
 /// True when the sparse code computes `kind` exactly on data like `X`:
 /// additive kernel, and for HIK no negative value.
@@ -54,20 +66,36 @@ class SparseKernelIndex {
   SparseKernelIndex(KernelKind kind, const SparseRows& X);
 
   std::size_t rows() const noexcept { return rows_; }
-  std::size_t cols() const noexcept { return columns_.rows(); }
+  std::size_t cols() const noexcept { return dense_slot_.size(); }
   KernelKind kind() const noexcept { return kind_; }
+  /// Number of columns evaluated densely.
+  std::size_t dense_columns() const noexcept { return static_cast<std::size_t>(dense_.cols()); }
 
   /// out[j] = k(q, x_j) for every row j (out has rows() floats); q is given
   /// by its non-zeros, indices ascending and < cols(). For HIK, q must be
   /// non-negative.
   void row(const std::uint32_t* indices, const float* values, std::size_t nnz, float* out) const noexcept;
+  /// k(q, x_j) for one row j, the same bits as row(...)[j] (for a Gram
+  /// matrix diagonal: O(z log n) for z non-zeros of q).
+  float value(const std::uint32_t* indices, const float* values, std::size_t nnz, std::size_t j) const;
   /// Same for a dense query of cols() floats (its zeros are skipped).
   void row_dense(const float* q, float* out) const;
+
+  /// The dense columns of every row, rows() x dense_columns().
+  const RowMatrixXf& dense_part() const noexcept { return dense_; }
+  /// Rows of A restricted to the dense columns, rows(A) x dense_columns().
+  RowMatrixXf compact(const SparseRows& A) const;
+  /// out[j] += the sparse columns' terms of k(q, x_j), for j in
+  /// [first, rows()) only (out[j] must hold the dense part already).
+  void add_sparse_part(const std::uint32_t* indices, const float* values, std::size_t nnz, std::size_t first,
+                       float* out) const noexcept;
 
  private:
   KernelKind kind_ = KernelKind::hik;
   std::size_t rows_ = 0;
-  SparseRows columns_;  // the transpose: one list per dimension
+  std::vector<std::int32_t> dense_slot_;  // per column: its column in dense_, or -1
+  RowMatrixXf dense_;                     // rows_ x (dense columns), compact
+  SparseRows lists_;                      // transpose of the sparse columns (dense ones empty)
 };
 
 }  // namespace centrist::kernels

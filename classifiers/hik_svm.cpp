@@ -1,0 +1,168 @@
+#include "classifiers/hik_svm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <optional>
+
+#include <tbb/info.h>
+
+#include "kernels/kernel_functions.hpp"
+#include "kernels/kernel_matrix.hpp"
+#include "kernels/sparse_kernels.hpp"
+
+namespace centrist::classifiers {
+
+std::string to_string(HikEvaluation evaluation) { return evaluation == HikEvaluation::exact ? "exact" : "table"; }
+
+HikEvaluation hik_evaluation_from_string(std::string_view name) {
+  if (name == "exact") return HikEvaluation::exact;
+  if (name == "table") return HikEvaluation::table;
+  throw std::invalid_argument("hik_evaluation_from_string: unknown evaluation '" + std::string(name) +
+                              "' (expected exact or table)");
+}
+
+void HikSvmParams::validate() const {
+  if (!(std::isfinite(C) && C > 0.0)) throw std::invalid_argument("HikSvmParams: C must be finite and > 0, got " + std::to_string(C));
+  if (!(std::isfinite(cache_mb) && cache_mb > 0.0)) throw std::invalid_argument("HikSvmParams: cache_mb must be finite and > 0");
+  if (table_knots < 2) throw std::invalid_argument("HikSvmParams: table_knots must be >= 2, got " + std::to_string(table_knots));
+  solver.validate();
+  multiclass.validate();
+}
+
+HikSvm::HikSvm(HikSvmParams params) : params_(std::move(params)) { params_.validate(); }
+
+HikSvm train_hik_svm(const RowsRef& X, const std::vector<int>& labels, int num_classes, const HikSvmParams& params,
+                     Progress& progress) {
+  HikSvm svm(params);
+  svm.train(X, labels, num_classes, progress);
+  return svm;
+}
+
+void HikSvm::set_evaluation(HikEvaluation evaluation, int table_knots) {
+  HikSvmParams p = params_;
+  p.evaluation = evaluation;
+  p.table_knots = table_knots;
+  p.validate();
+  params_ = p;
+  table_ = kernels::HikSumTable();
+  if (params_.evaluation == HikEvaluation::table && support_.rows() > 0) {
+    table_ = kernels::HikSumTable(exact_, params_.table_knots);
+  }
+}
+
+void HikSvm::do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) {
+  params_.validate();
+  const kernels::SparseRows S = kernels::SparseRows::from_dense(X);
+  const std::size_t n = S.rows();
+  const bool sparse = kernels::sparse_kernel_applies(kernels::KernelKind::hik, S);
+  const double budget = params_.cache_mb * 1024.0 * 1024.0;
+
+  kernels::RowMatrixXf gram;
+  std::optional<KernelSource> source;
+  kernels::SparseKernelIndex index;
+  if (static_cast<double>(n) * static_cast<double>(n) * sizeof(float) <= budget) {
+    ProgressTask task(progress, "HIK kernel matrix", 0);
+    gram = sparse ? kernels::sparse_gram_matrix(kernels::KernelKind::hik, S)
+                  : kernels::gram_matrix({kernels::KernelKind::hik}, X, kernels::GramMethod::dense);
+    source.emplace(gram);
+  } else {
+    // Rows on demand, computed exactly as the Gram matrix would hold them.
+    std::vector<float> diagonal(n);
+    KernelSource::RowFunction row;
+    if (sparse) {
+      index = kernels::SparseKernelIndex(kernels::KernelKind::hik, S);
+      for (std::size_t i = 0; i < n; ++i) diagonal[i] = index.value(S.row_indices(i), S.row_values(i), S.row_nnz(i), i);
+      row = [&S, &index, n](std::size_t i, const std::vector<int>& subset, float* out) {
+        if (subset.size() == n) {
+          index.row(S.row_indices(i), S.row_values(i), S.row_nnz(i), out);
+          return;
+        }
+        std::vector<float> full(n);
+        index.row(S.row_indices(i), S.row_values(i), S.row_nnz(i), full.data());
+        for (std::size_t t = 0; t < subset.size(); ++t) out[t] = full[static_cast<std::size_t>(subset[t])];
+      };
+    } else {
+      for (std::size_t i = 0; i < n; ++i) {
+        const float* xi = X.row(static_cast<Eigen::Index>(i)).data();
+        diagonal[i] = kernels::hik(xi, xi, static_cast<std::size_t>(X.cols()));
+      }
+      row = [&X](std::size_t i, const std::vector<int>& subset, float* out) {
+        const float* xi = X.row(static_cast<Eigen::Index>(i)).data();
+        for (std::size_t t = 0; t < subset.size(); ++t) {
+          out[t] = kernels::hik(xi, X.row(subset[t]).data(), static_cast<std::size_t>(X.cols()));
+        }
+      };
+    }
+    const auto workers = static_cast<double>(std::max(1, tbb::info::default_concurrency()));
+    source.emplace(n, std::move(row), std::move(diagonal), static_cast<std::size_t>(budget / workers));
+  }
+  DualModel dual = train_dual(*source, labels, num_classes, params_.C, params_.solver, params_.multiclass, progress);
+  tasks_ = std::move(dual.tasks);
+  support_ = S.select_rows(dual.support);
+  coef_ = std::move(dual.coef);
+  bias_ = std::move(dual.bias);
+  stats_ = std::move(dual.stats);
+  num_classes_ = num_classes;  // rebuild() checks the shape
+  dimension_ = static_cast<int>(X.cols());
+  rebuild();
+}
+
+void HikSvm::rebuild() {
+  const auto bad = [](const std::string& what) { throw std::runtime_error("HikSvm archive: " + what); };
+  if (tasks_ != binary_tasks(params_.multiclass.strategy, num_classes_)) bad("binary tasks do not match the classes");
+  if (support_.cols() != static_cast<std::size_t>(dimension_)) bad("support vectors of another dimension");
+  if (static_cast<std::size_t>(coef_.rows()) != support_.rows() || static_cast<std::size_t>(coef_.cols()) != tasks_.size()) {
+    bad("coefficient matrix of the wrong shape");
+  }
+  if (static_cast<std::size_t>(bias_.size()) != tasks_.size()) bad("bias of the wrong size");
+  params_.validate();
+  exact_ = kernels::HikSumEvaluator();
+  table_ = kernels::HikSumTable();
+  if (support_.rows() > 0) {
+    exact_ = kernels::HikSumEvaluator(support_, coef_);
+    if (params_.evaluation == HikEvaluation::table) table_ = kernels::HikSumTable(exact_, params_.table_knots);
+  }
+}
+
+void HikSvm::fast_decisions(const float* x, double* out) const noexcept {
+  const std::size_t T = tasks_.size();
+  if (support_.rows() == 0) {
+    std::fill(out, out + T, 0.0);
+  } else if (params_.evaluation == HikEvaluation::table) {
+    table_.evaluate(x, out);
+  } else {
+    exact_.evaluate(x, out);
+  }
+  for (std::size_t t = 0; t < T; ++t) out[t] += bias_(static_cast<Eigen::Index>(t));
+}
+
+void HikSvm::decisions(const float* x, double* out) const {
+  require_trained("HikSvm::decisions");
+  fast_decisions(x, out);
+}
+
+void HikSvm::naive_decisions(const float* x, double* out) const {
+  require_trained("HikSvm::naive_decisions");
+  const std::size_t T = tasks_.size();
+  const auto d = static_cast<std::size_t>(dimension_);
+  std::vector<float> sv(d);
+  for (std::size_t t = 0; t < T; ++t) out[t] = bias_(static_cast<Eigen::Index>(t));
+  for (std::size_t s = 0; s < support_.rows(); ++s) {
+    support_.row_to_dense(s, sv.data());
+    const double k = kernels::hik(sv.data(), x, d);
+    for (std::size_t t = 0; t < T; ++t) out[t] += coef_(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(t)) * k;
+  }
+}
+
+void HikSvm::do_scores(const float* x, float* out) const {
+  std::vector<double> decision(tasks_.size());
+  fast_decisions(x, decision.data());
+  combine_decisions(tasks_, decision.data(), num_classes_, out);
+}
+
+std::size_t HikSvm::prediction_memory_bytes() const noexcept {
+  return exact_.memory_bytes() + table_.memory_bytes();
+}
+
+}  // namespace centrist::classifiers

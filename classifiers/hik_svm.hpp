@@ -1,0 +1,173 @@
+// Support vector machine with the histogram intersection kernel
+// k(x, y) = sum_i min(x_i, y_i), the classifier of the bag-of-words
+// pipeline (Wu & Rehg section IV, SPEC 4), with prediction whose cost does
+// not grow with the number of support vectors (Maji, Berg & Malik, CVPR
+// 2008; kernels/fast_hik.hpp).
+//
+//   HikSvm svm = train_hik_svm(X, labels, 15);              // HikSvmParams{} defaults
+//   int c = svm.predict(x);
+//   core::save_object("svm.cnt", "hik-svm", svm);
+//
+// Training: the Gram matrix of the training set (sparse-aware:
+// kernels/sparse_kernels.hpp; n^2 * 4 bytes, 9 MB for n = 1500), computed
+// once and shared by the binary problems (one-vs-rest by default, solved in
+// parallel: multiclass.hpp) of the SMO solver (smo_solver.hpp). When the
+// matrix would exceed cache_mb, rows are computed on demand and cached.
+// Then the decision functions of all binary problems are tabulated over
+// their support vectors (HikSumEvaluator: one binary search per non-zero
+// dimension of the query, shared by all problems).
+// Prediction: `exact` costs O(z (log u + T)) for z non-zeros of the sample,
+// u distinct values per dimension and T binary problems, and gives the same
+// decision values as the naive sum over support vectors (naive_decisions())
+// up to double rounding; `table` (HikSumTable) costs O(z T) with the error
+// bound documented in kernels/hik_table.hpp (exact on small integer counts).
+// Memory: support vectors (8 bytes per non-zero) plus the tables
+// (HikSumEvaluator::memory_bytes(), ~15 MB for 1500 BoW vectors, 15 classes).
+// Saving archives parameters, support vectors and coefficients; loading
+// rebuilds the tables, which gives bit-identical scores.
+#pragma once
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <boost/serialization/nvp.hpp>
+#include <boost/serialization/split_member.hpp>
+#include <boost/serialization/vector.hpp>
+#include <boost/serialization/version.hpp>
+
+#include "classifiers/archive.hpp"
+#include "classifiers/classifier.hpp"
+#include "classifiers/multiclass.hpp"
+#include "classifiers/smo_solver.hpp"
+#include "kernels/fast_hik.hpp"
+#include "kernels/hik_table.hpp"
+#include "kernels/sparse_rows.hpp"
+
+namespace centrist::classifiers {
+
+enum class HikEvaluation {
+  exact,  ///< sorted values + prefix sums, binary search
+  table,  ///< piecewise-linear lookup table
+};
+/// "exact", "table".
+std::string to_string(HikEvaluation evaluation);
+/// @throws std::invalid_argument for another name.
+HikEvaluation hik_evaluation_from_string(std::string_view name);
+
+struct HikSvmParams {
+  /// Our choice: LIBSVM's default C. The paper does not give one for HIK;
+  /// the right value depends on the feature scale (HIK values grow with the
+  /// histogram mass), so tune it for unnormalised counts.
+  double C = 1.0;
+  SmoParams solver;             ///< LIBSVM defaults (tolerance 1e-3, shrinking)
+  MulticlassParams multiclass;  ///< one-vs-rest, no class weights
+  HikEvaluation evaluation = HikEvaluation::exact;
+  int table_knots = 32;         ///< our choice (table mode): 32 knots per dimension
+  /// Largest Gram matrix kept in memory, in MiB (our choice); above it, rows
+  /// are computed on demand with this much cache per running problem.
+  double cache_mb = 1024.0;
+
+  /// @throws std::invalid_argument for C or cache_mb not finite and > 0,
+  ///         table_knots < 2, or invalid solver / multiclass parameters.
+  void validate() const;
+  bool operator==(const HikSvmParams&) const = default;
+};
+
+class HikSvm final : public Classifier {
+ public:
+  explicit HikSvm(HikSvmParams params = {});
+
+  ClassifierKind kind() const noexcept override { return ClassifierKind::hik_svm; }
+  const HikSvmParams& params() const noexcept { return params_; }
+  /// Switches between exact and table prediction (builds the table if needed).
+  void set_evaluation(HikEvaluation evaluation, int table_knots = 32);
+
+  /// Decision value of every binary task with the configured evaluation
+  /// (out: tasks().size() doubles). @throws std::logic_error when untrained.
+  void decisions(const float* x, double* out) const;
+  /// The same by the naive sum over support vectors, O(n_sv d): the
+  /// reference the fast evaluation is tested against.
+  void naive_decisions(const float* x, double* out) const;
+
+  const std::vector<BinaryTask>& tasks() const noexcept { return tasks_; }
+  const kernels::SparseRows& support_vectors() const noexcept { return support_; }
+  /// support_vectors().rows() x tasks().size(): y_i alpha_i per task.
+  const RowMatrixXd& coefficients() const noexcept { return coef_; }
+  const Eigen::VectorXd& bias() const noexcept { return bias_; }
+  const std::vector<SmoStats>& solver_stats() const noexcept { return stats_; }
+  const kernels::HikSumEvaluator& evaluator() const noexcept { return exact_; }
+  /// Bytes of the prediction tables.
+  std::size_t prediction_memory_bytes() const noexcept;
+
+  template <class Archive>
+  void save(Archive& ar, const unsigned int /*version*/) const {
+    require_trained("saving HikSvm");
+    archive_fields(ar, const_cast<HikSvm&>(*this));
+  }
+  template <class Archive>
+  void load(Archive& ar, const unsigned int /*version*/) {
+    archive_fields(ar, *this);
+    rebuild();
+  }
+  BOOST_SERIALIZATION_SPLIT_MEMBER()
+
+ private:
+  void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
+  void do_scores(const float* x, float* out) const override;
+  void fast_decisions(const float* x, double* out) const noexcept;
+  /// Evaluator (and table) from support_, coef_; checks the loaded shape.
+  void rebuild();
+
+  template <class Archive>
+  static void archive_fields(Archive& ar, HikSvm& s);
+
+  HikSvmParams params_;
+  std::vector<BinaryTask> tasks_;
+  kernels::SparseRows support_;
+  RowMatrixXd coef_;
+  Eigen::VectorXd bias_;
+  std::vector<SmoStats> stats_;
+  kernels::HikSumEvaluator exact_;
+  kernels::HikSumTable table_;
+};
+
+/// Trains a HikSvm (the convenience form of HikSvm(params).train(...)).
+HikSvm train_hik_svm(const RowsRef& X, const std::vector<int>& labels, int num_classes,
+                     const HikSvmParams& params = {}, Progress& progress = no_progress());
+
+}  // namespace centrist::classifiers
+
+namespace boost::serialization {
+template <class Archive>
+void serialize(Archive& ar, centrist::classifiers::HikSvmParams& p, const unsigned int /*version*/) {
+  ar& make_nvp("C", p.C);
+  ar& make_nvp("solver", p.solver);
+  ar& make_nvp("multiclass", p.multiclass);
+  centrist::classifiers::detail::archive_enum(
+      ar, "evaluation", p.evaluation, [](centrist::classifiers::HikEvaluation e) { return centrist::classifiers::to_string(e); },
+      [](const std::string& s) { return centrist::classifiers::hik_evaluation_from_string(s); });
+  ar& make_nvp("table_knots", p.table_knots);
+  ar& make_nvp("cache_mb", p.cache_mb);
+}
+}  // namespace boost::serialization
+
+template <class Archive>
+void centrist::classifiers::HikSvm::archive_fields(Archive& ar, HikSvm& s) {
+  int num_classes = s.num_classes_;
+  int dimension = s.dimension_;
+  ar& boost::serialization::make_nvp("params", s.params_);
+  ar& boost::serialization::make_nvp("num_classes", num_classes);
+  ar& boost::serialization::make_nvp("dimension", dimension);
+  ar& boost::serialization::make_nvp("tasks", s.tasks_);
+  ar& boost::serialization::make_nvp("support_vectors", s.support_);
+  ar& boost::serialization::make_nvp("coefficients", s.coef_);
+  ar& boost::serialization::make_nvp("bias", s.bias_);
+  ar& boost::serialization::make_nvp("solver_stats", s.stats_);
+  if constexpr (Archive::is_loading::value) s.set_shape(num_classes, dimension);
+}
+
+BOOST_CLASS_VERSION(centrist::classifiers::HikSvmParams, 0)
+BOOST_CLASS_VERSION(centrist::classifiers::HikSvm, 0)

@@ -1,0 +1,108 @@
+#include "classifiers/kernel_svm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include <tbb/info.h>
+
+#include "kernels/kernel_matrix.hpp"
+
+namespace centrist::classifiers {
+
+void KernelSvmParams::validate() const {
+  kernel.validate();
+  if (!(std::isfinite(C) && C > 0.0)) throw std::invalid_argument("KernelSvmParams: C must be finite and > 0, got " + std::to_string(C));
+  if (!(std::isfinite(cache_mb) && cache_mb > 0.0)) throw std::invalid_argument("KernelSvmParams: cache_mb must be finite and > 0");
+  solver.validate();
+  multiclass.validate();
+}
+
+KernelSvm::KernelSvm(KernelSvmParams params) : params_(std::move(params)) { params_.validate(); }
+
+void KernelSvm::do_train(const RowsRef& X_in, const std::vector<int>& labels, int num_classes, Progress& progress) {
+  params_.validate();
+  RowMatrixXf scaled;
+  if (params_.scaling == FeatureScaling::unit_range) {
+    scaler_ = FeatureScaler::fit(X_in);
+    scaled = scaler_.transform(X_in);
+  } else {
+    scaler_ = FeatureScaler();
+  }
+  const RowsRef X = params_.scaling == FeatureScaling::unit_range ? RowsRef(scaled) : X_in;
+  const auto n = static_cast<std::size_t>(X.rows());
+  const auto d = static_cast<std::size_t>(X.cols());
+  const double budget = params_.cache_mb * 1024.0 * 1024.0;
+
+  RowMatrixXf gram;
+  std::optional<KernelSource> source;
+  if (static_cast<double>(n) * static_cast<double>(n) * sizeof(float) <= budget) {
+    ProgressTask task(progress, to_string(params_.kernel.kind) + " kernel matrix", 0);
+    gram = kernels::gram_matrix(params_.kernel, X);
+    source.emplace(gram);
+  } else {
+    std::vector<float> diagonal(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const float* xi = X.row(static_cast<Eigen::Index>(i)).data();
+      diagonal[i] = kernels::kernel_value(params_.kernel, xi, xi, d);
+    }
+    const kernels::KernelParams kp = params_.kernel;
+    auto row = [&X, kp, d](std::size_t i, const std::vector<int>& subset, float* out) {
+      const float* xi = X.row(static_cast<Eigen::Index>(i)).data();
+      for (std::size_t t = 0; t < subset.size(); ++t) out[t] = kernels::kernel_value(kp, xi, X.row(subset[t]).data(), d);
+    };
+    const auto workers = static_cast<double>(std::max(1, tbb::info::default_concurrency()));
+    source.emplace(n, std::move(row), std::move(diagonal), static_cast<std::size_t>(budget / workers));
+  }
+  DualModel dual = train_dual(*source, labels, num_classes, params_.C, params_.solver, params_.multiclass, progress);
+  tasks_ = std::move(dual.tasks);
+  support_.resize(static_cast<Eigen::Index>(dual.support.size()), X.cols());
+  for (std::size_t s = 0; s < dual.support.size(); ++s) support_.row(static_cast<Eigen::Index>(s)) = X.row(dual.support[s]);
+  coef_ = std::move(dual.coef);
+  bias_ = std::move(dual.bias);
+  stats_ = std::move(dual.stats);
+}
+
+void KernelSvm::check_loaded() const {
+  const auto bad = [](const std::string& what) { throw std::runtime_error("KernelSvm archive: " + what); };
+  params_.validate();
+  if (tasks_ != binary_tasks(params_.multiclass.strategy, num_classes_)) bad("binary tasks do not match the classes");
+  if (support_.cols() != dimension_ && support_.rows() > 0) bad("support vectors of another dimension");
+  if (coef_.rows() != support_.rows() || static_cast<std::size_t>(coef_.cols()) != tasks_.size()) bad("coefficients of the wrong shape");
+  if (static_cast<std::size_t>(bias_.size()) != tasks_.size()) bad("bias of the wrong size");
+  if (params_.scaling == FeatureScaling::unit_range && scaler_.dimension() != static_cast<std::size_t>(dimension_)) {
+    bad("scaler of another dimension");
+  }
+}
+
+void KernelSvm::compute_decisions(const float* x, double* out) const {
+  const auto d = static_cast<std::size_t>(dimension_);
+  std::vector<float> xs;
+  const float* q = x;
+  if (params_.scaling == FeatureScaling::unit_range) {
+    xs.resize(d);
+    scaler_.transform(x, xs.data());
+    q = xs.data();
+  }
+  const std::size_t T = tasks_.size();
+  std::vector<float> k(static_cast<std::size_t>(support_.rows()));
+  if (!k.empty()) kernels::kernel_row(params_.kernel, q, support_, k.data());
+  for (std::size_t t = 0; t < T; ++t) {
+    double f = 0.0;
+    for (std::size_t s = 0; s < k.size(); ++s) f += coef_(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(t)) * k[s];
+    out[t] = f + bias_(static_cast<Eigen::Index>(t));
+  }
+}
+
+void KernelSvm::decisions(const float* x, double* out) const {
+  require_trained("KernelSvm::decisions");
+  compute_decisions(x, out);
+}
+
+void KernelSvm::do_scores(const float* x, float* out) const {
+  std::vector<double> decision(tasks_.size());
+  compute_decisions(x, decision.data());
+  combine_decisions(tasks_, decision.data(), num_classes_, out);
+}
+
+}  // namespace centrist::classifiers

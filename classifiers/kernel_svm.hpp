@@ -1,0 +1,135 @@
+// Kernel SVM with any kernel of kernels/kernel_functions.hpp, by default
+// the RBF SVM that spatial PACT uses (Wu & Rehg section III-F; SPEC 3):
+// (C, gamma) = (8, 2^-7) on features scaled to [-1, 1] per dimension over
+// the training set, as LIBSVM's svm-scale does (feature_scaler.hpp).
+//
+//   KernelSvm svm(KernelSvmParams{});            // RBF, C = 8, gamma = 2^-7, svm-scale
+//   svm.train(X, labels, 15);
+//   int c = svm.predict(x);
+//
+// Training: the scaled training set's Gram matrix (kernels/kernel_matrix.hpp,
+// n^2 * 4 bytes; rows on demand with an LRU cache when it would exceed
+// cache_mb) shared by the binary SMO problems (multiclass.hpp), solved in
+// parallel. Prediction: the naive sum over the support vectors,
+// O(n_sv (d + T)) per sample (kernel row of the sample against the support
+// vectors, then T dot products). Memory: the scaler (2 d floats) and the
+// support vectors (n_sv x d floats) with their coefficients.
+// Serialisable (BOOST_CLASS_VERSION 0): parameters, scaler, support vectors,
+// coefficients, solver statistics.
+#pragma once
+
+#include <stdexcept>
+#include <vector>
+
+#include <boost/serialization/nvp.hpp>
+#include <boost/serialization/split_member.hpp>
+#include <boost/serialization/vector.hpp>
+#include <boost/serialization/version.hpp>
+
+#include "classifiers/archive.hpp"
+#include "classifiers/classifier.hpp"
+#include "classifiers/feature_scaler.hpp"
+#include "classifiers/multiclass.hpp"
+#include "classifiers/smo_solver.hpp"
+#include "kernels/kernel_functions.hpp"
+
+namespace centrist::classifiers {
+
+struct KernelSvmParams {
+  /// Wu & Rehg: RBF with gamma = 2^-7 (on [-1, 1]-scaled features).
+  kernels::KernelParams kernel{kernels::KernelKind::rbf, 0x1p-7};
+  double C = 8.0;  ///< Wu & Rehg: C = 8 with that RBF kernel
+  /// svm-scale to [-1, 1], the practice the paper's (C, gamma) come from.
+  FeatureScaling scaling = FeatureScaling::unit_range;
+  SmoParams solver;             ///< LIBSVM defaults
+  MulticlassParams multiclass;  ///< one-vs-rest
+  double cache_mb = 1024.0;     ///< largest Gram matrix kept whole (our choice), else per-problem row cache
+
+  /// @throws std::invalid_argument for C or cache_mb not finite and > 0, or
+  ///         invalid kernel / solver / multiclass parameters.
+  void validate() const;
+  bool operator==(const KernelSvmParams&) const = default;
+};
+
+class KernelSvm final : public Classifier {
+ public:
+  explicit KernelSvm(KernelSvmParams params = {});
+
+  ClassifierKind kind() const noexcept override { return ClassifierKind::kernel_svm; }
+  const KernelSvmParams& params() const noexcept { return params_; }
+
+  /// Decision values of the binary tasks (tasks().size() doubles).
+  /// @throws std::logic_error when untrained.
+  void decisions(const float* x, double* out) const;
+
+  const std::vector<BinaryTask>& tasks() const noexcept { return tasks_; }
+  /// Support vectors after scaling, n_sv x dimension().
+  const RowMatrixXf& support_vectors() const noexcept { return support_; }
+  const RowMatrixXd& coefficients() const noexcept { return coef_; }
+  const Eigen::VectorXd& bias() const noexcept { return bias_; }
+  const FeatureScaler& scaler() const noexcept { return scaler_; }
+  const std::vector<SmoStats>& solver_stats() const noexcept { return stats_; }
+
+  template <class Archive>
+  void save(Archive& ar, const unsigned int /*version*/) const {
+    require_trained("saving KernelSvm");
+    archive_fields(ar, const_cast<KernelSvm&>(*this));
+  }
+  template <class Archive>
+  void load(Archive& ar, const unsigned int /*version*/) {
+    archive_fields(ar, *this);
+    check_loaded();
+  }
+  BOOST_SERIALIZATION_SPLIT_MEMBER()
+
+ private:
+  void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
+  void do_scores(const float* x, float* out) const override;
+  void compute_decisions(const float* x, double* out) const;
+  void check_loaded() const;
+  template <class Archive>
+  static void archive_fields(Archive& ar, KernelSvm& s);
+
+  KernelSvmParams params_;
+  FeatureScaler scaler_;  // fitted only with FeatureScaling::unit_range
+  std::vector<BinaryTask> tasks_;
+  RowMatrixXf support_;
+  RowMatrixXd coef_;
+  Eigen::VectorXd bias_;
+  std::vector<SmoStats> stats_;
+};
+
+}  // namespace centrist::classifiers
+
+namespace boost::serialization {
+template <class Archive>
+void serialize(Archive& ar, centrist::classifiers::KernelSvmParams& p, const unsigned int /*version*/) {
+  ar& make_nvp("kernel", p.kernel);
+  ar& make_nvp("C", p.C);
+  centrist::classifiers::detail::archive_enum(
+      ar, "scaling", p.scaling, [](centrist::classifiers::FeatureScaling s) { return centrist::classifiers::to_string(s); },
+      [](const std::string& s) { return centrist::classifiers::feature_scaling_from_string(s); });
+  ar& make_nvp("solver", p.solver);
+  ar& make_nvp("multiclass", p.multiclass);
+  ar& make_nvp("cache_mb", p.cache_mb);
+}
+}  // namespace boost::serialization
+
+template <class Archive>
+void centrist::classifiers::KernelSvm::archive_fields(Archive& ar, KernelSvm& s) {
+  int num_classes = s.num_classes_;
+  int dimension = s.dimension_;
+  ar& boost::serialization::make_nvp("params", s.params_);
+  ar& boost::serialization::make_nvp("num_classes", num_classes);
+  ar& boost::serialization::make_nvp("dimension", dimension);
+  if (s.params_.scaling == FeatureScaling::unit_range) ar& boost::serialization::make_nvp("scaler", s.scaler_);
+  ar& boost::serialization::make_nvp("tasks", s.tasks_);
+  ar& boost::serialization::make_nvp("support_vectors", s.support_);
+  ar& boost::serialization::make_nvp("coefficients", s.coef_);
+  ar& boost::serialization::make_nvp("bias", s.bias_);
+  ar& boost::serialization::make_nvp("solver_stats", s.stats_);
+  if constexpr (Archive::is_loading::value) s.set_shape(num_classes, dimension);
+}
+
+BOOST_CLASS_VERSION(centrist::classifiers::KernelSvmParams, 0)
+BOOST_CLASS_VERSION(centrist::classifiers::KernelSvm, 0)

@@ -1,0 +1,113 @@
+// 1-nearest-neighbour classifier under the Euclidean distance or the
+// histogram intersection similarity; Wu & Rehg use 1-NN on spatial PACT for
+// place instance recognition (section III-F, Table II) and report it on
+// 15-scene (63.84 %, SPEC 6).
+//
+//   NearestNeighbor nn(NearestNeighborParams{NeighborMetric::euclidean});
+//   nn.train(X, labels, 15);
+//   int c = nn.predict(x);
+//
+// Scores: per class, the similarity of the class's nearest training sample:
+// minus the Euclidean distance, or the largest HIK value. predict() is the
+// class of the nearest sample overall (ties: the lower class).
+// Cost: O(n d) per query (all training samples, vectorised kernels);
+// training copies the (optionally scaled) samples. Memory: n x d floats.
+// Serialisable (BOOST_CLASS_VERSION 0): parameters, samples, labels.
+#pragma once
+
+#include <stdexcept>
+#include <vector>
+
+#include <boost/serialization/nvp.hpp>
+#include <boost/serialization/split_member.hpp>
+#include <boost/serialization/vector.hpp>
+#include <boost/serialization/version.hpp>
+
+#include "classifiers/archive.hpp"
+#include "classifiers/classifier.hpp"
+#include "classifiers/feature_scaler.hpp"
+
+namespace centrist::classifiers {
+
+enum class NeighborMetric { euclidean, hik };
+/// "euclidean", "hik".
+std::string to_string(NeighborMetric metric);
+/// @throws std::invalid_argument for another name.
+NeighborMetric neighbor_metric_from_string(std::string_view name);
+
+struct NearestNeighborParams {
+  NeighborMetric metric = NeighborMetric::euclidean;  ///< Wu & Rehg's 1-NN (Euclidean on PACT)
+  FeatureScaling scaling = FeatureScaling::none;      ///< the paper's 1-NN uses raw PACT vectors
+  void validate() const {}
+  bool operator==(const NearestNeighborParams&) const = default;
+};
+
+class NearestNeighbor final : public Classifier {
+ public:
+  explicit NearestNeighbor(NearestNeighborParams params = {}) : params_(params) {}
+
+  ClassifierKind kind() const noexcept override { return ClassifierKind::nearest_neighbor; }
+  const NearestNeighborParams& params() const noexcept { return params_; }
+  const RowMatrixXf& samples() const noexcept { return samples_; }
+  const std::vector<int>& labels() const noexcept { return labels_; }
+
+  /// Index of the nearest training sample (ties: the lower index).
+  /// @throws std::logic_error when untrained.
+  int nearest(const float* x) const;
+
+  template <class Archive>
+  void save(Archive& ar, const unsigned int /*version*/) const {
+    require_trained("saving NearestNeighbor");
+    archive_fields(ar, const_cast<NearestNeighbor&>(*this));
+  }
+  template <class Archive>
+  void load(Archive& ar, const unsigned int /*version*/) {
+    archive_fields(ar, *this);
+    check_loaded();
+  }
+  BOOST_SERIALIZATION_SPLIT_MEMBER()
+
+ private:
+  void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
+  void do_scores(const float* x, float* out) const override;
+  /// Similarity of x to every sample (larger = nearer).
+  void similarities(const float* x, std::vector<float>& out) const;
+  void check_loaded() const;
+  template <class Archive>
+  static void archive_fields(Archive& ar, NearestNeighbor& s);
+
+  NearestNeighborParams params_;
+  FeatureScaler scaler_;
+  RowMatrixXf samples_;
+  std::vector<int> labels_;
+};
+
+}  // namespace centrist::classifiers
+
+namespace boost::serialization {
+template <class Archive>
+void serialize(Archive& ar, centrist::classifiers::NearestNeighborParams& p, const unsigned int /*version*/) {
+  centrist::classifiers::detail::archive_enum(
+      ar, "metric", p.metric, [](centrist::classifiers::NeighborMetric m) { return centrist::classifiers::to_string(m); },
+      [](const std::string& s) { return centrist::classifiers::neighbor_metric_from_string(s); });
+  centrist::classifiers::detail::archive_enum(
+      ar, "scaling", p.scaling, [](centrist::classifiers::FeatureScaling s) { return centrist::classifiers::to_string(s); },
+      [](const std::string& s) { return centrist::classifiers::feature_scaling_from_string(s); });
+}
+}  // namespace boost::serialization
+
+template <class Archive>
+void centrist::classifiers::NearestNeighbor::archive_fields(Archive& ar, NearestNeighbor& s) {
+  int num_classes = s.num_classes_;
+  int dimension = s.dimension_;
+  ar& boost::serialization::make_nvp("params", s.params_);
+  ar& boost::serialization::make_nvp("num_classes", num_classes);
+  ar& boost::serialization::make_nvp("dimension", dimension);
+  if (s.params_.scaling == FeatureScaling::unit_range) ar& boost::serialization::make_nvp("scaler", s.scaler_);
+  ar& boost::serialization::make_nvp("samples", s.samples_);
+  ar& boost::serialization::make_nvp("labels", s.labels_);
+  if constexpr (Archive::is_loading::value) s.set_shape(num_classes, dimension);
+}
+
+BOOST_CLASS_VERSION(centrist::classifiers::NearestNeighborParams, 0)
+BOOST_CLASS_VERSION(centrist::classifiers::NearestNeighbor, 0)

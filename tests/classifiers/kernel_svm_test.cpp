@@ -1,0 +1,95 @@
+#include "classifiers/kernel_svm.hpp"
+
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include "classifier_test_data.hpp"
+#include "classifiers/metrics.hpp"
+#include "kernels/kernel_functions.hpp"
+
+namespace centrist::classifiers {
+namespace {
+
+TEST(KernelSvm, DefaultsAreThePapersRbfSettings) {
+  const KernelSvmParams p;
+  EXPECT_EQ(p.kernel.kind, kernels::KernelKind::rbf);
+  EXPECT_EQ(p.kernel.gamma, 1.0 / 128.0);
+  EXPECT_EQ(p.C, 8.0);
+  EXPECT_EQ(p.scaling, FeatureScaling::unit_range);
+  EXPECT_EQ(p.multiclass.strategy, MulticlassStrategy::one_vs_rest);
+}
+
+TEST(KernelSvm, LearnsBlobsAndDecisionsAreTheSumOverSupportVectors) {
+  SyntheticData train, test;
+  test::small_blobs(train, test);
+  KernelSvm svm;
+  svm.train(train.X, train.labels, 4);
+  const double acc = ConfusionMatrix(test.labels, svm.predict_all(test.X), 4).mean_per_class_accuracy();
+  EXPECT_GT(acc, 0.8);
+  // Recompute one decision by hand: scale, kernel against each support vector.
+  const float* x = test.X.row(0).data();
+  std::vector<float> xs(12);
+  svm.scaler().transform(x, xs.data());
+  std::vector<double> d(4);
+  svm.decisions(x, d.data());
+  for (std::size_t t = 0; t < 4; ++t) {
+    double f = svm.bias()(static_cast<Eigen::Index>(t));
+    for (Eigen::Index s = 0; s < svm.support_vectors().rows(); ++s) {
+      f += svm.coefficients()(s, static_cast<Eigen::Index>(t)) *
+           kernels::rbf(xs.data(), svm.support_vectors().row(s).data(), 12, 1.0 / 128.0);
+    }
+    EXPECT_NEAR(d[t], f, 1e-9 * (1 + std::abs(f)));
+  }
+  // Scaled support vectors lie in [-1, 1].
+  EXPECT_LE(svm.support_vectors().cwiseAbs().maxCoeff(), 1.0f + 1e-6f);
+}
+
+TEST(KernelSvm, EveryKernelTrainsAndRowCacheMatchesTheWholeMatrix) {
+  SyntheticData train, test;
+  test::small_bow(train, test);
+  for (kernels::KernelKind kind : {kernels::KernelKind::linear, kernels::KernelKind::hik, kernels::KernelKind::chi2,
+                                   kernels::KernelKind::rbf}) {
+    KernelSvmParams p;
+    p.kernel = {kind, 0.02};
+    p.scaling = FeatureScaling::none;
+    p.C = 1.0;
+    KernelSvm whole(p);
+    whole.train(train.X, train.labels, 5);
+    EXPECT_GT(ConfusionMatrix(test.labels, whole.predict_all(test.X), 5).mean_per_class_accuracy(), 0.5)
+        << kernels::to_string(kind);
+    if (kind == kernels::KernelKind::rbf) {
+      p.cache_mb = 1e-3;
+      KernelSvm cached(p);
+      cached.train(train.X, train.labels, 5);
+      EXPECT_EQ(whole.coefficients(), cached.coefficients());
+    }
+  }
+}
+
+TEST(KernelSvm, ResultsDoNotDependOnTheNumberOfThreads) {
+  SyntheticData train, test;
+  test::small_blobs(train, test);
+  const auto run = [&](int threads) {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    KernelSvm svm;
+    svm.train(train.X, train.labels, 4);
+    return svm.score_all(test.X);
+  };
+  EXPECT_EQ(run(1), run(2));
+}
+
+TEST(KernelSvm, RejectsBadParameters) {
+  KernelSvmParams p;
+  p.kernel.gamma = 0;
+  EXPECT_THROW(KernelSvm{p}, std::invalid_argument);
+  p = {};
+  p.C = -1;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  KernelSvm svm;
+  EXPECT_THROW(svm.score_all(RowMatrixXf::Ones(2, 2)), std::logic_error);
+}
+
+}  // namespace
+}  // namespace centrist::classifiers

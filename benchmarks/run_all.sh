@@ -53,7 +53,7 @@ for p in "${present[@]}"; do
 done
 
 mkdir -p "$results/json" "$results/logs"
-rm -f "$results"/json/*.json
+rm -f "$results"/json/*.json "$results"/logs/*
 for p in "${built[@]}"; do
   exe=$(find "$build/benchmarks" -type f -name "$p" -perm -u+x | head -n 1)
   if [ -z "$exe" ]; then
@@ -61,14 +61,23 @@ for p in "${built[@]}"; do
     continue
   fi
   echo "== $p"
-  if "$exe" --json "$results/json/$p.json" >"$results/logs/$p.md" 2>&1; then
-    cat "$results/logs/$p.md"
-  else
-    status=$?
-    cat "$results/logs/$p.md"
+  status=0
+  "$exe" --json "$results/json/$p.json" >"$results/logs/$p.md" 2>&1 || status=$?
+  if [ $status -ne 0 ] && grep -q 'unrecognized command-line flag: --json' "$results/logs/$p.md"; then
+    # A plain Google Benchmark program (no --json rows): keep its own output.
+    echo "run_all: $p does not follow the --json convention (Google Benchmark main): run for its log only, no rows"
+    rm -f "$results/json/$p.json"
+    status=0
+    "$exe" --benchmark_out="$results/logs/$p.gbench.json" --benchmark_out_format=json \
+      >"$results/logs/$p.md" 2>&1 || status=$?
+  fi
+  cat "$results/logs/$p.md"
+  if [ $status -ne 0 ]; then
     echo "run_all: $p FAILED (exit $status); its rows are left out"
     rm -f "$results/json/$p.json"
     failed+=("$p")
+  elif [ ! -e "$results/json/$p.json" ] && [ ! -e "$results/logs/$p.gbench.json" ]; then
+    echo "run_all: $p wrote no --json file; no rows"
   fi
 done
 
@@ -84,7 +93,11 @@ native=$(sed -n 's/^CENTRIST_NATIVE:[A-Z]*=//p' "$build/CMakeCache.txt")
   echo "Measured $(date -u '+%Y-%m-%d %H:%M UTC') at commit $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)"
   echo "with \`benchmarks/run_all.sh\` (every program in one run, same data; ratio = ours / peer, below 1: ours faster)."
   echo
-  echo "- CPU: $(lscpu | sed -n 's/^Model name: *//p' | head -n 1), $(nproc) cores ($(lscpu | sed -n 's/^Flags:.*\(avx512f\).*/AVX-512/p' | head -n 1))"
+  cpu_model=$(lscpu | sed -n 's/^Model name: *//p' | head -n 1)
+  cpu_family=$(lscpu | sed -n 's/^CPU family: *//p' | head -n 1)
+  cpu_model_no=$(lscpu | sed -n 's/^Model: *//p' | head -n 1)
+  cpu_isa=$(grep -m1 -o -w -E 'avx512f|avx2' /proc/cpuinfo | sort -u | tr '\n' ' ' | sed 's/ $//')
+  echo "- CPU: ${cpu_model} (family ${cpu_family}, model ${cpu_model_no}; ${cpu_isa}), $(nproc) cores (lscpu), load average $(cut -d' ' -f1-3 /proc/loadavg) at the end of the run"
   echo "- Compiler: $("${compiler:-c++}" --version | head -n 1); CMake build type ${build_type:-?}, -march=x86-64-v2 with AVX2/AVX-512 clones of the hot loops$([ "$native" = ON ] && echo ', CENTRIST_NATIVE=ON')"
   echo "- OpenCV $(pkg-config --modversion opencv4 2>/dev/null || echo '?'), oneTBB, $(uname -sr)"
   [ ${#failed[@]} -gt 0 ] && echo "- FAILED (no rows): ${failed[*]}"

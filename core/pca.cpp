@@ -22,17 +22,23 @@ PcaBasis PcaBasis::fit(const Eigen::MatrixXd& second_moment, int components) {
   s.triangularView<Eigen::StrictlyUpper>() = s.transpose();
   if (!s.allFinite()) throw std::invalid_argument("PcaBasis::fit: second-moment matrix has non-finite entries");
 
-  // Householder reflection H = I - 2 w w^T / (w^T w), w = e_1 - 1/sqrt(d):
-  // H e_1 = 1/sqrt(d), so columns 2..d of H are an orthonormal basis of the
-  // zero-mean subspace.
+  // Householder reflection H = I - beta w w^T, w = e_1 - 1/sqrt(d),
+  // beta = 2 / (w^T w): H e_1 = 1/sqrt(d), so columns 2..d of H are an
+  // orthonormal basis of the zero-mean subspace. H S H is formed as a rank-2
+  // update, O(d^2), without building H.
   Eigen::VectorXd w = Eigen::VectorXd::Constant(d, -1.0 / std::sqrt(static_cast<double>(d)));
   w(0) += 1.0;
-  const Eigen::MatrixXd h = Eigen::MatrixXd::Identity(d, d) - (2.0 / w.squaredNorm()) * (w * w.transpose());
-  const Eigen::MatrixXd q = h.rightCols(d - 1);
-  Eigen::MatrixXd reduced = q.transpose() * s * q;
+  const double beta = 2.0 / w.squaredNorm();
+  const Eigen::VectorXd p = s * w;
+  const double alpha = w.dot(p);
+  Eigen::MatrixXd hsh = s;
+  hsh.noalias() -= beta * (w * p.transpose() + p * w.transpose());
+  hsh.noalias() += (beta * beta * alpha) * (w * w.transpose());
+  Eigen::MatrixXd reduced = hsh.bottomRightCorner(d - 1, d - 1);
   reduced = 0.5 * (reduced + reduced.transpose()).eval();
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(reduced);
   if (solver.info() != Eigen::Success) throw std::runtime_error("PcaBasis::fit: eigensolver did not converge");
+  const Eigen::VectorXd w_tail = w.tail(d - 1);
 
   PcaBasis pca;
   pca.basis_.resize(components, d);
@@ -40,7 +46,10 @@ PcaBasis PcaBasis::fit(const Eigen::MatrixXd& second_moment, int components) {
   pca.total_energy_ = s.trace();
   for (int k = 0; k < components; ++k) {
     const Eigen::Index column = d - 2 - k;  // eigenvalues are ascending
-    Eigen::VectorXd v = q * solver.eigenvectors().col(column);
+    // v = H [0; u]
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(d);
+    v.tail(d - 1) = solver.eigenvectors().col(column);
+    v -= (beta * w_tail.dot(solver.eigenvectors().col(column))) * w;
     // The paper's normalisation: zero mean, unit norm (here a rounding-level change).
     v.array() -= v.mean();
     v /= v.norm();

@@ -24,7 +24,7 @@
 // Order: descending eigenvalue. Sign: each row's entry of largest magnitude
 // (the first one on ties) is positive, so a fit is reproducible.
 //
-// Cost: fit is O(d^3) (d = 254: a few ms); project is O(components d).
+// Cost: fit is O(d^3) (d = 254: about 25 ms, the eigensolver); project is O(components d).
 // Memory: components x d floats (40 x 254 x 4 = 40 KB) plus the eigenvalues.
 // Layout: basis() is components x d, row-major, one eigenvector per row.
 #pragma once

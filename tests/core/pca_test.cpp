@@ -30,13 +30,11 @@ Eigen::MatrixXd zero_mean_directions(int d, int k, std::uint64_t seed) {
 // Second moment (full matrix) of n samples sum_j a_j sigma_j u_j with a_j uniform in [-1, 1].
 Eigen::MatrixXd moments_of(const Eigen::MatrixXd& u, const std::vector<double>& sigma, int n, std::uint64_t seed) {
   Rng rng(seed);
-  Eigen::MatrixXd s = Eigen::MatrixXd::Zero(u.rows(), u.rows());
-  for (int i = 0; i < n; ++i) {
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(u.rows());
-    for (int j = 0; j < u.cols(); ++j) x += (2.0 * rng.uniform() - 1.0) * sigma[static_cast<std::size_t>(j)] * u.col(j);
-    s += x * x.transpose();
-  }
-  return s;
+  Eigen::MatrixXd a(u.cols(), n);
+  for (int i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < u.cols(); ++j) a(j, i) = (2.0 * rng.uniform() - 1.0) * sigma[static_cast<std::size_t>(j)];
+  const Eigen::MatrixXd x = u * a;  // one sample per column
+  return x * x.transpose();
 }
 
 void expect_orthonormal_zero_mean(const PcaBasis& pca, double tol) {

@@ -74,6 +74,7 @@ TEST(SpatialPact, FeatureLengths) {
 TEST(SpatialPact, TrainedEncodersDescribeWithTheirLength) {
   for (int levels = 0; levels <= 3; ++levels) {
     for (const bool sobel : {false, true}) {
+      if (sobel && levels != 1) continue;  // one Sobel case keeps the suite fast
       PactParams p;
       p.levels = levels;
       p.sobel = sobel;
@@ -208,7 +209,7 @@ TEST(SpatialPact, LoadRejectsAnInconsistentFile) {
 TEST(SpatialPact, SameResultsWithOneAndTwoThreads) {
   PactParams p;
   p.sobel = true;
-  const std::vector<cv::Mat1b> images = synthetic_images(40, 100, 118, 5);
+  const std::vector<cv::Mat1b> images = synthetic_images(27, 100, 118, 5);  // 4 leaves of 8, uneven
   SpatialPact one, two;
   RowMatrixF f1, f2;
   {

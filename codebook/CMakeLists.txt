@@ -18,6 +18,7 @@ target_sources(centrist_codebook PRIVATE
   bow_encoder.cpp
   bow_pyramid.cpp
   cache_packed_descriptors.cpp
+  cache_sample_patches.cpp
   codeword_map.cpp
   codeword_map_render.cpp
   descriptor_cache.cpp

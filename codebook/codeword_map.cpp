@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -24,27 +25,66 @@ constexpr std::int32_t kPadDistance = std::numeric_limits<std::int32_t>::max() /
 // d[k] += add[t][k] - sub[t][k] for every update t. uint32 arithmetic: the
 // true sums are bounded (see the constructor), wrap-around cannot change
 // them and is not undefined behaviour.
+// 16 lanes as one GCC vector: a zmm register with AVX-512, two ymm with
+// AVX2, four xmm otherwise (GCC does not vectorise the equivalent plain
+// loops reliably: the accumulators spill, the index reduction stays scalar).
+typedef std::uint32_t U32x16 __attribute__((vector_size(64)));
+typedef std::int32_t I32x16 __attribute__((vector_size(64)));
+
+// d[k] += add[t][k] - sub[t][k] for every update t, blocked by 16 codewords
+// so that the accumulators stay in a register across all the updates of a
+// pixel; returns min_k d[k] (as int32) over the kpad entries. uint32
+// arithmetic: the true sums are bounded (see the constructor), wrap-around
+// cannot change them and is not undefined behaviour.
 CENTRIST_MULTIVERSION
-void apply_updates(std::uint32_t* __restrict d, const std::int32_t* const* add, const std::int32_t* const* sub, int m,
-                   int kpad) {
-  for (int t = 0; t < m; ++t) {
-    const std::int32_t* __restrict a = add[t];
-    const std::int32_t* __restrict s = sub[t];
-    for (int k = 0; k < kpad; ++k) d[k] += static_cast<std::uint32_t>(a[k]) - static_cast<std::uint32_t>(s[k]);
+std::int32_t apply_updates(std::uint32_t* d, const std::int32_t* const* add, const std::int32_t* const* sub, int m,
+                           int kpad) {
+  I32x16 low;
+  for (int i = 0; i < kLanes; ++i) low[i] = std::numeric_limits<std::int32_t>::max();
+  for (int k0 = 0; k0 < kpad; k0 += kLanes) {
+    U32x16 acc;
+    std::memcpy(&acc, d + k0, sizeof acc);
+    for (int t = 0; t < m; ++t) {
+      U32x16 a, s;
+      std::memcpy(&a, add[t] + k0, sizeof a);
+      std::memcpy(&s, sub[t] + k0, sizeof s);
+      acc += a - s;
+    }
+    std::memcpy(d + k0, &acc, sizeof acc);
+    const I32x16 v = reinterpret_cast<I32x16&>(acc);
+    low = v < low ? v : low;
   }
+  std::int32_t best = low[0];
+  for (int i = 1; i < kLanes; ++i) best = low[i] < best ? low[i] : best;
+  return best;
 }
 
+// How many of d[0..kpad) are <= limit, and (in `first`) the first index
+// whose value is `best`.
 CENTRIST_MULTIVERSION
-std::int32_t min_of(const std::int32_t* __restrict d, int k) {
-  std::int32_t m = std::numeric_limits<std::int32_t>::max();
-  for (int j = 0; j < k; ++j) m = d[j] < m ? d[j] : m;
-  return m;
-}
-
-CENTRIST_MULTIVERSION
-int count_at_most(const std::int32_t* __restrict d, int k, std::int32_t limit) {
+int count_at_most(const std::int32_t* d, int kpad, std::int32_t best, std::int32_t limit, int& first) {
+  I32x16 count, index, first_v, lane;
+  for (int i = 0; i < kLanes; ++i) {
+    count[i] = 0;
+    lane[i] = i;
+    first_v[i] = std::numeric_limits<std::int32_t>::max();
+  }
+  const I32x16 none = first_v;
+  for (int k0 = 0; k0 < kpad; k0 += kLanes) {
+    I32x16 v;
+    std::memcpy(&v, d + k0, sizeof v);
+    count -= v <= limit;  // true lanes are -1
+    index = lane + k0;
+    const I32x16 hit = v == best ? index : none;
+    first_v = hit < first_v ? hit : first_v;
+  }
   int n = 0;
-  for (int j = 0; j < k; ++j) n += d[j] <= limit ? 1 : 0;
+  int f = std::numeric_limits<int>::max();
+  for (int i = 0; i < kLanes; ++i) {
+    n += count[i];
+    f = first_v[i] < f ? first_v[i] : f;
+  }
+  first = f;
   return n;
 }
 
@@ -115,26 +155,50 @@ CodewordMapper::CodewordMapper(const Codebook& codebook) : codebook_(codebook) {
       for (std::size_t j = 0; j < K; ++j) row[j] -= base[j];
     }
   };
-  // Pass 1: a bound on |sum| of one entry per bin, for the fixed-point scale.
-  std::vector<double> max_abs(kPatchDims, 0.0);
+  // Pass 1: the fixed-point scale. A window's distance is A_j plus one
+  // entry per bin, and its counts sum to the window area, so
+  // |d_j| <= max_j |A_j| + max over count vectors (sum = area) of
+  // sum_b M_b(h_b), M_b(h) = max_j |g_j(b, value(h))|: a small knapsack,
+  // solved exactly by dynamic programming over the bins. (Intermediate sums
+  // during an update may exceed it: uint32 arithmetic wraps exactly, only
+  // the final distances must fit.)
+  // (The rows are computed twice rather than kept: 256 V K doubles, 53 MB
+  // for K = 200, cost more in page faults than a second pass.)
+  std::vector<double> max_abs(static_cast<std::size_t>(kPatchDims) * static_cast<std::size_t>(values_), 0.0);
   tbb::parallel_for(0, kPatchDims, [&](int b) {
     std::vector<double> rows;
     bin_rows(b, rows);
-    double m = 0.0;
-    for (const double g : rows) m = std::max(m, std::abs(g));
-    max_abs[static_cast<std::size_t>(b)] = m;
+    for (int vi = 0; vi < values_; ++vi) {
+      double m = 0.0;
+      for (std::size_t j = 0; j < K; ++j) m = std::max(m, std::abs(rows[static_cast<std::size_t>(vi) * K + j]));
+      max_abs[static_cast<std::size_t>(b) * static_cast<std::size_t>(values_) + static_cast<std::size_t>(vi)] = m;
+    }
   });
-  double bound = 1.0;
-  for (const double a : base) bound = std::max(bound, std::abs(a) + 1.0);
-  for (const double m : max_abs) bound += m + 1.0;  // summed in bin order: deterministic
-  // Largest s with bound * 2^s <= 2^29 (room for one update in flight).
-  scale_bits_ = static_cast<int>(std::floor(29.0 - std::log2(bound)));
+  std::vector<double> best(static_cast<std::size_t>(area) + 1, 0.0), next(best.size());
+  if (area > 1024) {  // the knapsack would be slow: the looser sum of per-bin maxima
+    double loose = 0.0;
+    for (const double m : max_abs) loose = std::max(loose, m);
+    best.back() = loose * kPatchDims;
+  }
+  for (int b = 0; b < kPatchDims && area <= 1024; ++b) {
+    const double* m = max_abs.data() + static_cast<std::size_t>(b) * static_cast<std::size_t>(values_);
+    for (int c = 0; c <= area; ++c) {
+      double v = best[static_cast<std::size_t>(c)];
+      for (int h = 1; h <= c; ++h) {
+        v = std::max(v, best[static_cast<std::size_t>(c - h)] + m[value_index_[static_cast<std::size_t>(h)]]);
+      }
+      next[static_cast<std::size_t>(c)] = v;
+    }
+    best.swap(next);
+  }
+  double max_base = 0.0;
+  for (const double a : base) max_base = std::max(max_base, std::abs(a));
+  const double bound = 1.0 + max_base + best.back();
+  // Largest s with bound * 2^s <= 2^30 (int32 with a factor 2 to spare for
+  // the rounding of the entries).
+  scale_bits_ = static_cast<int>(std::floor(30.0 - std::log2(bound)));
   scale_bits_ = std::clamp(scale_bits_, -30, 30);
   const double scale = std::ldexp(1.0, scale_bits_);
-  // Each entry is off by at most 1/2 unit; a window has at most 256
-  // non-zero bins plus the base: two distances closer than 257 units (plus
-  // a margin for the codebook's own double rounding) may be in either order.
-  tolerance_ = 260;
 
   base_.assign(static_cast<std::size_t>(kpad_), kPadDistance);
   for (std::size_t j = 0; j < K; ++j) base_[j] = static_cast<std::int32_t>(std::llround(base[j] * scale));
@@ -215,6 +279,10 @@ void CodewordMapper::map_row(const cv::Mat1b& gray, const cv::Mat1b& ct, const c
     for (int k = 0; k < p; ++k) ++hist[c[k]];
   }
   for (std::size_t j = 0; j < kpad; ++j) dist[j] = static_cast<std::uint32_t>(base_[j]);
+  std::int32_t best = 0;
+  int decided = kMapOutside;  // the codeword of the last window whose distances were compared
+  bool changed = true;        // the distances changed since
+  int nonzero = 0;  // bins with a non-zero preprocessed value: the rounding error bound
   {
     int m = 0;
     for (int b = 0; b < kPatchDims; ++b) {
@@ -223,7 +291,8 @@ void CodewordMapper::map_row(const cv::Mat1b& gray, const cv::Mat1b& ct, const c
       sub[m] = zero_row;
       ++m;
     }
-    apply_updates(dist.data(), add, sub, m, kpad_);
+    nonzero = m;
+    best = apply_updates(dist.data(), add, sub, m, kpad_);
   }
 
   std::size_t windows = 0, excluded = 0, fallbacks = 0;
@@ -254,12 +323,18 @@ void CodewordMapper::map_row(const cv::Mat1b& gray, const cv::Mat1b& ct, const c
       int m = 0;
       for (int t = 0; t < n_touched; ++t) {
         const int b = touched[t];
-        if (value_index_[hist[b]] == value_index_[static_cast<std::size_t>(old_count[b])]) continue;
+        const int vi_new = value_index_[hist[b]];
+        const int vi_old = value_index_[static_cast<std::size_t>(old_count[b])];
+        if (vi_new == vi_old) continue;
+        nonzero += (vi_new != 0) - (vi_old != 0);
         add[m] = row_of(b, hist[b]);
         sub[m] = row_of(b, old_count[b]);
         ++m;
       }
-      if (m > 0) apply_updates(dist.data(), add, sub, m, kpad_);
+      if (m > 0) {
+        best = apply_updates(dist.data(), add, sub, m, kpad_);
+        changed = true;
+      }
     }
     ++windows;
     if (min_variance > 0.0f) {
@@ -272,17 +347,25 @@ void CodewordMapper::map_row(const cv::Mat1b& gray, const cv::Mat1b& ct, const c
         continue;
       }
     }
+    if (!changed) {  // the same preprocessed window as the last one compared: the same codeword
+      line[x] = decided;
+      continue;
+    }
+    changed = false;
     const auto* d = reinterpret_cast<const std::int32_t*>(dist.data());
-    const std::int32_t best = min_of(d, k_);
-    if (count_at_most(d, k_, best + tolerance_) == 1) {
-      int j = 0;
-      while (d[j] != best) ++j;
-      line[x] = j;
+    // Each table entry and the base are off by at most 1/2 unit: a distance
+    // is within (nonzero + 1) / 2 units of its exact value (the codebook's
+    // own double rounding is far below one unit), so codewords within
+    // nonzero + 2 units of the minimum may be in either order.
+    int first = 0;
+    if (count_at_most(d, kpad_, best, best + nonzero + 2, first) == 1) {
+      decided = first;
     } else {
       ++fallbacks;
       const int z = preprocess_patch(hist, -1.0f, codebook_.patch_params(), bins, values);
-      line[x] = z < 0 ? kMapExcluded : codebook_.nearest(bins, values, z);
+      decided = z < 0 ? kMapExcluded : codebook_.nearest(bins, values, z);
     }
+    line[x] = decided;
   }
   stats.windows += windows;
   stats.excluded += excluded;

@@ -18,7 +18,7 @@
 // row the window histogram slides one column at a time (p values out, p in),
 // and only the bins whose preprocessed value changed update the K running
 // distances. The codeword is the arg-min; when the runner-up is within the
-// fixed-point error bound (about 2^-s * 256) of the minimum, the window is
+// fixed-point error bound ((z + 2) 2^-s for z non-zero bins) of the minimum, the window is
 // re-assigned with the codebook's exact Codebook::nearest, so the map equals
 // brute-force assignment pixel for pixel.
 //
@@ -84,7 +84,6 @@ class CodewordMapper {
   std::vector<int> value_index_;         ///< raw count h in [0, p^2] -> value index
   std::vector<std::int32_t> base_;       ///< A_j * 2^s, kpad_ entries (padding: INT32_MAX / 2)
   std::vector<std::int32_t> table_;      ///< (bin * V + value index) * kpad_ + j: g_j * 2^s
-  std::int32_t tolerance_ = 0;           ///< fixed-point units within which two distances may tie
   int scale_bits_ = 0;
 };
 

@@ -48,7 +48,8 @@ cv::Mat3b draw_sheet(const std::string& heading, const std::vector<SheetPanel>& 
   width = std::max(width, 2 * kMargin + text_width(heading, heading_scale, 1));
   int column_w = 0;
   for (const auto& e : legend) column_w = std::max(column_w, swatch + 8 + text_width(e.label, legend_scale) + 24);
-  const int columns = legend.empty() ? 1 : std::max(1, (width - 2 * kMargin) / std::max(1, column_w));
+  // At most 4 columns, filled top to bottom so that the list reads in order.
+  const int columns = legend.empty() ? 1 : std::clamp((width - 2 * kMargin) / std::max(1, column_w), 1, 4);
   const int legend_rows = legend.empty() ? 0 : (static_cast<int>(legend.size()) + columns - 1) / columns;
   const int legend_top = heading_h + title_h + panel.height + kGap;
   const int height = legend_top + (legend.empty() ? 0 : 24 + legend_rows * legend_row_h) + kMargin;
@@ -68,8 +69,8 @@ cv::Mat3b draw_sheet(const std::string& heading, const std::vector<SheetPanel>& 
   if (!legend.empty()) {
     cv::putText(page, legend_title, {kMargin, legend_top + 14}, kFont, legend_scale, kInk, 1, cv::LINE_AA);
     for (std::size_t k = 0; k < legend.size(); ++k) {
-      const int col = static_cast<int>(k) % columns;
-      const int row = static_cast<int>(k) / columns;
+      const int col = static_cast<int>(k) / legend_rows;
+      const int row = static_cast<int>(k) % legend_rows;
       const int x = kMargin + col * column_w;
       const int y = legend_top + 24 + row * legend_row_h;
       const cv::Rect box(x, y, swatch, swatch);

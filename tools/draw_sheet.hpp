@@ -24,11 +24,11 @@ struct LegendEntry {
 };
 
 /// @param heading   one line above the panels (file name, codebook)
-/// @param legend    swatches laid out in columns under the panels
+/// @param legend    swatches laid out in up to 4 columns under the panels, in order down each column
 /// @param min_side  panels are enlarged until their shorter side is at least this
 /// @throws std::invalid_argument for no panel or panels of different sizes.
 cv::Mat3b draw_sheet(const std::string& heading, const std::vector<SheetPanel>& panels,
-                     const std::string& legend_title, const std::vector<LegendEntry>& legend, int min_side = 256);
+                     const std::string& legend_title, const std::vector<LegendEntry>& legend, int min_side = 192);
 
 /// Encodes `image` as PNG in memory and writes it atomically.
 /// @throws InputError naming the file when it cannot be written.

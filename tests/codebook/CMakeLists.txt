@@ -9,6 +9,7 @@ centrist_add_test_suite(centrist_encoding_tests
   bow_encoder_test.cpp
   bow_pyramid_test.cpp
   cache_packed_descriptors_test.cpp
+  cache_sample_patches_test.cpp
   codeword_map_test.cpp
   descriptor_cache_test.cpp
   feature_file_test.cpp

@@ -9,3 +9,5 @@ target_link_libraries(centrist PRIVATE centrist::core nlohmann_json::nlohmann_js
 target_compile_definitions(centrist PRIVATE CENTRIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 centrist_target_defaults(centrist)
 install(TARGETS centrist RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+target_sources(centrist PRIVATE cmd_encode.cpp cmd_visualize.cpp draw_sheet.cpp)  # encode, visualize (helper C)
+target_link_libraries(centrist PRIVATE centrist::codebook)  # encode, visualize (helper C)

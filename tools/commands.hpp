@@ -8,5 +8,7 @@
 namespace centrist::tools {
 
 void add_describe_command(CLI::App& app);
+void add_encode_command(CLI::App& app);
+void add_visualize_command(CLI::App& app);
 
 }  // namespace centrist::tools

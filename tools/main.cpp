@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough(false);
   add_describe_command(app);
+  add_encode_command(app);
+  add_visualize_command(app);
 
   install_interrupt_handlers();
   try {

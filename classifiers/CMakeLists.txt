@@ -26,6 +26,7 @@ centrist_target_defaults(centrist_classifiers)
 # centrist::model: the deployable Model and the training pipeline that joins
 # encoders (codebook/, core PACT) and classifiers (the lead's files).
 add_library(centrist_model
+  experiment.cpp
   model.cpp
   pipeline.cpp
 )

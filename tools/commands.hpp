@@ -8,7 +8,12 @@
 namespace centrist::tools {
 
 void add_describe_command(CLI::App& app);
+void add_codebook_command(CLI::App& app);
 void add_encode_command(CLI::App& app);
 void add_visualize_command(CLI::App& app);
+void add_train_command(CLI::App& app);
+void add_predict_command(CLI::App& app);
+void add_model_command(CLI::App& app);
+void add_experiment_command(CLI::App& app);
 
 }  // namespace centrist::tools

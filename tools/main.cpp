@@ -16,8 +16,13 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough(false);
   add_describe_command(app);
+  add_codebook_command(app);
   add_encode_command(app);
   add_visualize_command(app);
+  add_train_command(app);
+  add_predict_command(app);
+  add_model_command(app);
+  add_experiment_command(app);
 
   install_interrupt_handlers();
   try {

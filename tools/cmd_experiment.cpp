@@ -1,0 +1,228 @@
+// `centrist experiment`: the paper's 15-scene protocol (SPEC 5) for every
+// configuration of its table, with report.json, report.md and the confusion
+// matrix of the best configuration (PNG + CSV).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "classifiers/experiment.hpp"
+#include "core/atomic_file.hpp"
+#include "core/dataset.hpp"
+#include "tools/cli_common.hpp"
+#include "tools/commands.hpp"
+#include "tools/draw_confusion.hpp"
+#include "tools/terminal_progress.hpp"
+
+namespace centrist::tools {
+namespace fs = std::filesystem;
+namespace {
+
+struct ExperimentOptions {
+  std::string data;
+  std::string out = "experiment";
+  std::string configs = "all";
+  int splits = 5;
+  std::size_t train_per_class = 100;
+  std::uint64_t seed = 0;
+  // Overrides of the bag-of-words defaults (for tuning studies).
+  int words = 0;
+  double sample = 0;
+  std::string patch_norm, bow_norm, level_weights;
+  int patch_scale = 0;
+  double min_variance = -1;
+  double bow_C = 0;
+  CommonOptions common;
+};
+
+void apply_overrides(const ExperimentOptions& o, std::vector<ExperimentConfig>& configs) {
+  for (auto& c : configs) {
+    if (c.params.encoder != EncoderKind::bow) continue;
+    auto& p = c.params;
+    if (o.words > 0) p.codebook.kmeans.k = o.words;
+    if (o.sample > 0) p.codebook.sample.fraction = o.sample;
+    if (!o.patch_norm.empty()) p.codebook.sample.patch.normalization = codebook::patch_normalization_from_string(o.patch_norm);
+    if (o.patch_scale > 0) p.codebook.sample.patch.scale = o.patch_scale;
+    if (o.min_variance >= 0) p.codebook.sample.patch.min_variance = static_cast<float>(o.min_variance);
+    if (!o.bow_norm.empty()) p.bow.normalization = codebook::bow_normalization_from_string(o.bow_norm);
+    if (!o.level_weights.empty()) p.bow.weighting = codebook::level_weighting_from_string(o.level_weights);
+    if (o.bow_C > 0) {
+      auto cp = p.classifier_params();
+      if (auto* hik = std::get_if<classifiers::HikSvmParams>(&cp)) hik->C = o.bow_C;
+      p.classifier = cp;
+    }
+  }
+}
+
+std::string percent(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", 100.0 * v);
+  return buf;
+}
+
+nlohmann::json report_json(const ExperimentResult& r, const ExperimentOptions& o, const fs::path& root,
+                           const LoadedImages& images, double total_seconds) {
+  nlohmann::json j;
+  j["data"] = root.string();
+  j["images"] = images.data.images.size();
+  j["unusable_images"] = images.failures;
+  j["splits"] = r.params.splits;
+  j["train_per_class"] = r.params.train_per_class;
+  j["seed"] = r.params.seed;
+  j["split_seeds"] = r.split_seeds;
+  j["threads"] = o.common.threads;
+  j["total_seconds"] = total_seconds;
+  j["stage_seconds"] = r.stage_seconds;
+  for (const auto& c : r.configs) {
+    nlohmann::json cj;
+    cj["name"] = c.config.name;
+    cj["description"] = c.config.description;
+    cj["mean_per_class_accuracy"] = c.mean();
+    cj["stddev"] = c.stddev();
+    cj["overall_accuracy"] = c.mean_overall();
+    if (c.config.paper_rate > 0) cj["paper"] = c.config.paper_rate / 100.0;
+    const auto& p = c.config.params;
+    cj["settings"]["encoder"] = to_string(p.encoder);
+    if (p.encoder == EncoderKind::bow) {
+      cj["settings"]["words"] = p.codebook.kmeans.k;
+      cj["settings"]["codebook_kernel"] = to_string(p.codebook.kmeans.kernel);
+      cj["settings"]["sample_fraction"] = p.codebook.sample.fraction;
+      cj["settings"]["patch_normalization"] = to_string(p.codebook.sample.patch.normalization);
+      cj["settings"]["patch_scale"] = p.codebook.sample.patch.scale;
+      cj["settings"]["min_variance"] = p.codebook.sample.patch.min_variance;
+      cj["settings"]["pyramid_levels"] = p.bow.levels;
+      cj["settings"]["pyramid_normalization"] = to_string(p.bow.normalization);
+      cj["settings"]["level_weighting"] = to_string(p.bow.weighting);
+    } else {
+      cj["settings"]["levels"] = p.pact.levels;
+      cj["settings"]["components"] = p.pact.components;
+      cj["settings"]["sobel"] = p.pact.sobel;
+      cj["settings"]["block_stats"] = p.pact.block_stats;
+    }
+    cj["settings"]["classifier"] = to_string(classifiers::kind_of(p.classifier_params()));
+    for (const auto& s : c.splits) {
+      cj["splits"].push_back({{"seed", s.seed},
+                              {"mean_per_class_accuracy", s.mean_per_class_accuracy},
+                              {"overall_accuracy", s.overall_accuracy},
+                              {"per_class_accuracy", std::vector<double>(s.confusion.per_class_accuracy().data(),
+                                                                         s.confusion.per_class_accuracy().data() +
+                                                                             s.confusion.num_classes())},
+                              {"stage_seconds", s.stage_seconds}});
+    }
+    j["configurations"].push_back(cj);
+  }
+  return j;
+}
+
+std::string report_markdown(const ExperimentResult& r, const fs::path& root, double total_seconds,
+                            const std::string& best) {
+  std::ostringstream md;
+  md << "# centrist experiment\n\n";
+  md << "Data: `" << root.string() << "`, " << r.params.splits << " random splits, " << r.params.train_per_class
+     << " training images per class, seed " << r.params.seed << ".\n\n";
+  md << "| configuration | mean per-class accuracy (%) | std | overall (%) | paper |\n| --- | --- | --- | --- | --- |\n";
+  for (const auto& c : r.configs) {
+    md << "| " << c.config.name << ": " << c.config.description << " | " << percent(c.mean()) << " | "
+       << percent(c.stddev()) << " | " << percent(c.mean_overall()) << " | "
+       << (c.config.paper_rate > 0 ? std::to_string(c.config.paper_rate).substr(0, 5) : std::string("-")) << " |\n";
+  }
+  md << "\nTime per stage (s, summed over splits):";
+  for (const auto& [stage, sec] : r.stage_seconds) md << " " << stage << " " << percent(sec / 100.0);
+  md << "; total " << percent(total_seconds / 100.0) << " s.\n\n";
+  md << "Split seeds:";
+  for (auto s : r.split_seeds) md << " " << s;
+  md << "\n\nConfusion matrix of the best configuration (" << best << "): `confusion.png`, `confusion.csv`.\n";
+  return md.str();
+}
+
+void run_experiment_command(ExperimentOptions o) {
+  ThreadLimit threads(o.common.threads);
+  TerminalProgress progress(o.common.quiet);
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<ExperimentConfig> configs = standard_configs(o.configs);
+  apply_overrides(o, configs);
+  ExperimentParams params;
+  params.splits = o.splits;
+  params.train_per_class = o.train_per_class;
+  params.seed = o.seed;
+  params.validate();
+
+  const fs::path root = resolve_data_dir(o.data);
+  const core::Dataset data = core::scan_dataset(root);
+  // Fail before the long work when the output folder cannot be made.
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec) throw InputError(o.out, "cannot create output folder (" + ec.message() + ")");
+
+  LoadOptions load;
+  load.descriptors = std::any_of(configs.begin(), configs.end(), [](auto& c) { return c.params.encoder == EncoderKind::bow; });
+  load.gray = std::any_of(configs.begin(), configs.end(), [](auto& c) { return c.params.encoder == EncoderKind::pact; });
+  load.min_side = load.gray ? core::pact_min_image_side(2) : 18;
+  const LoadedImages images = load_images(data, load, core::DenseParams{}, progress);
+  for (const auto& f : images.failures) progress.note("skipped " + f);
+  const ExperimentResult result = run_experiment(images, configs, params, progress);
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::printf("\n%-16s %-58s %8s %6s %8s %7s\n", "configuration", "description", "mean %", "std", "overall", "paper");
+  for (const auto& c : result.configs) {
+    std::printf("%-16s %-58s %8s %6s %8s %7s\n", c.config.name.c_str(), c.config.description.c_str(),
+                percent(c.mean()).c_str(), percent(c.stddev()).c_str(), percent(c.mean_overall()).c_str(),
+                c.config.paper_rate > 0 ? std::to_string(c.config.paper_rate).substr(0, 5).c_str() : "-");
+  }
+  std::printf("time:");
+  for (const auto& [stage, sec] : result.stage_seconds) std::printf(" %s %.1fs", stage.c_str(), sec);
+  std::printf(", total %.1fs (%d splits)\n", total, o.splits);
+
+  // The best 15-class configuration gets the confusion matrix.
+  const ConfigResult* best = nullptr;
+  for (const auto& c : result.configs)
+    if (!c.config.indoor_outdoor && (!best || c.mean() > best->mean())) best = &c;
+  if (!best) best = &result.configs.front();
+  const fs::path out(o.out);
+  core::write_file_atomically(out / "report.json", report_json(result, o, root, images, total).dump(2) + "\n");
+  core::write_file_atomically(out / "report.md", report_markdown(result, root, total, best->config.name));
+  const classifiers::ConfusionMatrix cm = best->total_confusion();
+  cv::Mat1d counts(cm.num_classes(), cm.num_classes());
+  for (int r = 0; r < cm.num_classes(); ++r)
+    for (int c = 0; c < cm.num_classes(); ++c) counts(r, c) = static_cast<double>(cm.count(r, c));
+  std::vector<unsigned char> png;
+  cv::imencode(".png", draw_confusion_matrix(counts, best->class_names,
+                                             best->config.name + ": mean per-class accuracy " + percent(best->mean()) +
+                                                 "% over " + std::to_string(o.splits) + " splits"),
+               png);
+  core::write_file_atomically(out / "confusion.png", std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+  core::write_file_atomically(out / "confusion.csv", confusion_matrix_csv(counts, best->class_names));
+  std::printf("wrote %s/{report.json,report.md,confusion.png,confusion.csv}\n", o.out.c_str());
+}
+
+}  // namespace
+
+void add_experiment_command(CLI::App& app) {
+  auto o = std::make_shared<ExperimentOptions>();
+  CLI::App* cmd = app.add_subcommand("experiment", "run the paper's evaluation protocol (random splits) and report accuracies");
+  cmd->add_option("--data", o->data, "dataset folder (default ../shared/datasets/scene15)");
+  cmd->add_option("--out,-o", o->out, "folder for report.json, report.md, confusion.png/csv")->capture_default_str();
+  cmd->add_option("--encoder,--configs", o->configs,
+                  "bow, pact, all, or a comma-separated list of bow-euclidean, bow-hik, pact-rbf, pact-linear, "
+                  "pact-1nn, pact-l0, pact-sobel, indoor-outdoor")
+      ->capture_default_str();
+  cmd->add_option("--splits", o->splits, "random splits")->check(CLI::Range(1, 100))->capture_default_str();
+  cmd->add_option("--train-per-class", o->train_per_class, "training images per class")->check(CLI::Range(1, 100000))->capture_default_str();
+  cmd->add_option("--seed", o->seed, "seed of the splits and of everything random")->capture_default_str();
+  cmd->add_option("--words,-k", o->words, "override: codebook size (bow)")->check(CLI::Range(2, 100000));
+  cmd->add_option("--sample", o->sample, "override: fraction of training patches clustered (bow)")->check(CLI::Range(1e-6, 1.0));
+  cmd->add_option("--patch-norm", o->patch_norm, "override: none, l1 or sqrt (bow)")->check(CLI::IsMember({"none", "l1", "sqrt"}));
+  cmd->add_option("--patch-scale", o->patch_scale, "override: patch histogram total (bow)")->check(CLI::Range(1, 4096));
+  cmd->add_option("--min-variance", o->min_variance, "override: low-variance patch threshold (bow)")->check(CLI::Range(0.0, 1e9));
+  cmd->add_option("--bow-norm", o->bow_norm, "override: none, block, level or global")->check(CLI::IsMember({"none", "block", "level", "global"}));
+  cmd->add_option("--level-weights", o->level_weights, "override: uniform, spm or power2")->check(CLI::IsMember({"uniform", "spm", "power2"}));
+  cmd->add_option("--bow-C", o->bow_C, "override: C of the HIK SVM")->check(CLI::Range(1e-9, 1e9));
+  add_common_options(*cmd, o->common);
+  cmd->callback([o] { run_experiment_command(*o); });
+}
+
+}  // namespace centrist::tools

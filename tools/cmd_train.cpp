@@ -1,0 +1,99 @@
+// `centrist train`: the whole pipeline on a dataset (descriptors, codebook or
+// PCA, encoding, classifier) into one model file.
+#include <chrono>
+#include <cstdio>
+
+#include "classifiers/metrics.hpp"
+#include "core/dataset.hpp"
+#include "tools/cli_common.hpp"
+#include "tools/commands.hpp"
+#include "tools/pipeline_options.hpp"
+#include "tools/terminal_progress.hpp"
+
+namespace centrist::tools {
+namespace {
+
+struct TrainOptions {
+  std::string data;
+  std::string out;
+  std::size_t train_per_class = 0;
+  std::string archive = "binary";
+  PipelineOptions pipeline;
+  CommonOptions common;
+};
+
+void run_train(const TrainOptions& o) {
+  ThreadLimit threads(o.common.threads);
+  TerminalProgress progress(o.common.quiet);
+  const TrainParams params = to_train_params(o.pipeline);
+  const core::ArchiveFormat archive = core::archive_format_from_string(o.archive);
+  const auto start = std::chrono::steady_clock::now();
+  const auto root = resolve_data_dir(o.data);
+  const core::Dataset data = core::scan_dataset(root);
+  if (data.class_names.size() < 2) {
+    throw InputError(root, "only one class folder ('" + data.class_names[0] + "'): a classifier needs at least two");
+  }
+  std::vector<std::size_t> train, held_out;
+  if (o.train_per_class > 0) {
+    const core::Split split = core::random_split(data, o.train_per_class, params.seed);
+    train = split.train;
+    held_out = split.test;
+  } else {
+    for (std::size_t i = 0; i < data.images.size(); ++i) train.push_back(i);
+  }
+  LoadOptions load;
+  load.descriptors = params.encoder == EncoderKind::bow;
+  load.gray = params.encoder == EncoderKind::pact;
+  load.min_side = params.encoder == EncoderKind::pact ? core::pact_min_image_side(params.pact.levels) : 18;
+  const LoadedImages images = load_images(data, load, params.codebook.sample.dense, progress);
+  for (const auto& failure : images.failures) progress.note("skipped " + failure);
+
+  ModelProvenance provenance;
+  provenance.data_path = std::filesystem::absolute(root).string();
+  provenance.train_per_class = o.train_per_class;
+  const Model model = train_model(images, train, params, provenance, progress);
+  model.save(o.out, archive);
+
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("trained %s model on %llu images of %d classes -> %s\n", to_string(model.encoder()).c_str(),
+              static_cast<unsigned long long>(model.provenance().training_images), model.num_classes(), o.out.c_str());
+  std::printf("training mean per-class accuracy %.2f%%\n", 100.0 * model.provenance().training_accuracy);
+  if (!held_out.empty()) {
+    const std::vector<std::size_t> test = images.usable_only(held_out);
+    RowMatrixXf X;
+    if (model.encoder() == EncoderKind::bow) {
+      std::vector<std::size_t> rows;
+      for (std::size_t i : test) rows.push_back(images.packed_index[i]);
+      X = select_rows(bow_features(*model.bow(), images, progress), rows);
+    } else {
+      X = pact_features(*model.pact(), images, test, progress);
+    }
+    std::vector<int> truth;
+    for (std::size_t i : test) truth.push_back(images.data.images[i].label);
+    const classifiers::ConfusionMatrix cm(truth, model.classifier().get().predict_all(X), model.num_classes());
+    std::printf("held-out images (%zu): mean per-class accuracy %.2f%%, overall %.2f%%\n", test.size(),
+                100.0 * cm.mean_per_class_accuracy(), 100.0 * cm.overall_accuracy());
+  }
+  std::printf("time:");
+  for (const auto& [stage, seconds] : model.provenance().stage_seconds) std::printf(" %s %.2fs", stage.c_str(), seconds);
+  std::printf(", total %.2fs\n", total);
+}
+
+}  // namespace
+
+void add_train_command(CLI::App& app) {
+  auto o = std::make_shared<TrainOptions>();
+  CLI::App* cmd = app.add_subcommand("train", "train a model (encoder + classifier) on a dataset and save it");
+  cmd->add_option("--data", o->data, "dataset folder, one sub-folder per class (default ../shared/datasets/scene15)");
+  cmd->add_option("--out,-o", o->out, "model file to write")->required();
+  cmd->add_option("--train-per-class", o->train_per_class,
+                  "train on this many random images per class and report accuracy on the rest (0: train on all)")
+      ->capture_default_str();
+  cmd->add_option("--archive", o->archive, "model archive: binary, text or xml (for inspection)")
+      ->check(CLI::IsMember({"binary", "text", "xml"}))->capture_default_str();
+  add_pipeline_options(*cmd, o->pipeline);
+  add_common_options(*cmd, o->common);
+  cmd->callback([o] { run_train(*o); });
+}
+
+}  // namespace centrist::tools

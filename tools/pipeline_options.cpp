@@ -1,0 +1,85 @@
+#include "tools/pipeline_options.hpp"
+
+#include <type_traits>
+#include <variant>
+
+namespace centrist::tools {
+
+void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
+  c.add_option("--encoder", o.encoder, "bow (bag of visual words) or pact (spatial PACT)")
+      ->check(CLI::IsMember({"bow", "pact"}))->capture_default_str();
+  c.add_option("--words,-k", o.words, "codebook size K (bow)")->check(CLI::Range(2, 100000))->capture_default_str();
+  c.add_option("--kernel", o.kernel, "codebook k-means space: euclidean (the paper) or hik (Wu, Tan & Rehg 2009)")
+      ->check(CLI::IsMember({"euclidean", "hik"}))->capture_default_str();
+  c.add_option("--sample", o.sample, "fraction of each training image's patches clustered (bow)")
+      ->check(CLI::Range(1e-6, 1.0))->capture_default_str();
+  c.add_option("--patch", o.patch, "patch side in pixels (bow)")->check(CLI::Range(2, 16))->capture_default_str();
+  c.add_option("--step", o.step, "patch grid step in pixels (bow)")->check(CLI::Range(1, 256))->capture_default_str();
+  c.add_option("--patch-norm", o.patch_norm, "patch histogram preprocessing: none, l1 or sqrt (default l1)")
+      ->check(CLI::IsMember({"none", "l1", "sqrt"}));
+  c.add_option("--patch-scale", o.patch_scale, "integer total of a normalised patch histogram (default 128)")
+      ->check(CLI::Range(1, 4096));
+  c.add_option("--min-variance", o.min_variance, "leave out patches whose pixel variance is below (default 5; 0 keeps all)")
+      ->check(CLI::Range(0.0, 1e9));
+  c.add_option("--levels", o.levels, "spatial pyramid levels 0..L (L = 2: 31 blocks)")->check(CLI::Range(0, 3))->capture_default_str();
+  c.add_option("--bow-norm", o.bow_norm, "pyramid normalisation: none, block, level or global (default level)")
+      ->check(CLI::IsMember({"none", "block", "level", "global"}));
+  c.add_option("--level-weights", o.level_weights, "pyramid level weights: uniform, spm or power2 (default spm)")
+      ->check(CLI::IsMember({"uniform", "spm", "power2"}));
+  c.add_option("--assign", o.assign, "nearest-codeword search: exact or flann (approximate, for large K)")
+      ->check(CLI::IsMember({"exact", "flann"}))->capture_default_str();
+  c.add_flag("--sobel", o.sobel, "pact: also describe the Sobel magnitude image (paper: +1.9 points)");
+  c.add_option("--components", o.components, "pact: PCA components per block")->check(CLI::Range(1, 253))->capture_default_str();
+  c.add_option("--classifier", o.classifier,
+               "hik-svm, kernel-svm (RBF), linear-svm or 1nn (default: hik-svm for bow, kernel-svm for pact)")
+      ->check(CLI::IsMember({"hik-svm", "kernel-svm", "linear-svm", "1nn"}));
+  c.add_option("--C", o.C, "SVM cost C (default: the classifier's: HIK 1, RBF 8, linear 2^-5)")->check(CLI::Range(1e-9, 1e9));
+  c.add_option("--gamma", o.gamma, "RBF gamma (default 2^-7 on [-1, 1]-scaled features)")->check(CLI::Range(1e-12, 1e6));
+  c.add_option("--seed", o.seed, "random seed (splits, patch sample, k-means)")->capture_default_str();
+}
+
+TrainParams to_train_params(const PipelineOptions& o) {
+  TrainParams p;
+  p.encoder = encoder_kind_from_string(o.encoder);
+  p.seed = o.seed;
+  auto& sample = p.codebook.sample;
+  sample.dense.patch_size = o.patch;
+  sample.dense.step = o.step;
+  sample.fraction = o.sample;
+  if (!o.patch_norm.empty()) sample.patch.normalization = codebook::patch_normalization_from_string(o.patch_norm);
+  if (o.patch_scale > 0) sample.patch.scale = o.patch_scale;
+  if (o.min_variance >= 0) sample.patch.min_variance = static_cast<float>(o.min_variance);
+  p.codebook.kmeans.k = o.words;
+  p.codebook.kmeans.kernel = codebook::codebook_kernel_from_string(o.kernel);
+  p.bow.levels = o.levels;
+  if (!o.bow_norm.empty()) p.bow.normalization = codebook::bow_normalization_from_string(o.bow_norm);
+  if (!o.level_weights.empty()) p.bow.weighting = codebook::level_weighting_from_string(o.level_weights);
+  p.assign.method = codebook::assign_method_from_string(o.assign);
+  p.pact.levels = o.levels;
+  p.pact.sobel = o.sobel;
+  p.pact.components = o.components;
+
+  classifiers::ClassifierParams cp =
+      o.classifier.empty() ? default_classifier(p.encoder)
+                           : classifiers::default_params(classifiers::classifier_kind_from_string(o.classifier));
+  std::visit(
+      [&](auto& params) {
+        using T = std::decay_t<decltype(params)>;
+        if constexpr (requires { params.C; }) {
+          if (o.C > 0) params.C = o.C;
+        }
+        if constexpr (std::is_same_v<T, classifiers::KernelSvmParams>) {
+          if (o.gamma > 0) params.kernel.gamma = o.gamma;
+        }
+        if constexpr (std::is_same_v<T, classifiers::NearestNeighborParams>) {
+          // The paper's 1-NN uses PACT without the block statistics.
+          p.pact.block_stats = false;
+        }
+      },
+      cp);
+  p.classifier = cp;
+  p.validate();
+  return p;
+}
+
+}  // namespace centrist::tools

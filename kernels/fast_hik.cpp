@@ -9,6 +9,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/simd.hpp"
+
 namespace centrist::kernels {
 namespace {
 
@@ -140,35 +142,77 @@ HikSumEvaluator::HikSumEvaluator(const SparseRows& X, const RowMatrixXd& A) {
     for (std::size_t m = 0; m < M; ++m) constant_[m] += h0[d * M + m];
 }
 
-void HikSumEvaluator::evaluate(const float* q, double* out) const noexcept {
+namespace {
+
+// Adds row[m] + s * row[M + m] to out[m]: element-wise over m (no reduction),
+// so every instruction-set clone gives the same bits (-ffp-contract=off).
+CENTRIST_MULTIVERSION
+void add_rows(const double* const* rows, const double* s, std::size_t count, std::size_t M, double* out) noexcept {
+  for (std::size_t r = 0; r < count; ++r) {
+    const double* row = rows[r];
+    const double v = s[r];
+    for (std::size_t m = 0; m < M; ++m) out[m] += row[m] + v * row[M + m];
+  }
+}
+
+}  // namespace
+
+// The table rows a query touches are scattered over megabytes: the loop
+// finds the rows of a chunk of non-zero dimensions first (binary searches in
+// the small value lists, which stay in cache) and prefetches them, then adds
+// them in dimension order, so that the memory accesses overlap.
+template <typename NextNonZero>
+void HikSumEvaluator::accumulate(NextNonZero&& next, double* out) const noexcept {
+  constexpr std::size_t kChunk = 64;
   const std::size_t M = outputs_;
   for (std::size_t m = 0; m < M; ++m) out[m] = constant_[m];
-  for (std::size_t d = 0; d < dimension_; ++d) {
-    const float s = q[d];
-    if (s == 0.0f) continue;
-    const float* u = values_.data() + value_start_[d];
-    const float* u_end = values_.data() + value_start_[d + 1];
-    const auto k = static_cast<std::size_t>(std::lower_bound(u, u_end, s) - u);
-    const double* row = table_.data() + (row_start_[d] + k) * 2 * M;
-    const double sd = s;
-    for (std::size_t m = 0; m < M; ++m) out[m] += row[m] + sd * row[M + m];
+  const double* rows[kChunk];
+  double s[kChunk];
+  bool more = true;
+  while (more) {
+    std::size_t count = 0;
+    std::size_t d = 0;
+    float v = 0.0f;
+    while (count < kChunk && (more = next(d, v))) {
+      const float* u = values_.data() + value_start_[d];
+      const float* u_end = values_.data() + value_start_[d + 1];
+      const auto k = static_cast<std::size_t>(std::lower_bound(u, u_end, v) - u);
+      const double* row = table_.data() + (row_start_[d] + k) * 2 * M;
+      // Every cache line of the row (2M doubles).
+      for (std::size_t o = 0; o < 2 * M; o += 8) __builtin_prefetch(row + o);
+      __builtin_prefetch(row + 2 * M - 1);
+      rows[count] = row;
+      s[count] = v;
+      ++count;
+    }
+    add_rows(rows, s, count, M, out);
   }
+}
+
+void HikSumEvaluator::evaluate(const float* q, double* out) const noexcept {
+  std::size_t next_d = 0;
+  accumulate(
+      [&](std::size_t& d, float& v) {
+        while (next_d < dimension_ && q[next_d] == 0.0f) ++next_d;
+        if (next_d >= dimension_) return false;
+        d = next_d;
+        v = q[next_d++];
+        return true;
+      },
+      out);
 }
 
 void HikSumEvaluator::evaluate_sparse(const std::uint32_t* indices, const float* values, std::size_t nnz,
                                       double* out) const noexcept {
-  const std::size_t M = outputs_;
-  for (std::size_t m = 0; m < M; ++m) out[m] = constant_[m];
-  for (std::size_t e = 0; e < nnz; ++e) {
-    const std::size_t d = indices[e];
-    const float s = values[e];
-    const float* u = values_.data() + value_start_[d];
-    const float* u_end = values_.data() + value_start_[d + 1];
-    const auto k = static_cast<std::size_t>(std::lower_bound(u, u_end, s) - u);
-    const double* row = table_.data() + (row_start_[d] + k) * 2 * M;
-    const double sd = s;
-    for (std::size_t m = 0; m < M; ++m) out[m] += row[m] + sd * row[M + m];
-  }
+  std::size_t e = 0;
+  accumulate(
+      [&](std::size_t& d, float& v) {
+        if (e >= nnz) return false;
+        d = indices[e];
+        v = values[e++];
+        return true;
+      },
+      out);
 }
 
 double HikSumEvaluator::dimension_term(std::size_t d, std::size_t m, double s) const noexcept {

@@ -69,6 +69,9 @@ class HikSumEvaluator {
   std::size_t memory_bytes() const noexcept;
 
  private:
+  template <typename NextNonZero>
+  void accumulate(NextNonZero&& next, double* out) const noexcept;
+
   std::size_t dimension_ = 0;
   std::size_t outputs_ = 0;
   std::vector<std::size_t> value_start_;  // d + 1 offsets into values_

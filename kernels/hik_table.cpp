@@ -95,32 +95,54 @@ HikSumTable::HikSumTable(const HikSumEvaluator& exact, int knots) : outputs_(exa
     for (std::size_t m = 0; m < M; ++m) max_bound_[m] += bound_[d * M + m];
 }
 
+// As HikSumEvaluator::evaluate: locate and prefetch the rows of a chunk of
+// non-zero dimensions, then add them in dimension order.
 void HikSumTable::evaluate(const float* q, double* out) const noexcept {
+  constexpr std::size_t kChunk = 64;
   const std::size_t M = outputs_;
   for (std::size_t m = 0; m < M; ++m) out[m] = constant_[m];
-  for (std::size_t d = 0; d < dims_.size(); ++d) {
-    const float s = q[d];
-    if (s == 0.0f) continue;
-    const Dimension& dim = dims_[d];
-    const float* T = table_.data() + dim.row * M;
-    if (s <= dim.lo) {
-      // Below the smallest value h is linear with the full slope.
-      const double ds = static_cast<double>(s) - static_cast<double>(dim.lo);
-      const double* sl = slope_below_.data() + d * M;
-      for (std::size_t m = 0; m < M; ++m) out[m] += static_cast<double>(T[m]) + ds * sl[m];
-    } else if (s >= dim.hi) {
-      const float* last = T + (dim.count - 1) * M;
-      for (std::size_t m = 0; m < M; ++m) out[m] += static_cast<double>(last[m]);
-    } else {
-      const double t = (static_cast<double>(s) - static_cast<double>(dim.lo)) * dim.inv_step;
-      std::size_t k = static_cast<std::size_t>(t);
-      if (k + 1 >= dim.count) k = dim.count - 2;
-      const double f = t - static_cast<double>(k);
-      const float* a = T + k * M;
-      const float* b = a + M;
-      for (std::size_t m = 0; m < M; ++m) {
-        const double va = a[m];
-        out[m] += va + f * (static_cast<double>(b[m]) - va);
+  struct Step {
+    const float* a;     // first row (knot k, or the end point)
+    const double* sl;   // slope below the range, or nullptr
+    double f;           // interpolation weight of the next row, or q - lo below the range
+  };
+  Step steps[kChunk];
+  std::size_t d = 0;
+  const std::size_t D = dims_.size();
+  while (d < D) {
+    std::size_t count = 0;
+    for (; d < D && count < kChunk; ++d) {
+      const float s = q[d];
+      if (s == 0.0f) continue;
+      const Dimension& dim = dims_[d];
+      const float* T = table_.data() + dim.row * M;
+      Step& st = steps[count++];
+      if (s <= dim.lo) {
+        // Below the smallest value h is linear with the full slope.
+        st = {T, slope_below_.data() + d * M, static_cast<double>(s) - static_cast<double>(dim.lo)};
+      } else if (s >= dim.hi) {
+        st = {T + (dim.count - 1) * M, nullptr, 0.0};
+      } else {
+        const double t = (static_cast<double>(s) - static_cast<double>(dim.lo)) * dim.inv_step;
+        std::size_t k = static_cast<std::size_t>(t);
+        if (k + 1 >= dim.count) k = dim.count - 2;
+        st = {T + k * M, nullptr, t - static_cast<double>(k)};
+      }
+      __builtin_prefetch(st.a);
+      __builtin_prefetch(st.a + 2 * M - 1);
+    }
+    for (std::size_t c = 0; c < count; ++c) {
+      const Step& st = steps[c];
+      if (st.sl != nullptr) {
+        for (std::size_t m = 0; m < M; ++m) out[m] += static_cast<double>(st.a[m]) + st.f * st.sl[m];
+      } else if (st.f == 0.0) {
+        for (std::size_t m = 0; m < M; ++m) out[m] += static_cast<double>(st.a[m]);
+      } else {
+        const float* b = st.a + M;
+        for (std::size_t m = 0; m < M; ++m) {
+          const double va = st.a[m];
+          out[m] += va + st.f * (static_cast<double>(b[m]) - va);
+        }
       }
     }
   }

@@ -133,16 +133,40 @@ void hik_self_sums(const std::uint32_t* counts, const std::uint32_t* table, int 
   }
 }
 
-int argmin(const double* score, int k) {
-  int best = 0;
-  double best_score = score[0];
-  for (int j = 1; j < k; ++j) {
-    if (score[j] < best_score) {
-      best_score = score[j];
-      best = j;
-    }
+CENTRIST_MULTIVERSION
+std::uint32_t dense_dot_u16(const std::uint16_t* x, const std::uint16_t* c) {
+  std::uint32_t s = 0;
+  for (int d = 0; d < 256; ++d) s += static_cast<std::uint32_t>(x[d]) * c[d];
+  return s;
+}
+
+CENTRIST_MULTIVERSION
+std::uint32_t dense_min_sum_u16(const std::uint16_t* x, const std::uint16_t* c) {
+  std::uint32_t s = 0;
+  for (int d = 0; d < 256; ++d) s += x[d] < c[d] ? x[d] : c[d];
+  return s;
+}
+
+double min_value(const double* v, int n) {
+  // Four independent chains (the compiler does not reorder double min).
+  double m0 = v[0], m1 = v[0], m2 = v[0], m3 = v[0];
+  int j = 0;
+  for (; j + 4 <= n; j += 4) {
+    m0 = v[j] < m0 ? v[j] : m0;
+    m1 = v[j + 1] < m1 ? v[j + 1] : m1;
+    m2 = v[j + 2] < m2 ? v[j + 2] : m2;
+    m3 = v[j + 3] < m3 ? v[j + 3] : m3;
   }
-  return best;
+  for (; j < n; ++j) m0 = v[j] < m0 ? v[j] : m0;
+  m0 = m1 < m0 ? m1 : m0;
+  m2 = m3 < m2 ? m3 : m2;
+  return m2 < m0 ? m2 : m0;
+}
+
+int first_equal(const double* v, int n, double m) {
+  int j = 0;
+  while (j < n && !(v[j] == m)) ++j;
+  return j;
 }
 
 }  // namespace centrist::codebook::detail

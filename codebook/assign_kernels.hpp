@@ -47,9 +47,6 @@ void hik_tables_from_counts(const std::uint32_t* counts, int stride_v, int kpad,
 /// b[k] = sum_{d, v} counts[d][v][k] * table[d][v][k] = sum_{i, i' in k} k(x_i, x_i').
 void hik_self_sums(const std::uint32_t* counts, const std::uint32_t* table, int stride_v, int kpad, std::uint64_t* b);
 
-/// Index of the smallest of score[0..k) (the first on ties).
-int argmin(const double* score, int k);
-
 /// HIK feature-space squared distance of a point with self-similarity kxx
 /// to a cluster of n members, given a = sum_{i in j} k(x, x_i),
 /// c = b / n with b = sum_{i,i' in j} k(x_i, x_i'), and inv_n = 1 / n:
@@ -58,10 +55,25 @@ int argmin(const double* score, int k);
 /// and tests compare the same numbers.
 inline double hik_distance2(double kxx, double a, double c, double inv_n) { return kxx + (c - 2.0 * a) * inv_n; }
 
-/// Euclidean squared distance in units of 4^-frac_bits, exact for exact
-/// integers below 2^53: xx4 = 4^F ||x||^2, dot = x.q, qq = ||q||^2.
-inline double euclid_distance2_scaled(double xx4, double dot, double qq, int frac_bits) {
-  return xx4 - std::ldexp(dot, frac_bits + 1) + qq;
+/// Euclidean squared distance in units of 4^-F, exact for exact integers
+/// below 2^53: xx4 = 4^F ||x||^2, dot = x.q, qq = ||q||^2, two_f = 2^(F+1).
+inline double euclid_distance2_scaled(double xx4, double dot, double qq, double two_f) {
+  return xx4 - dot * two_f + qq;
 }
+
+/// sum_d x[d] * c[d] over 256 dense values (the caller keeps values <= 2048
+/// so that the uint32 sum cannot overflow).
+std::uint32_t dense_dot_u16(const std::uint16_t* x, const std::uint16_t* c);
+/// sum_d min(x[d], c[d]) over 256 dense values.
+std::uint32_t dense_min_sum_u16(const std::uint16_t* x, const std::uint16_t* c);
+
+/// Smallest of v[0..n), n >= 1 (min is exact, so any order gives the same value).
+double min_value(const double* v, int n);
+
+/// Index of the first of v[0..n) equal to m (n if none).
+int first_equal(const double* v, int n, double m);
+
+/// Index of the smallest of score[0..k) (the first on ties).
+inline int argmin(const double* score, int k) { return first_equal(score, k, min_value(score, k)); }
 
 }  // namespace centrist::codebook::detail

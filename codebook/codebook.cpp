@@ -50,6 +50,8 @@ struct AssignEngine {
   std::vector<std::int32_t> q;
   std::vector<double> qq;
   int frac_bits = 0;
+  double two_f = 2.0;   // 2^(F+1)
+  double four_f = 1.0;  // 4^F
   double q_max = 0;
   // hik: tables 256 x stride_v x kpad, c_j = b_j / n_j, inv_n_j = 1 / n_j.
   int stride_v = 0;
@@ -71,8 +73,7 @@ struct AssignEngine {
         dot += static_cast<double>(v[t]) * row[b[t]];
         xx += static_cast<double>(v[t]) * v[t];
       }
-      return euclid_distance2_scaled(std::ldexp(xx, 2 * frac_bits), dot, qq[static_cast<std::size_t>(j)], frac_bits) /
-             std::ldexp(1.0, 2 * frac_bits);
+      return euclid_distance2_scaled(xx * four_f, dot, qq[static_cast<std::size_t>(j)], two_f) / four_f;
     }
     std::uint64_t a = 0, kxx = 0;
     for (int t = 0; t < z; ++t) {
@@ -94,13 +95,13 @@ struct AssignEngine {
     if (kernel == CodebookKernel::euclidean) {
       if (static_cast<double>(sum) * q_max < 16777216.0) {
         dot_float(b, v, z, qt.data(), kpad, facc);
-        for (int j = 0; j < k; ++j) dist[j] = euclid_distance2_scaled(0.0, facc[j], qq[static_cast<std::size_t>(j)], frac_bits);
+        for (int j = 0; j < k; ++j) dist[j] = euclid_distance2_scaled(0.0, facc[j], qq[static_cast<std::size_t>(j)], two_f);
       } else {  // too large for exact float sums: exact in double, slowly
         for (int j = 0; j < k; ++j) {
           double dot = 0;
           const std::int32_t* row = q.data() + static_cast<std::ptrdiff_t>(j) * kPatchDims;
           for (int t = 0; t < z; ++t) dot += static_cast<double>(v[t]) * row[b[t]];
-          dist[j] = euclid_distance2_scaled(0.0, dot, qq[static_cast<std::size_t>(j)], frac_bits);
+          dist[j] = euclid_distance2_scaled(0.0, dot, qq[static_cast<std::size_t>(j)], two_f);
         }
       }
       return;
@@ -304,6 +305,8 @@ void Codebook::finish() {
     if (quantised_.size() != K * kPatchDims || frac_bits_ < 0 || frac_bits_ > 16)
       throw std::runtime_error("euclidean codebook with inconsistent quantised centres");
     e->frac_bits = frac_bits_;
+    e->two_f = std::ldexp(1.0, frac_bits_ + 1);
+    e->four_f = std::ldexp(1.0, 2 * frac_bits_);
     e->q = quantised_;
     e->qt.assign(kPatchDims * kpad, 0.0f);
     e->qq.assign(K, 0.0);

@@ -26,7 +26,9 @@ void KMeansParams::validate() const {
 
 namespace {
 
+using detail::first_equal;
 using detail::kLanes;
+using detail::min_value;
 using detail::SlotLayout;
 
 constexpr std::size_t kGrain = 512;
@@ -109,45 +111,37 @@ KMeansResult run(const PatchSet& data, const KMeansParams& params, Space& space,
     // Assignment step: every point independently (thread-count independent).
     parallel_blocks(n, [&](std::size_t begin, std::size_t end) {
       auto scratch = space.scratch();
-      std::vector<double> dist(static_cast<std::size_t>(layout.kpad));
-      std::vector<double> gmin(GG), gsecond(GG);
-      std::vector<int> garg(GG);
+      std::vector<double> dist(static_cast<std::size_t>(layout.kpad));  // squared distances by slot
+      std::vector<double> gmin(GG);
       std::vector<std::uint8_t> computed(GG);
       std::uint64_t evals = 0;
       for (std::size_t i = begin; i < end; ++i) {
         const int a = label[i];
         float* lb = bounds ? lower.data() + i * GG : nullptr;
+        // The best centre found and its squared distance.
         int best = -1;
-        double best_d2 = inf;
-        std::fill(computed.begin(), computed.end(), 0);
-        if (!bounds || fresh[i]) {
+        double best_d2 = inf, d2a = inf;
+        // Looks at group g's computed distances.
+        auto consider = [&](int g) {
+          const double* d = dist.data() + static_cast<std::size_t>(g) * kLanes;
+          const double m = min_value(d, kLanes);
+          gmin[static_cast<std::size_t>(g)] = m;
+          if (m > best_d2) return;
+          // Slots of a group hold ascending centre indices: the first equal is the lowest.
+          const int j = layout.centre_of_slot[static_cast<std::size_t>(g * kLanes + first_equal(d, kLanes, m))];
+          if (m < best_d2 || j < best) {
+            best_d2 = m;
+            best = j;
+          }
+        };
+        auto compute_all = [&] {
           space.all(i, scratch, dist.data());
           evals += KK;
           std::fill(computed.begin(), computed.end(), 1);
-          for (int g = 0; g < G; ++g) {
-            double m1 = inf, m2 = inf;
-            int arg = -1;
-            for (int t = 0; t < kLanes; ++t) {
-              const int slot = g * kLanes + t;
-              const int j = layout.centre_of_slot[static_cast<std::size_t>(slot)];
-              if (j < 0) continue;
-              const double d = dist[static_cast<std::size_t>(slot)];
-              if (d < m1 || (d == m1 && j < arg)) {
-                m2 = m1;
-                m1 = d;
-                arg = j;
-              } else if (d < m2) {
-                m2 = d;
-              }
-              if (d < best_d2 || (d == best_d2 && j < best)) {
-                best_d2 = d;
-                best = j;
-              }
-            }
-            gmin[static_cast<std::size_t>(g)] = m1;
-            gsecond[static_cast<std::size_t>(g)] = m2;
-            garg[static_cast<std::size_t>(g)] = arg;
-          }
+          for (int g = 0; g < G; ++g) consider(g);
+        };
+        if (!bounds || fresh[i]) {
+          compute_all();
         } else {
           // Global filter.
           double u = round_up(upper[i] + movement[static_cast<std::size_t>(a)]);
@@ -161,7 +155,7 @@ KMeansResult run(const PatchSet& data, const KMeansParams& params, Space& space,
             next[i] = a;
             continue;
           }
-          const double d2a = space.one(i, a);
+          d2a = space.one(i, a);
           ++evals;
           u = round_up(std::sqrt(d2a + eps2));
           upper[i] = u;
@@ -169,44 +163,35 @@ KMeansResult run(const PatchSet& data, const KMeansParams& params, Space& space,
             next[i] = a;
             continue;
           }
-          // Group filter: groups whose bound exceeds the best distance so far are skipped.
+          // Group filter: groups whose bound exceeds the best distance so far
+          // are skipped. When most groups must be looked at, one pass over all
+          // centres is cheaper (its loop is blocked 4 groups at a time).
+          int open = 0;
+          for (std::size_t g = 0; g < GG; ++g) open += static_cast<double>(lb[g]) <= u;
           best = a;
           best_d2 = d2a;
           double best_u = u;
-          for (int g = 0; g < G; ++g) {
-            const auto gi = static_cast<std::size_t>(g);
-            if (static_cast<double>(lb[gi]) > best_u) continue;
-            space.group(i, g, dist.data());
-            evals += kLanes;
-            computed[gi] = 1;
-            double m1 = inf, m2 = inf;
-            int arg = -1;
-            for (int t = 0; t < kLanes; ++t) {
-              const int j = layout.centre_of_slot[static_cast<std::size_t>(g * kLanes + t)];
-              if (j < 0) continue;
-              const double d = dist[static_cast<std::size_t>(t)];
-              if (d < m1 || (d == m1 && j < arg)) {
-                m2 = m1;
-                m1 = d;
-                arg = j;
-              } else if (d < m2) {
-                m2 = d;
-              }
-              if (d < best_d2 || (d == best_d2 && j < best)) {
-                best_d2 = d;
-                best = j;
-                best_u = round_up(std::sqrt(best_d2 + eps2));
-              }
+          std::fill(computed.begin(), computed.end(), 0);
+          if (2 * open > G) {
+            best = -1;
+            best_d2 = inf;
+            compute_all();
+          } else {
+            for (int g = 0; g < G; ++g) {
+              const auto gi = static_cast<std::size_t>(g);
+              if (static_cast<double>(lb[gi]) > best_u) continue;
+              space.group(i, g, dist.data() + gi * kLanes);
+              evals += kLanes;
+              computed[gi] = 1;
+              const double before = best_d2;
+              consider(g);
+              if (best_d2 < before) best_u = round_up(std::sqrt(best_d2 + eps2));
             }
-            gmin[gi] = m1;
-            gsecond[gi] = m2;
-            garg[gi] = arg;
           }
           // The old centre now counts in its group's bound.
           if (best != a) {
             const auto ga = static_cast<std::size_t>(layout.group_of(a));
-            if (!computed[ga])
-              lb[ga] = std::min(lb[ga], round_down_float(std::sqrt(std::max(0.0, d2a - eps2))));
+            if (!computed[ga]) lb[ga] = std::min(lb[ga], round_down_float(std::sqrt(std::max(0.0, d2a - eps2))));
           }
         }
         next[i] = best;
@@ -215,7 +200,15 @@ KMeansResult run(const PatchSet& data, const KMeansParams& params, Space& space,
           upper[i] = round_up(std::sqrt(best_d2 + eps2));
           for (std::size_t g = 0; g < GG; ++g) {
             if (!computed[g]) continue;
-            const double m = garg[g] == best ? gsecond[g] : gmin[g];
+            double m = gmin[g];
+            if (static_cast<int>(g) == layout.group_of(best)) {
+              // The best centre's group: the smallest distance of the others.
+              const double* d = dist.data() + g * kLanes;
+              const int slot = layout.slot_of[static_cast<std::size_t>(best)] - static_cast<int>(g) * kLanes;
+              const double left = slot > 0 ? min_value(d, slot) : inf;
+              const double right = slot + 1 < kLanes ? min_value(d + slot + 1, kLanes - slot - 1) : inf;
+              m = std::min(left, right);
+            }
             lb[g] = m == inf ? std::numeric_limits<float>::infinity() : round_down_float(std::sqrt(std::max(0.0, m - eps2)));
           }
         }
@@ -301,7 +294,7 @@ std::vector<std::size_t> kmeanspp_seeds(const PatchSet& data, int k, CodebookKer
   if (n < static_cast<std::size_t>(k))
     throw std::invalid_argument("kmeanspp_seeds: " + std::to_string(n) + " patches cannot make " + std::to_string(k) +
                                 " clusters");
-  std::size_t m = init_sample == 0 ? std::min(n, static_cast<std::size_t>(k) * 100) : std::min(n, init_sample);
+  std::size_t m = init_sample == 0 ? std::min(n, static_cast<std::size_t>(k) * 50) : std::min(n, init_sample);
   m = std::max(m, static_cast<std::size_t>(k));
   core::Rng rng(core::derive_seed(seed, 0x6b6d2b2b));  // "km++"
   // Uniform subsample by a partial Fisher-Yates shuffle, in ascending order.
@@ -311,6 +304,17 @@ std::vector<std::size_t> kmeanspp_seeds(const PatchSet& data, int k, CodebookKer
   pool.resize(m);
   std::sort(pool.begin(), pool.end());
 
+  // The subsample as dense rows: each step's distances are then plain
+  // vectorised loops over 256 values (exact integers).
+  const bool dense = data.max_value() <= 2048;
+  std::vector<std::uint16_t> rows(dense ? m * kPatchDims : 0);
+  std::vector<std::uint64_t> self(m);
+  for (std::size_t p = 0; p < m; ++p) {
+    if (dense) data.dense_row(pool[p], rows.data() + p * kPatchDims);
+    const std::uint16_t* v = data.values(pool[p]);
+    for (int t = 0; t < data.nnz(pool[p]); ++t)
+      self[p] += kernel == CodebookKernel::euclidean ? static_cast<std::uint64_t>(v[t]) * v[t] : v[t];
+  }
   std::vector<std::uint64_t> best(m, std::numeric_limits<std::uint64_t>::max());
   std::vector<bool> taken(m, false);
   std::vector<std::size_t> seeds;
@@ -324,11 +328,19 @@ std::vector<std::size_t> kmeanspp_seeds(const PatchSet& data, int k, CodebookKer
     task.advance();
     if (s + 1 == k) break;
     data.dense_row(pool[pick], c.data());
-    std::uint64_t cc = 0;
-    for (int d = 0; d < kPatchDims; ++d)
-      cc += kernel == CodebookKernel::euclidean ? static_cast<std::uint64_t>(c[static_cast<std::size_t>(d)]) * c[static_cast<std::size_t>(d)] : c[static_cast<std::size_t>(d)];
+    const std::uint64_t cc = self[pick];
     parallel_blocks(m, [&](std::size_t begin, std::size_t end) {
-      for (std::size_t p = begin; p < end; ++p) best[p] = std::min(best[p], seed_distance(data, pool[p], c.data(), cc, kernel));
+      for (std::size_t p = begin; p < end; ++p) {
+        std::uint64_t d2;
+        if (!dense) {
+          d2 = seed_distance(data, pool[p], c.data(), cc, kernel);
+        } else if (kernel == CodebookKernel::euclidean) {
+          d2 = self[p] + cc - 2 * static_cast<std::uint64_t>(detail::dense_dot_u16(rows.data() + p * kPatchDims, c.data()));
+        } else {
+          d2 = self[p] + cc - 2 * static_cast<std::uint64_t>(detail::dense_min_sum_u16(rows.data() + p * kPatchDims, c.data()));
+        }
+        best[p] = std::min(best[p], d2);
+      }
     });
     std::uint64_t total = 0;
     for (std::size_t p = 0; p < m; ++p)

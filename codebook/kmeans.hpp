@@ -1,6 +1,7 @@
 // k-means on preprocessed CENTRIST patches (patch_set.hpp), in Euclidean
 // space or in the feature space of the histogram intersection kernel, with
-// k-means++ seeding, exact Lloyd iterations accelerated by Hamerly's bounds,
+// k-means++ seeding, exact Lloyd iterations accelerated by triangle-inequality
+// bounds (Yinyang / Hamerly),
 // empty-cluster repair and a deterministic, thread-count-independent result.
 //
 //   KMeansParams p;  p.k = 200;  p.kernel = CodebookKernel::hik;  p.seed = 1;
@@ -9,7 +10,7 @@
 //
 // What is computed
 //  - Seeding: k-means++ (Arthur & Vassilvitskii 2007) on a uniform random
-//    subsample of `init_sample` patches (default min(N, 100 K)): cost
+//    subsample of `init_sample` patches (default min(N, 50 K)): cost
 //    O(init_sample * K * z), z = non-zero bins per patch (~75).
 //  - euclidean: Lloyd's algorithm on the integer patch values, with every
 //    centre coordinate rounded to a multiple of 2^-F after each update
@@ -27,28 +28,36 @@
 //    T_jd[v] = sum_{i in j} min(v, x_id) (v in [0, v_max]) are rebuilt from
 //    per-cluster value counts: O(256 (v_max + 1) K); a point-to-centre
 //    distance costs z table lookups (kernel sums exact in uint32).
-//  - Hamerly (2010) bounds: an upper bound on the distance to the assigned
-//    centre and a lower bound on the distance to all others, updated by the
-//    centres' movements (in feature space for HIK, computed exactly from the
-//    tables); a point whose bounds separate skips its K distances. After a
-//    few iterations most points are skipped. The bounds carry safety
-//    margins larger than the rounding error, so the accelerated run gives
-//    exactly the labels and centres of plain Lloyd (accelerated = false)
-//    from the same seeds.
+//  - Bounds (Yinyang k-means, Ding et al. ICML 2015; Hamerly 2010 with one
+//    lower bound per group instead of one): the centres are put in groups of
+//    16 nearby seeds, each group one SIMD block of the transposed tables.
+//    Each point keeps an upper bound on the distance to its centre and, per
+//    group, a lower bound on the distance to the group's other centres,
+//    updated by the centres' movements (in feature space for HIK, computed
+//    exactly from the tables). A point whose upper bound is below every
+//    group bound keeps its label at no cost; otherwise only the groups whose
+//    bound does not exceed the best distance found are computed (z vector
+//    operations each). After a few iterations ~85% of the distances are
+//    skipped on 15-scene. The bounds are rounded outwards and carry a margin
+//    larger than the rounding error, so the accelerated run gives exactly
+//    the labels and centres of plain Lloyd (accelerated = false) from the
+//    same seeds. Extra memory: N * (K_pad / 16) floats (17 MB for 340k
+//    patches, K = 200).
 //  - Empty clusters: each takes the point farthest from its centre (lowest
 //    index on ties) among clusters of two or more points.
 //  - Stops when no label changes, when J decreased by less than
 //    `tolerance` (relative) in an iteration, or after max_iterations.
 //
 // Cost per iteration: O(N z K) without pruning (the first iteration), plus
-// O(N) for the bounds. Parallel over points with TBB; every reduction is on
+// O(N K / 16) for the bounds. Parallel over points with TBB; every reduction is on
 // integers or in a fixed order, so any thread count gives bit-identical
 // results.
 //
-// Memory, beyond the PatchSet (~230 bytes per patch): O(N) (labels, two
-// bounds per point: 24 bytes), O(K d) for Euclidean centres, and for HIK
-// the count and table arrays, 2 x 256 (v_max + 1) K_pad uint32 (55 MB for
-// K = 200, v_max = 128).
+// Memory, beyond the PatchSet (~230 bytes per patch): O(N) (labels, the
+// upper bound, K_pad/16 group bounds per point: ~70 bytes for K = 200),
+// O(K d) for Euclidean centres, and for HIK the count and table arrays,
+// 2 x 256 (v_max + 1) K_pad uint32 (55 MB for K = 200, v_max = 128). The
+// k-means++ subsample is held densely (512 bytes per sampled patch).
 #pragma once
 
 #include <cstddef>
@@ -65,10 +74,10 @@ struct KMeansParams {
   int k = 200;                                    ///< Wu & Rehg IV-E: 200 visual words
   CodebookKernel kernel = CodebookKernel::euclidean;  ///< the paper's choice (SPEC 4)
   int max_iterations = 100;                       ///< our choice (convergence comes first in practice)
-  double tolerance = 1e-4;                        ///< relative decrease of J below which we stop (our choice)
+  double tolerance = 5e-4;                        ///< relative decrease of J below which we stop (our choice: on 15-scene, ~20 iterations; 1e-4 takes twice as long for a 0.5% lower J)
   std::uint64_t seed = 0;
-  std::size_t init_sample = 0;                    ///< k-means++ subsample; 0: min(N, 100 K) (our choice)
-  bool accelerated = true;                        ///< Hamerly bounds; false: plain Lloyd (the reference)
+  std::size_t init_sample = 0;                    ///< k-means++ subsample; 0: min(N, 50 K) (our choice)
+  bool accelerated = true;                        ///< group bounds; false: plain Lloyd (the reference)
   /// @throws std::invalid_argument unless k >= 1, max_iterations >= 1, tolerance >= 0.
   void validate() const;
 };
@@ -92,7 +101,7 @@ struct KMeansResult {
 };
 
 /// k-means++ seeds (indices into `data`, K distinct patches) under `kernel`,
-/// drawn from a subsample of `init_sample` patches (0: min(N, 100 K)).
+/// drawn from a subsample of `init_sample` patches (0: min(N, 50 K)).
 /// @throws std::invalid_argument when data has fewer than k patches.
 std::vector<std::size_t> kmeanspp_seeds(const PatchSet& data, int k, CodebookKernel kernel, std::uint64_t seed,
                                         std::size_t init_sample = 0, Progress& progress = no_progress());

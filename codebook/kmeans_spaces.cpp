@@ -75,18 +75,21 @@ EuclideanSpace::EuclideanSpace(const PatchSet& data, int k, const std::vector<st
     throw std::invalid_argument("kmeans: patch values too large for exact arithmetic (max row sum " +
                                 std::to_string(data.max_row_sum()) + " x max value " +
                                 std::to_string(data.max_value()) + " >= 2^24); normalise the patches");
+  two_f_ = std::ldexp(1.0, frac_bits_ + 1);
+  const double four_f = std::ldexp(1.0, 2 * frac_bits_);
   const std::size_t n = data.size();
   xx4_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     std::int64_t xx = 0;
     const std::uint16_t* v = data.values(i);
     for (int t = 0; t < data.nnz(i); ++t) xx += static_cast<std::int64_t>(v[t]) * v[t];
-    xx4_[i] = std::ldexp(static_cast<double>(xx), 2 * frac_bits_);
+    xx4_[i] = static_cast<double>(xx) * four_f;
   }
   const auto K = static_cast<std::size_t>(k);
   q_.assign(K * kPatchDims, 0);
   qt_.assign(kPatchDims * static_cast<std::size_t>(kpad_), 0.0f);
-  qq_.assign(static_cast<std::size_t>(kpad_), 0.0);
+  // Padding slots: an infinite norm makes their distances +inf.
+  qq_.assign(static_cast<std::size_t>(kpad_), std::numeric_limits<double>::infinity());
   sum_.assign(K * kPatchDims, 0);
   sumxx_.assign(K, 0);
   n_.assign(K, 0);
@@ -115,8 +118,7 @@ void EuclideanSpace::all(std::size_t i, Scratch& s, double* dist) const {
   dot_float(data_.bins(i), data_.values(i), data_.nnz(i), qt_.data(), kpad_, s.acc.data());
   const double xx4 = xx4_[i];
   for (std::size_t t = 0; t < static_cast<std::size_t>(kpad_); ++t)
-    dist[t] = layout_.centre_of_slot[t] < 0 ? std::numeric_limits<double>::infinity()
-                                            : euclid_distance2_scaled(xx4, s.acc[t], qq_[t], frac_bits_);
+    dist[t] = euclid_distance2_scaled(xx4, s.acc[t], qq_[t], two_f_);
 }
 
 void EuclideanSpace::group(std::size_t i, int g, double* dist) const {
@@ -124,11 +126,8 @@ void EuclideanSpace::group(std::size_t i, int g, double* dist) const {
   const int col = g * kLanes;
   dot_float16(data_.bins(i), data_.values(i), data_.nnz(i), qt_.data(), kpad_, col, acc);
   const double xx4 = xx4_[i];
-  for (int t = 0; t < kLanes; ++t) {
-    const auto slot = static_cast<std::size_t>(col + t);
-    dist[t] = layout_.centre_of_slot[slot] < 0 ? std::numeric_limits<double>::infinity()
-                                               : euclid_distance2_scaled(xx4, acc[t], qq_[slot], frac_bits_);
-  }
+  const double* qq = qq_.data() + col;
+  for (int t = 0; t < kLanes; ++t) dist[t] = euclid_distance2_scaled(xx4, acc[t], qq[t], two_f_);
 }
 
 double EuclideanSpace::one(std::size_t i, int j) const {
@@ -138,7 +137,7 @@ double EuclideanSpace::one(std::size_t i, int j) const {
   std::int64_t dot = 0;
   for (int t = 0; t < data_.nnz(i); ++t) dot += static_cast<std::int64_t>(v[t]) * q[b[t]];
   return euclid_distance2_scaled(xx4_[i], static_cast<double>(dot),
-                                 qq_[static_cast<std::size_t>(layout_.slot_of[static_cast<std::size_t>(j)])], frac_bits_);
+                                 qq_[static_cast<std::size_t>(layout_.slot_of[static_cast<std::size_t>(j)])], two_f_);
 }
 
 void EuclideanSpace::move(const Move& m) {
@@ -195,7 +194,7 @@ double EuclideanSpace::objective() const {
     total += (static_cast<int128>(sumxx_[j]) << (2 * frac_bits_)) - (qs << (frac_bits_ + 1)) +
              static_cast<int128>(n_[j]) * qq;
   }
-  return std::ldexp(static_cast<double>(total), -2 * frac_bits_) / static_cast<double>(data_.size());
+  return std::ldexp(static_cast<double>(total), -2 * frac_bits_) / static_cast<double>(data_.size());  // once per iteration
 }
 
 Codebook EuclideanSpace::make_codebook(const PatchParams& params) const {
@@ -246,11 +245,13 @@ void HikSpace::finish_tables() {
   std::vector<std::uint64_t> b(static_cast<std::size_t>(kpad_));
   hik_self_sums(counts_.data(), table_.data(), stride_v_, kpad_, b.data());
   b_.assign(static_cast<std::size_t>(k_), 0);
-  c_.assign(static_cast<std::size_t>(kpad_), 0.0);
-  inv_n_.assign(static_cast<std::size_t>(kpad_), 0.0);
+  // Padding slots: c = +inf makes their distances +inf.
+  c_.assign(static_cast<std::size_t>(kpad_), std::numeric_limits<double>::infinity());
+  inv_n_.assign(static_cast<std::size_t>(kpad_), 1.0);
   for (std::size_t j = 0; j < static_cast<std::size_t>(k_); ++j) {
     const auto slot = static_cast<std::size_t>(layout_.slot_of[j]);
     b_[j] = b[slot];
+    c_[slot] = 0.0;
     if (n_[j] == 0) continue;
     const double n = n_[j];
     c_[slot] = static_cast<double>(b_[j]) / n;
@@ -271,8 +272,7 @@ void HikSpace::all(std::size_t i, Scratch& s, double* dist) const {
   table_sum_u32(data_.bins(i), data_.values(i), data_.nnz(i), table_.data(), stride_v_, kpad_, s.acc.data());
   const double kxx = data_.row_sum(i);
   for (std::size_t t = 0; t < static_cast<std::size_t>(kpad_); ++t)
-    dist[t] = layout_.centre_of_slot[t] < 0 ? std::numeric_limits<double>::infinity()
-                                            : hik_distance2(kxx, static_cast<double>(s.acc[t]), c_[t], inv_n_[t]);
+    dist[t] = hik_distance2(kxx, static_cast<double>(s.acc[t]), c_[t], inv_n_[t]);
 }
 
 void HikSpace::group(std::size_t i, int g, double* dist) const {
@@ -280,11 +280,9 @@ void HikSpace::group(std::size_t i, int g, double* dist) const {
   const int col = g * kLanes;
   table_sum_u32_16(data_.bins(i), data_.values(i), data_.nnz(i), table_.data(), stride_v_, kpad_, col, acc);
   const double kxx = data_.row_sum(i);
-  for (int t = 0; t < kLanes; ++t) {
-    const auto slot = static_cast<std::size_t>(col + t);
-    dist[t] = layout_.centre_of_slot[slot] < 0 ? std::numeric_limits<double>::infinity()
-                                               : hik_distance2(kxx, static_cast<double>(acc[t]), c_[slot], inv_n_[slot]);
-  }
+  const double* c = c_.data() + col;
+  const double* inv = inv_n_.data() + col;
+  for (int t = 0; t < kLanes; ++t) dist[t] = hik_distance2(kxx, static_cast<double>(acc[t]), c[t], inv[t]);
 }
 
 double HikSpace::one(std::size_t i, int j) const {

@@ -69,6 +69,7 @@ class EuclideanSpace {
   const PatchSet& data_;
   SlotLayout layout_;
   int k_, kpad_, frac_bits_;
+  double two_f_ = 2.0;  // 2^(F+1)
   std::vector<double> xx4_;          // per point: 4^F ||x||^2
   std::vector<std::int32_t> q_;      // K x 256, original order
   std::vector<float> qt_;            // 256 x kpad, slot order

@@ -44,11 +44,18 @@ int preprocess_patch(const std::uint16_t* raw, float variance, const PatchParams
       }
       break;
     case PatchNormalization::l1: {
-      // round(scale * h / sum), halves up, in exact integer arithmetic.
-      const std::uint64_t twice_scale = 2 * static_cast<std::uint64_t>(params.scale);
+      // round(scale * h / sum), halves up: floor((2 scale h + sum) / (2 sum)).
+      // In double with a reciprocal: the quotient q <= 4096.5 comes out with
+      // an error below 2^-39; adding 2^-30 lifts an integer q that came out
+      // just below itself, and cannot reach the next integer from a
+      // non-integer q, which is at least 1 / (2 sum) >= 2^-25 away from it:
+      // the floor is exact.
+      const double twice_scale = 2.0 * params.scale;
+      const double s = static_cast<double>(sum);
+      const double inv = 1.0 / (2.0 * s);
       for (int d = 0; d < kPatchDims; ++d) {
         if (raw[d] == 0) continue;
-        const std::uint64_t v = (twice_scale * raw[d] + sum) / (2 * sum);
+        const auto v = static_cast<std::uint64_t>((twice_scale * raw[d] + s) * inv + 0x1.0p-30);
         if (v == 0) continue;
         bins[nnz] = static_cast<std::uint8_t>(d);
         values[nnz++] = static_cast<std::uint16_t>(v);

@@ -8,6 +8,7 @@
 #include "codebook_test_data.hpp"
 #include "core/dense_grid.hpp"
 #include "core/model_file.hpp"
+#include "core/random.hpp"
 #include "support/test_support.hpp"
 
 namespace centrist::codebook {
@@ -52,6 +53,34 @@ TEST(PatchPreprocessing, L1ScalesToIntegersWithHalvesRoundedUp) {
   EXPECT_EQ(v[1], 50);
   EXPECT_EQ(b[2], 9);
   EXPECT_EQ(v[2], 78);
+}
+
+TEST(PatchPreprocessing, L1EqualsExactIntegerRounding) {
+  core::Rng rng(99);
+  std::uint8_t b[kPatchDims];
+  std::uint16_t v[kPatchDims];
+  for (int scale : {128, 100, 255, 4096}) {
+    PatchParams pp;
+    pp.scale = scale;
+    for (int trial = 0; trial < 300; ++trial) {
+      std::uint16_t raw[kPatchDims] = {};
+      const int bins = 1 + static_cast<int>(rng.below(40));
+      for (int t = 0; t < bins; ++t) raw[rng.below(kPatchDims)] += static_cast<std::uint16_t>(1 + rng.below(trial % 2 ? 60000 / bins : 30));
+      std::uint64_t sum = 0;
+      for (auto x : raw) sum += x;
+      const int z = preprocess_patch(raw, -1.0f, pp, b, v);
+      int t = 0;
+      for (int d = 0; d < kPatchDims; ++d) {
+        const std::uint64_t exact = (2ull * static_cast<std::uint64_t>(scale) * raw[d] + sum) / (2 * sum);
+        if (exact == 0) continue;
+        ASSERT_LT(t, z);
+        EXPECT_EQ(b[t], d);
+        EXPECT_EQ(v[t], exact) << "h " << raw[d] << " sum " << sum << " scale " << scale;
+        ++t;
+      }
+      EXPECT_EQ(t, z);
+    }
+  }
 }
 
 TEST(PatchPreprocessing, SqrtAndNone) {

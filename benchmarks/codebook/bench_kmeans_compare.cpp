@@ -1,0 +1,201 @@
+// bench_kmeans_compare [--patches N] [--k K] [--iterations T] [--lloyd-iterations L] [--json FILE]
+//
+// k-means on N dense CENTRIST patches of 15-scene (default 200,000 x 256,
+// K = 200, l1/128 preprocessing, as codebook training sees them) from the
+// same k-means++ seeds, T iterations each (default 10): ours (codebook::kmeans,
+// exact integer Lloyd with group bounds) on 1 and 2 threads, cv::kmeans
+// (KMEANS_USE_INITIAL_LABELS: the labels of the seeds), VLFeat vl_kmeans
+// Elkan and Lloyd (L iterations, default 3: it is slow), all peers on one
+// thread. Prints a Markdown table of seconds per iteration, the objective
+// (mean squared distance per patch, every method's final centres evaluated
+// the same way) and the ratios; --json writes the comparison rows.
+//
+// cv::kmeans starts from the labels of the seeds, i.e. one half-step ahead
+// of the others; its objective after T iterations is therefore compared with
+// ours after T iterations as well (a slight advantage to OpenCV).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <tbb/global_control.h>
+
+#include "bench_data.hpp"
+#include "benchmarks/tools/comparison.hpp"
+#include "codebook/codebook.hpp"
+#include "codebook/kmeans.hpp"
+
+#ifdef CENTRIST_HAVE_VLFEAT
+extern "C" {
+#include <vl/generic.h>
+#include <vl/kmeans.h>
+}
+#endif
+
+using namespace centrist;
+using codebook::kPatchDims;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The objective of float centres, the same way for every method: each patch
+// to its nearest centre (exact search on the centres rounded to 1/256, the
+// objective itself with the float centres, in double).
+double evaluate(const codebook::PatchSet& data, const std::vector<float>& centres, int k) {
+  std::vector<std::int32_t> q(centres.size());
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] = static_cast<std::int32_t>(std::lround(std::max(0.0f, centres[i]) * 256.0f));
+  const codebook::Codebook cb = codebook::Codebook::euclidean(codebook::PatchParams{}, q, k, 8);
+  std::vector<int> words;
+  cb.assign(data, words);
+  double sum = 0;
+  std::vector<std::uint16_t> x(kPatchDims);
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    data.dense_row(i, x.data());
+    const float* c = centres.data() + static_cast<std::size_t>(words[i]) * kPatchDims;
+    for (int d = 0; d < kPatchDims; ++d) {
+      const double diff = x[static_cast<std::size_t>(d)] - static_cast<double>(c[d]);
+      sum += diff * diff;
+    }
+  }
+  return sum / static_cast<double>(data.size());
+}
+
+struct Run {
+  std::string name;
+  int threads = 1;
+  int iterations = 0;
+  double seconds = 0;
+  double objective = 0;
+  double per_iteration() const { return seconds / iterations; }
+};
+
+Run run_ours(const codebook::PatchSet& data, int k, int iterations, const std::vector<std::size_t>& seeds, int threads,
+             bool accelerated) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  codebook::KMeansParams p;
+  p.k = k;
+  p.max_iterations = iterations;
+  p.tolerance = 0.0;
+  p.accelerated = accelerated;
+  const auto t0 = std::chrono::steady_clock::now();
+  const codebook::KMeansResult r = codebook::kmeans(data, p, codebook::PatchParams{}, no_progress(), seeds);
+  Run run;
+  run.seconds = seconds_since(t0);
+  run.name = accelerated ? "ours (codebook::kmeans)" : "ours, plain Lloyd (no bounds)";
+  run.threads = threads;
+  run.iterations = r.iterations();
+  run.objective = evaluate(data, r.codebook.centres(), k);
+  return run;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bench::ComparisonArgs args = bench::parse_comparison_args(argc, argv);
+  std::size_t patches = 200000;
+  int k = 200, iterations = 10, lloyd_iterations = 3;
+  for (std::size_t i = 0; i + 1 < args.rest.size(); i += 2) {
+    const std::string& a = args.rest[i];
+    const long v = std::atol(args.rest[i + 1].c_str());
+    if (a == "--patches") patches = static_cast<std::size_t>(v);
+    else if (a == "--k") k = static_cast<int>(v);
+    else if (a == "--iterations") iterations = static_cast<int>(v);
+    else if (a == "--lloyd-iterations") lloyd_iterations = static_cast<int>(v);
+    else {
+      std::fprintf(stderr, "bench_kmeans_compare: unknown option %s\n", a.c_str());
+      return 2;
+    }
+  }
+  std::vector<bench::ComparisonRow> rows;
+  const codebook::PatchSet data = bench::scene15_patches(patches);
+  if (data.size() < static_cast<std::size_t>(k)) {
+    std::printf("bench_kmeans_compare: 15-scene not found (set CENTRIST_SCENE15); skipping\n");
+    if (args.json) bench::write_json(*args.json, rows);
+    return 0;
+  }
+  const std::size_t n = data.size();
+  std::printf("## k-means: %zu x 256 dense CENTRIST patches of 15-scene (l1/128), K = %d, %d iterations\n\n", n, k,
+              iterations);
+  const std::vector<std::size_t> seeds = codebook::kmeanspp_seeds(data, k, codebook::CodebookKernel::euclidean, 1);
+
+  // Dense float copies for the peers.
+  std::vector<float> dense(n * kPatchDims, 0.0f);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int t = 0; t < data.nnz(i); ++t) dense[i * kPatchDims + data.bins(i)[t]] = data.values(i)[t];
+  std::vector<float> init(static_cast<std::size_t>(k) * kPatchDims);
+  for (int j = 0; j < k; ++j)
+    std::copy_n(dense.data() + seeds[static_cast<std::size_t>(j)] * kPatchDims, kPatchDims,
+                init.data() + static_cast<std::size_t>(j) * kPatchDims);
+
+  std::vector<Run> runs;
+  runs.push_back(run_ours(data, k, iterations, seeds, 1, true));
+  runs.push_back(run_ours(data, k, iterations, seeds, 2, true));
+  runs.push_back(run_ours(data, k, std::min(iterations, 3), seeds, 1, false));
+
+  {  // cv::kmeans, one thread, from the seeds' labels.
+    cv::setNumThreads(1);
+    std::vector<std::int32_t> q(init.size());
+    for (std::size_t i = 0; i < q.size(); ++i) q[i] = static_cast<std::int32_t>(init[i]);
+    std::vector<int> labels;
+    codebook::Codebook::euclidean(codebook::PatchParams{}, q, k, 0).assign(data, labels);
+    cv::Mat samples(static_cast<int>(n), kPatchDims, CV_32F, dense.data());
+    cv::Mat best_labels(static_cast<int>(n), 1, CV_32S, labels.data());
+    cv::Mat centres;
+    const auto t0 = std::chrono::steady_clock::now();
+    cv::kmeans(samples, k, best_labels, cv::TermCriteria(cv::TermCriteria::COUNT, iterations, 0.0), 1,
+               cv::KMEANS_USE_INITIAL_LABELS, centres);
+    Run run{"cv::kmeans (OpenCV " CV_VERSION ")", 1, iterations, seconds_since(t0), 0};
+    std::vector<float> c(centres.begin<float>(), centres.end<float>());
+    run.objective = evaluate(data, c, k);
+    runs.push_back(run);
+    cv::setNumThreads(-1);
+  }
+#ifdef CENTRIST_HAVE_VLFEAT
+  for (auto [algorithm, name, its] : {std::tuple{VlKMeansElkan, "vl_kmeans Elkan (VLFeat)", iterations},
+                                      std::tuple{VlKMeansLloyd, "vl_kmeans Lloyd (VLFeat)", lloyd_iterations}}) {
+    vl_set_num_threads(1);
+    VlKMeans* km = vl_kmeans_new(VL_TYPE_FLOAT, VlDistanceL2);
+    vl_kmeans_set_algorithm(km, algorithm);
+    vl_kmeans_set_max_num_iterations(km, static_cast<vl_size>(its));
+    vl_kmeans_set_min_energy_variation(km, 0.0);
+    vl_kmeans_set_centers(km, init.data(), kPatchDims, static_cast<vl_size>(k));
+    const auto t0 = std::chrono::steady_clock::now();
+    vl_kmeans_refine_centers(km, dense.data(), n);
+    Run run{name, 1, its, seconds_since(t0), 0};
+    const auto* c = static_cast<const float*>(vl_kmeans_get_centers(km));
+    run.objective = evaluate(data, std::vector<float>(c, c + init.size()), k);
+    runs.push_back(run);
+    vl_kmeans_delete(km);
+  }
+#else
+  std::printf("(VLFeat not found: vl_kmeans rows skipped)\n\n");
+#endif
+
+  const Run& ours = runs[0];
+  std::printf("| implementation | threads | iterations | s / iteration | total s | objective | objective vs ours | time / ours (1 thread) |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const Run& r : runs) {
+    std::printf("| %s | %d | %d | %.4f | %.3f | %.4f | %+.3f%% | %.1fx |\n", r.name.c_str(), r.threads, r.iterations,
+                r.per_iteration(), r.seconds, r.objective, 100.0 * (r.objective / ours.objective - 1.0),
+                r.per_iteration() / ours.per_iteration());
+  }
+  std::printf("\nObjectives after %d iterations from the same seeds (Lloyd rows: after their own iteration count).\n",
+              iterations);
+  const std::string size = std::to_string(n) + " x 256, K=" + std::to_string(k);
+  for (std::size_t i = 3; i < runs.size(); ++i)
+    rows.push_back({"k-means iteration, " + size + ", 1 thread", ours.per_iteration(), runs[i].name, runs[i].per_iteration()});
+  rows.push_back({"k-means iteration, " + size + ", 2 threads", runs[1].per_iteration(), "ours, 1 thread", ours.per_iteration()});
+  rows.push_back({"k-means iteration, " + size + ", group bounds", ours.per_iteration(), "ours, plain Lloyd", runs[2].per_iteration()});
+  std::printf("\n");
+  bench::print_markdown(std::cout, rows);
+  if (args.json) bench::write_json(*args.json, rows);
+  return 0;
+}

@@ -144,6 +144,20 @@ HikSumEvaluator::HikSumEvaluator(const SparseRows& X, const RowMatrixXd& A) {
 
 namespace {
 
+// Index of the first of the n ascending values a[] that is >= v (n may be
+// 0), without data-dependent branches: the lists are short and a query's
+// values are unpredictable, so mispredictions would dominate.
+inline std::size_t lower_bound_branchless(const float* a, std::size_t n, float v) noexcept {
+  if (n == 0) return 0;
+  const float* base = a;
+  while (n > 1) {
+    const std::size_t half = n / 2;
+    base = (base[half] < v) ? base + half : base;
+    n -= half;
+  }
+  return static_cast<std::size_t>(base - a) + (*base < v ? 1 : 0);
+}
+
 // Adds row[m] + s * row[M + m] to out[m]: element-wise over m (no reduction),
 // so every instruction-set clone gives the same bits (-ffp-contract=off).
 CENTRIST_MULTIVERSION
@@ -158,61 +172,48 @@ void add_rows(const double* const* rows, const double* s, std::size_t count, std
 }  // namespace
 
 // The table rows a query touches are scattered over megabytes: the loop
-// finds the rows of a chunk of non-zero dimensions first (binary searches in
-// the small value lists, which stay in cache) and prefetches them, then adds
-// them in dimension order, so that the memory accesses overlap.
-template <typename NextNonZero>
-void HikSumEvaluator::accumulate(NextNonZero&& next, double* out) const noexcept {
+// finds the rows of a chunk of non-zero dimensions first (branch-free
+// binary searches in the small value lists, which stay in cache) and
+// prefetches them, then adds them in dimension order, so that the memory
+// accesses overlap.
+void HikSumEvaluator::accumulate(const std::uint32_t* indices, const float* values, std::size_t count,
+                                 double* out) const noexcept {
   constexpr std::size_t kChunk = 64;
   const std::size_t M = outputs_;
-  for (std::size_t m = 0; m < M; ++m) out[m] = constant_[m];
   const double* rows[kChunk];
   double s[kChunk];
-  bool more = true;
-  while (more) {
-    std::size_t count = 0;
-    std::size_t d = 0;
-    float v = 0.0f;
-    while (count < kChunk && (more = next(d, v))) {
-      const float* u = values_.data() + value_start_[d];
-      const float* u_end = values_.data() + value_start_[d + 1];
-      const auto k = static_cast<std::size_t>(std::lower_bound(u, u_end, v) - u);
+  for (std::size_t first = 0; first < count; first += kChunk) {
+    const std::size_t n = std::min(kChunk, count - first);
+    for (std::size_t c = 0; c < n; ++c) {
+      const std::size_t d = indices[first + c];
+      const float v = values[first + c];
+      const std::size_t k = lower_bound_branchless(values_.data() + value_start_[d], value_start_[d + 1] - value_start_[d], v);
       const double* row = table_.data() + (row_start_[d] + k) * 2 * M;
-      // Every cache line of the row (2M doubles).
-      for (std::size_t o = 0; o < 2 * M; o += 8) __builtin_prefetch(row + o);
+      for (std::size_t o = 0; o < 2 * M; o += 8) __builtin_prefetch(row + o);  // every line of the row
       __builtin_prefetch(row + 2 * M - 1);
-      rows[count] = row;
-      s[count] = v;
-      ++count;
+      rows[c] = row;
+      s[c] = v;
     }
-    add_rows(rows, s, count, M, out);
+    add_rows(rows, s, n, M, out);
   }
 }
 
 void HikSumEvaluator::evaluate(const float* q, double* out) const noexcept {
-  std::size_t next_d = 0;
-  accumulate(
-      [&](std::size_t& d, float& v) {
-        while (next_d < dimension_ && q[next_d] == 0.0f) ++next_d;
-        if (next_d >= dimension_) return false;
-        d = next_d;
-        v = q[next_d++];
-        return true;
-      },
-      out);
+  for (std::size_t m = 0; m < outputs_; ++m) out[m] = constant_[m];
+  // The query's non-zeros, a block at a time.
+  constexpr std::size_t kBlock = 512;
+  std::uint32_t idx[kBlock];
+  float val[kBlock];
+  for (std::size_t begin = 0; begin < dimension_; begin += kBlock) {
+    const std::size_t end = std::min(dimension_, begin + kBlock);
+    accumulate(idx, val, gather_nonzeros(q, begin, end, idx, val), out);
+  }
 }
 
 void HikSumEvaluator::evaluate_sparse(const std::uint32_t* indices, const float* values, std::size_t nnz,
                                       double* out) const noexcept {
-  std::size_t e = 0;
-  accumulate(
-      [&](std::size_t& d, float& v) {
-        if (e >= nnz) return false;
-        d = indices[e];
-        v = values[e++];
-        return true;
-      },
-      out);
+  for (std::size_t m = 0; m < outputs_; ++m) out[m] = constant_[m];
+  accumulate(indices, values, nnz, out);
 }
 
 double HikSumEvaluator::dimension_term(std::size_t d, std::size_t m, double s) const noexcept {

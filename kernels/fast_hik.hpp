@@ -69,8 +69,8 @@ class HikSumEvaluator {
   std::size_t memory_bytes() const noexcept;
 
  private:
-  template <typename NextNonZero>
-  void accumulate(NextNonZero&& next, double* out) const noexcept;
+  /// Adds the terms of `count` non-zero dimensions (indices ascending).
+  void accumulate(const std::uint32_t* indices, const float* values, std::size_t count, double* out) const noexcept;
 
   std::size_t dimension_ = 0;
   std::size_t outputs_ = 0;

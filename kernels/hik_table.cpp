@@ -107,16 +107,17 @@ void HikSumTable::evaluate(const float* q, double* out) const noexcept {
     double f;           // interpolation weight of the next row, or q - lo below the range
   };
   Step steps[kChunk];
-  std::size_t d = 0;
+  std::uint32_t idx[kChunk];
+  float val[kChunk];
   const std::size_t D = dims_.size();
-  while (d < D) {
-    std::size_t count = 0;
-    for (; d < D && count < kChunk; ++d) {
-      const float s = q[d];
-      if (s == 0.0f) continue;
+  for (std::size_t begin = 0; begin < D; begin += kChunk) {
+    const std::size_t count = gather_nonzeros(q, begin, std::min(D, begin + kChunk), idx, val);
+    for (std::size_t c = 0; c < count; ++c) {
+      const std::size_t d = idx[c];
+      const float s = val[c];
       const Dimension& dim = dims_[d];
       const float* T = table_.data() + dim.row * M;
-      Step& st = steps[count++];
+      Step& st = steps[c];
       if (s <= dim.lo) {
         // Below the smallest value h is linear with the full slope.
         st = {T, slope_below_.data() + d * M, static_cast<double>(s) - static_cast<double>(dim.lo)};

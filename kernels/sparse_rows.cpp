@@ -7,6 +7,31 @@
 
 namespace centrist::kernels {
 
+std::size_t gather_nonzeros(const float* x, std::size_t begin, std::size_t end, std::uint32_t* indices,
+                            float* values) noexcept {
+  std::size_t n = 0;
+  std::size_t d = begin;
+  for (; d + 8 <= end; d += 8) {
+    unsigned mask = 0;
+    for (unsigned k = 0; k < 8; ++k) mask |= static_cast<unsigned>(x[d + k] != 0.0f) << k;
+    while (mask != 0) {
+      const auto k = static_cast<unsigned>(__builtin_ctz(mask));
+      mask &= mask - 1;
+      indices[n] = static_cast<std::uint32_t>(d + k);
+      values[n] = x[d + k];
+      ++n;
+    }
+  }
+  for (; d < end; ++d) {
+    if (x[d] != 0.0f) {
+      indices[n] = static_cast<std::uint32_t>(d);
+      values[n] = x[d];
+      ++n;
+    }
+  }
+  return n;
+}
+
 SparseRows SparseRows::from_dense(const RowsRef& X) {
   if (static_cast<std::uint64_t>(X.cols()) > std::numeric_limits<std::uint32_t>::max()) {
     throw std::invalid_argument("SparseRows::from_dense: more than 2^32 - 1 columns");

@@ -20,6 +20,14 @@
 
 namespace centrist::kernels {
 
+/// Writes the positions (from `begin`) and values of the non-zero entries
+/// of x[begin, end) to indices / values (room for end - begin each), in
+/// ascending order; returns their number. Branch-free on the values (8 at a
+/// time through a bit mask), so it costs about one cycle per entry plus a
+/// few per non-zero whatever the sparsity pattern.
+std::size_t gather_nonzeros(const float* x, std::size_t begin, std::size_t end, std::uint32_t* indices,
+                            float* values) noexcept;
+
 class SparseRows {
  public:
   SparseRows() = default;

@@ -11,6 +11,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -19,6 +20,7 @@
 #include "core/census_transform.hpp"
 #include "core/dense_grid.hpp"
 #include "core/image.hpp"
+#include "core/simd.hpp"
 
 namespace {
 
@@ -68,19 +70,30 @@ void BM_DenseCentristNaive(benchmark::State& state) {
 }
 
 // The floor under any dense descriptor: read every pixel once and write the
-// patches x 256 output (uint16), with no counting at all.
+// patches x 256 uint16 output once (uninitialised memory, vectorised with
+// the same AVX2/AVX-512 clones as the kernels), with no counting at all.
+CENTRIST_MULTIVERSION
+std::uint32_t sum_pixels(const std::uint8_t* p, std::size_t n) {
+  std::uint32_t s = 0;
+  for (std::size_t i = 0; i < n; ++i) s += p[i];
+  return s;
+}
+
+CENTRIST_MULTIVERSION
+void fill_u16(std::uint16_t* out, std::uint16_t value, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<std::uint16_t>(value + (i & 1));
+}
+
 void BM_ReadPixelsWriteOutput(benchmark::State& state) {
   const int side = static_cast<int>(state.range(0));
   const cv::Mat1b gray = bench::bench_image(side, side);
   const auto n = static_cast<std::size_t>(core::patches_along(side, {})) * core::patches_along(side, {});
   for (auto _ : state) {
     std::uint32_t sum = 0;
-    for (int y = 0; y < gray.rows; ++y) {
-      const std::uint8_t* p = gray.ptr(y);
-      for (int x = 0; x < gray.cols; ++x) sum += p[x];
-    }
-    std::vector<std::uint16_t> out(n * core::kCentristBins, static_cast<std::uint16_t>(sum));
-    benchmark::DoNotOptimize(out.data());
+    for (int y = 0; y < gray.rows; ++y) sum += sum_pixels(gray.ptr(y), static_cast<std::size_t>(gray.cols));
+    std::unique_ptr<std::uint16_t[]> out(new std::uint16_t[n * core::kCentristBins]);
+    fill_u16(out.get(), static_cast<std::uint16_t>(sum), n * core::kCentristBins);
+    benchmark::DoNotOptimize(out.get());
     benchmark::ClobberMemory();
   }
   set_counters(state, side);

@@ -147,20 +147,23 @@ std::uint32_t dense_min_sum_u16(const std::uint16_t* x, const std::uint16_t* c) 
   return s;
 }
 
+CENTRIST_MULTIVERSION
 double min_value(const double* v, int n) {
-  // Four independent chains (the compiler does not reorder double min).
-  double m0 = v[0], m1 = v[0], m2 = v[0], m3 = v[0];
+  // Eight lanes of independent minima (min is exact: the order is free).
+  typedef double v8d __attribute__((vector_size(64)));
+  typedef double v8d_u __attribute__((vector_size(64), aligned(8), may_alias));
   int j = 0;
-  for (; j + 4 <= n; j += 4) {
-    m0 = v[j] < m0 ? v[j] : m0;
-    m1 = v[j + 1] < m1 ? v[j + 1] : m1;
-    m2 = v[j + 2] < m2 ? v[j + 2] : m2;
-    m3 = v[j + 3] < m3 ? v[j + 3] : m3;
+  double m = v[0];
+  if (n >= 8) {
+    v8d acc = *reinterpret_cast<const v8d_u*>(v);
+    for (j = 8; j + 8 <= n; j += 8) {
+      const v8d x = *reinterpret_cast<const v8d_u*>(v + j);
+      acc = x < acc ? x : acc;
+    }
+    for (int t = 0; t < 8; ++t) m = acc[t] < m ? acc[t] : m;
   }
-  for (; j < n; ++j) m0 = v[j] < m0 ? v[j] : m0;
-  m0 = m1 < m0 ? m1 : m0;
-  m2 = m3 < m2 ? m3 : m2;
-  return m2 < m0 ? m2 : m0;
+  for (; j < n; ++j) m = v[j] < m ? v[j] : m;
+  return m;
 }
 
 int first_equal(const double* v, int n, double m) {

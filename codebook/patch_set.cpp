@@ -31,18 +31,20 @@ void PatchParams::validate() const {
 int preprocess_patch(const std::uint16_t* raw, float variance, const PatchParams& params, std::uint8_t* bins,
                      std::uint16_t* values) {
   if (variance >= 0.0f && variance < params.min_variance) return -1;
-  std::uint64_t sum = 0;
+  std::uint32_t sum = 0;
   for (int d = 0; d < kPatchDims; ++d) sum += raw[d];
   if (sum == 0) return -1;
-  int nnz = 0;
+  // The non-zero bins, compacted without branches (the pattern of zeros is
+  // too irregular for the branch predictor).
+  int m = 0;
+  for (int d = 0; d < kPatchDims; ++d) {
+    bins[m] = static_cast<std::uint8_t>(d);
+    values[m] = raw[d];
+    m += raw[d] != 0;
+  }
   switch (params.normalization) {
     case PatchNormalization::none:
-      for (int d = 0; d < kPatchDims; ++d) {
-        if (raw[d] == 0) continue;
-        bins[nnz] = static_cast<std::uint8_t>(d);
-        values[nnz++] = raw[d];
-      }
-      break;
+      return m;
     case PatchNormalization::l1: {
       // round(scale * h / sum), halves up: floor((2 scale h + sum) / (2 sum)).
       // In double with a reciprocal: the quotient q <= 4096.5 comes out with
@@ -53,29 +55,26 @@ int preprocess_patch(const std::uint16_t* raw, float variance, const PatchParams
       const double twice_scale = 2.0 * params.scale;
       const double s = static_cast<double>(sum);
       const double inv = 1.0 / (2.0 * s);
-      for (int d = 0; d < kPatchDims; ++d) {
-        if (raw[d] == 0) continue;
-        const auto v = static_cast<std::uint64_t>((twice_scale * raw[d] + s) * inv + 0x1.0p-30);
-        if (v == 0) continue;
-        bins[nnz] = static_cast<std::uint8_t>(d);
-        values[nnz++] = static_cast<std::uint16_t>(v);
-      }
+      for (int t = 0; t < m; ++t)
+        values[t] = static_cast<std::uint16_t>((twice_scale * values[t] + s) * inv + 0x1.0p-30);
       break;
     }
     case PatchNormalization::sqrt: {
       // IEEE sqrt and division are correctly rounded: the same values on every machine.
       const double inv = 1.0 / static_cast<double>(sum);
-      for (int d = 0; d < kPatchDims; ++d) {
-        if (raw[d] == 0) continue;
-        const double v = std::floor(params.scale * std::sqrt(static_cast<double>(raw[d]) * inv) + 0.5);
-        if (v < 1.0) continue;
-        bins[nnz] = static_cast<std::uint8_t>(d);
-        values[nnz++] = static_cast<std::uint16_t>(v);
-      }
+      for (int t = 0; t < m; ++t)
+        values[t] = static_cast<std::uint16_t>(std::floor(params.scale * std::sqrt(values[t] * inv) + 0.5));
       break;
     }
   }
-  return nnz > 0 ? nnz : -1;
+  // Drop the bins that rounded to zero.
+  int n = 0;
+  for (int t = 0; t < m; ++t) {
+    bins[n] = bins[t];
+    values[n] = values[t];
+    n += values[t] != 0;
+  }
+  return n > 0 ? n : -1;
 }
 
 std::uint32_t PatchSet::row_sum(std::size_t i) const noexcept {

@@ -1,7 +1,10 @@
 // bench_assign: nearest-codeword assignment of dense CENTRIST patches of
 // 15-scene (l1/128), Google Benchmark. Items = patches.
 //
-//   BM_Exact/<kernel>/K/threads      Codebook::assign, exact (sparse, vectorised over codewords)
+//   BM_Exact/<kernel>/K/threads      Codebook::assign of preprocessed patches, exact (sparse,
+//                                    vectorised over codewords)
+//   BM_ExactRaw/<kernel>/K/threads   Codebook::assign of raw DenseDescriptors (50 images), as
+//                                    encoding calls it: preprocessing + variance test + exact
 //   BM_Flann/<kernel>/K/threads      Codebook::assign with AssignMethod::flann; counter
 //                                    "agreement" = share of patches given the exact word
 //   BM_BruteForce/K                  dense float loop over K x 256 per patch (1 thread)
@@ -22,6 +25,9 @@
 #include "bench_data.hpp"
 #include "codebook/codebook.hpp"
 #include "codebook/kmeans.hpp"
+#include "benchmarks/tools/comparison.hpp"
+#include "core/dense_grid.hpp"
+#include "core/image.hpp"
 #include "core/random.hpp"
 
 using namespace centrist;
@@ -174,12 +180,48 @@ void BM_EigenGemm(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * data.size()));
 }
 
+// Raw dense descriptors of 50 images: assignment as encoding does it
+// (preprocessing and the variance test included).
+const std::vector<core::DenseDescriptors>& raw_images() {
+  static const std::vector<core::DenseDescriptors> images = [] {
+    std::vector<core::DenseDescriptors> out;
+    if (const auto root = bench::scene15_dir())
+      for (const auto& f : bench::scene15_sample(*root, 50)) out.push_back(core::dense_centrist(core::load_gray(f)));
+    return out;
+  }();
+  return images;
+}
+
+template <codebook::CodebookKernel Kernel>
+void BM_ExactRaw(benchmark::State& state) {
+  if (patches().empty() || raw_images().empty()) {
+    state.SkipWithError("15-scene not found");
+    return;
+  }
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(1)));
+  const auto& cb = get_codebook(Kernel, static_cast<int>(state.range(0)));
+  std::size_t count = 0;
+  for (const auto& d : raw_images()) count += d.count();
+  std::vector<int> words;
+  for (auto _ : state) {
+    for (const auto& d : raw_images()) {
+      cb.assign(d, words);
+      benchmark::DoNotOptimize(words.data());
+    }
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * count));
+}
+
 constexpr auto kEuclid = codebook::CodebookKernel::euclidean;
 constexpr auto kHik = codebook::CodebookKernel::hik;
 
 BENCHMARK(BM_Exact<kEuclid>)->Name("BM_Exact/euclidean")->ArgNames({"K", "threads"})
     ->Args({200, 1})->Args({200, 2})->Args({1000, 1})->Args({4000, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Exact<kHik>)->Name("BM_Exact/hik")->ArgNames({"K", "threads"})
+    ->Args({200, 1})->Args({200, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ExactRaw<kEuclid>)->Name("BM_ExactRaw/euclidean")->ArgNames({"K", "threads"})
+    ->Args({200, 1})->Args({200, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ExactRaw<kHik>)->Name("BM_ExactRaw/hik")->ArgNames({"K", "threads"})
     ->Args({200, 1})->Args({200, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Flann<kEuclid>)->Name("BM_Flann/euclidean")->ArgNames({"K", "threads", "checks"})
     ->Args({200, 1, 64})->Args({1000, 1, 64})->Args({4000, 1, 32})->Args({4000, 1, 64})->Args({4000, 1, 128})

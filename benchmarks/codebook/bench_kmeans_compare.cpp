@@ -2,7 +2,7 @@
 //
 // k-means on N dense CENTRIST patches of 15-scene (default 200,000 x 256,
 // K = 200, l1/128 preprocessing, as codebook training sees them) from the
-// same k-means++ seeds, T iterations each (default 10): ours (codebook::kmeans,
+// same k-means++ seeds, T iterations each (default 20): ours (codebook::kmeans,
 // exact integer Lloyd with group bounds) on 1 and 2 threads, cv::kmeans
 // (KMEANS_USE_INITIAL_LABELS: the labels of the seeds), VLFeat vl_kmeans
 // Elkan and Lloyd (L iterations, default 3: it is slow), all peers on one
@@ -21,6 +21,8 @@
 #include <iostream>
 #include <string>
 #include <vector>
+
+#include <time.h>
 
 #include <opencv2/core.hpp>
 #include <tbb/global_control.h>
@@ -45,6 +47,19 @@ namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+
+// CPU time of the process (all threads): on a shared machine the fairer
+// measure of single-threaded work than the wall clock.
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct Timer {
+  std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();
+  double cpu = cpu_seconds();
+};
 
 // The objective of float centres, the same way for every method: each patch
 // to its nearest centre (exact search on the centres rounded to 1/256, the
@@ -72,9 +87,15 @@ struct Run {
   std::string name;
   int threads = 1;
   int iterations = 0;
-  double seconds = 0;
+  double seconds = 0;  // wall
+  double cpu = 0;      // CPU, all threads
   double objective = 0;
   double per_iteration() const { return seconds / iterations; }
+  double cpu_per_iteration() const { return cpu / iterations; }
+  void stop(const Timer& t) {
+    seconds = seconds_since(t.wall);
+    cpu = cpu_seconds() - t.cpu;
+  }
 };
 
 Run run_ours(const codebook::PatchSet& data, int k, int iterations, const std::vector<std::size_t>& seeds, int threads,
@@ -85,10 +106,10 @@ Run run_ours(const codebook::PatchSet& data, int k, int iterations, const std::v
   p.max_iterations = iterations;
   p.tolerance = 0.0;
   p.accelerated = accelerated;
-  const auto t0 = std::chrono::steady_clock::now();
+  const Timer t0;
   const codebook::KMeansResult r = codebook::kmeans(data, p, codebook::PatchParams{}, no_progress(), seeds);
   Run run;
-  run.seconds = seconds_since(t0);
+  run.stop(t0);
   run.name = accelerated ? "ours (codebook::kmeans)" : "ours, plain Lloyd (no bounds)";
   run.threads = threads;
   run.iterations = r.iterations();
@@ -101,7 +122,7 @@ Run run_ours(const codebook::PatchSet& data, int k, int iterations, const std::v
 int main(int argc, char** argv) {
   const bench::ComparisonArgs args = bench::parse_comparison_args(argc, argv);
   std::size_t patches = 200000;
-  int k = 200, iterations = 10, lloyd_iterations = 3;
+  int k = 200, iterations = 20, lloyd_iterations = 3;
   for (std::size_t i = 0; i + 1 < args.rest.size(); i += 2) {
     const std::string& a = args.rest[i];
     const long v = std::atol(args.rest[i + 1].c_str());
@@ -149,10 +170,11 @@ int main(int argc, char** argv) {
     cv::Mat samples(static_cast<int>(n), kPatchDims, CV_32F, dense.data());
     cv::Mat best_labels(static_cast<int>(n), 1, CV_32S, labels.data());
     cv::Mat centres;
-    const auto t0 = std::chrono::steady_clock::now();
+    const Timer t0;
     cv::kmeans(samples, k, best_labels, cv::TermCriteria(cv::TermCriteria::COUNT, iterations, 0.0), 1,
                cv::KMEANS_USE_INITIAL_LABELS, centres);
-    Run run{"cv::kmeans (OpenCV " CV_VERSION ")", 1, iterations, seconds_since(t0), 0};
+    Run run{"cv::kmeans (OpenCV " CV_VERSION ")", 1, iterations, 0, 0, 0};
+    run.stop(t0);
     std::vector<float> c(centres.begin<float>(), centres.end<float>());
     run.objective = evaluate(data, c, k);
     runs.push_back(run);
@@ -167,9 +189,10 @@ int main(int argc, char** argv) {
     vl_kmeans_set_max_num_iterations(km, static_cast<vl_size>(its));
     vl_kmeans_set_min_energy_variation(km, 0.0);
     vl_kmeans_set_centers(km, init.data(), kPatchDims, static_cast<vl_size>(k));
-    const auto t0 = std::chrono::steady_clock::now();
+    const Timer t0;
     vl_kmeans_refine_centers(km, dense.data(), n);
-    Run run{name, 1, its, seconds_since(t0), 0};
+    Run run{name, 1, its, 0, 0, 0};
+    run.stop(t0);
     const auto* c = static_cast<const float*>(vl_kmeans_get_centers(km));
     run.objective = evaluate(data, std::vector<float>(c, c + init.size()), k);
     runs.push_back(run);
@@ -180,20 +203,24 @@ int main(int argc, char** argv) {
 #endif
 
   const Run& ours = runs[0];
-  std::printf("| implementation | threads | iterations | s / iteration | total s | objective | objective vs ours | time / ours (1 thread) |\n");
+  std::printf("| implementation | threads | iterations | CPU s / iteration | wall s / iteration | objective | objective vs ours | CPU time / ours |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Run& r : runs) {
-    std::printf("| %s | %d | %d | %.4f | %.3f | %.4f | %+.3f%% | %.1fx |\n", r.name.c_str(), r.threads, r.iterations,
-                r.per_iteration(), r.seconds, r.objective, 100.0 * (r.objective / ours.objective - 1.0),
-                r.per_iteration() / ours.per_iteration());
+    std::printf("| %s | %d | %d | %.4f | %.4f | %.4f | %+.3f%% | %.2fx |\n", r.name.c_str(), r.threads, r.iterations,
+                r.cpu_per_iteration(), r.per_iteration(), r.objective, 100.0 * (r.objective / ours.objective - 1.0),
+                r.cpu_per_iteration() / ours.cpu_per_iteration());
   }
-  std::printf("\nObjectives after %d iterations from the same seeds (Lloyd rows: after their own iteration count).\n",
+  std::printf("\nObjectives after %d iterations from the same seeds (Lloyd rows: after their own iteration count).\n"
+              "Single-threaded rows compare CPU time (the machine may be shared); the 2-thread row, wall time.\n",
               iterations);
   const std::string size = std::to_string(n) + " x 256, K=" + std::to_string(k);
   for (std::size_t i = 3; i < runs.size(); ++i)
-    rows.push_back({"k-means iteration, " + size + ", 1 thread", ours.per_iteration(), runs[i].name, runs[i].per_iteration()});
-  rows.push_back({"k-means iteration, " + size + ", 2 threads", runs[1].per_iteration(), "ours, 1 thread", ours.per_iteration()});
-  rows.push_back({"k-means iteration, " + size + ", group bounds", ours.per_iteration(), "ours, plain Lloyd", runs[2].per_iteration()});
+    rows.push_back({"k-means iteration (CPU), " + size + ", 1 thread", ours.cpu_per_iteration(), runs[i].name,
+                    runs[i].cpu_per_iteration()});
+  rows.push_back({"k-means iteration (wall), " + size + ", 2 threads", runs[1].per_iteration(), "ours, 1 thread",
+                  ours.per_iteration()});
+  rows.push_back({"k-means iteration (CPU), " + size + ", group bounds", ours.cpu_per_iteration(), "ours, plain Lloyd",
+                  runs[2].cpu_per_iteration()});
   std::printf("\n");
   bench::print_markdown(std::cout, rows);
   if (args.json) bench::write_json(*args.json, rows);

@@ -17,7 +17,7 @@
 // Cost: building a PyramidAccumulator is O(B + (W + H) * ceil(B / 64)) for B
 // blocks (a bit mask of blocks per image column and per image row, so that
 // a point's blocks are the AND of two masks); accumulating is
-// O(n * (ceil(B / 64) + blocks per point)), about 10 ns per patch at level 2,
+// O(n * (ceil(B / 64) + blocks per point)), about 20 ns per patch at level 2,
 // with no allocation. normalize_pyramid is O(K * B). Memory: the two masks,
 // (W + H) * 8 bytes per 64 blocks.
 //

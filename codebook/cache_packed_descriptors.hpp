@@ -20,7 +20,8 @@
 // Memory: about 1 + 2 * nnz + 4 bytes per patch (155 bytes at nnz = 75,
 // against 512 for the dense uint16 rows): ~0.65 GB for all of 15-scene.
 // Cost: append is O(n * 256) per image; unpack is O(n * (256 + nnz)) (a
-// zeroed row and a scatter per patch), about 20 us for a 900-patch image.
+// zeroed row and a scatter per patch), about 75 us for a 900-patch image
+// (3% of the assignment that follows it).
 #pragma once
 
 #include <cstddef>

@@ -31,24 +31,26 @@ constexpr std::int32_t kPadDistance = std::numeric_limits<std::int32_t>::max() /
 typedef std::uint32_t U32x16 __attribute__((vector_size(64)));
 typedef std::int32_t I32x16 __attribute__((vector_size(64)));
 
-// d[k] += add[t][k] - sub[t][k] for every update t, blocked by 16 codewords
-// so that the accumulators stay in a register across all the updates of a
+// d[k] += sum_t plus[t][k] - sum_t minus[t][k], blocked by 16 codewords so
+// that the accumulators stay in a register across all the updates of a
 // pixel; returns min_k d[k] (as int32) over the kpad entries. uint32
 // arithmetic: the true sums are bounded (see the constructor), wrap-around
 // cannot change them and is not undefined behaviour.
 CENTRIST_MULTIVERSION
-std::int32_t apply_updates(std::uint32_t* d, const std::int32_t* const* add, const std::int32_t* const* sub, int m,
-                           int kpad) {
+std::int32_t apply_updates(std::uint32_t* d, const std::uint32_t* const* plus, int n_plus,
+                           const std::uint32_t* const* minus, int n_minus, int kpad) {
   I32x16 low;
   for (int i = 0; i < kLanes; ++i) low[i] = std::numeric_limits<std::int32_t>::max();
   for (int k0 = 0; k0 < kpad; k0 += kLanes) {
-    U32x16 acc;
+    U32x16 acc, r;
     std::memcpy(&acc, d + k0, sizeof acc);
-    for (int t = 0; t < m; ++t) {
-      U32x16 a, s;
-      std::memcpy(&a, add[t] + k0, sizeof a);
-      std::memcpy(&s, sub[t] + k0, sizeof s);
-      acc += a - s;
+    for (int t = 0; t < n_plus; ++t) {
+      std::memcpy(&r, plus[t] + k0, sizeof r);
+      acc += r;
+    }
+    for (int t = 0; t < n_minus; ++t) {
+      std::memcpy(&r, minus[t] + k0, sizeof r);
+      acc -= r;
     }
     std::memcpy(d + k0, &acc, sizeof acc);
     const I32x16 v = reinterpret_cast<I32x16&>(acc);
@@ -202,15 +204,16 @@ CodewordMapper::CodewordMapper(const Codebook& codebook) : codebook_(codebook) {
 
   base_.assign(static_cast<std::size_t>(kpad_), kPadDistance);
   for (std::size_t j = 0; j < K; ++j) base_[j] = static_cast<std::int32_t>(std::llround(base[j] * scale));
+  // First g_j(b, v) itself (rounded to units of 2^-s) ...
   table_.assign(static_cast<std::size_t>(kPatchDims) * static_cast<std::size_t>(values_) * static_cast<std::size_t>(kpad_), 0);
   tbb::parallel_for(0, kPatchDims, [&](int b) {
     std::vector<double> rows;
     bin_rows(b, rows);
     for (int vi = 1; vi < values_; ++vi) {
-      std::int32_t* out = table_.data() + (static_cast<std::size_t>(b) * static_cast<std::size_t>(values_) +
-                                            static_cast<std::size_t>(vi)) * static_cast<std::size_t>(kpad_);
+      std::uint32_t* out = table_.data() + (static_cast<std::size_t>(b) * static_cast<std::size_t>(values_) +
+                                             static_cast<std::size_t>(vi)) * static_cast<std::size_t>(kpad_);
       const double* row = rows.data() + static_cast<std::size_t>(vi) * K;
-      for (std::size_t j = 0; j < K; ++j) out[j] = static_cast<std::int32_t>(std::llround(row[j] * scale));
+      for (std::size_t j = 0; j < K; ++j) out[j] = static_cast<std::uint32_t>(static_cast<std::int32_t>(std::llround(row[j] * scale)));
     }
   });
 
@@ -234,12 +237,31 @@ CodewordMapper::CodewordMapper(const Codebook& codebook) : codebook_(codebook) {
       double sum = base_[j];
       for (int t = 0; t < z; ++t) {
         const int vi = static_cast<int>(std::lower_bound(distinct.begin(), distinct.end(), values[t]) - distinct.begin());
-        sum += table_[(static_cast<std::size_t>(bins[t]) * static_cast<std::size_t>(values_) + static_cast<std::size_t>(vi)) *
-                          static_cast<std::size_t>(kpad_) + j];
+        sum += static_cast<std::int32_t>(table_[(static_cast<std::size_t>(bins[t]) * static_cast<std::size_t>(values_) +
+                                                 static_cast<std::size_t>(vi)) * static_cast<std::size_t>(kpad_) + j]);
       }
       if (std::abs(sum - direct[j] * scale) > 0.5 * (z + 1) + 1e-6 * std::abs(direct[j] * scale) + 1.0) {
         throw std::invalid_argument("CodewordMapper: the codebook's distances are not additive over bins");
       }
+    }
+  }
+
+  // ... then, per bin, the steps between consecutive values: a count that
+  // moves the value by one step adds or subtracts one row, and the rows of a
+  // window telescope to exactly sum_b g(b, x_b) in fixed point.
+  tbb::parallel_for(0, kPatchDims, [&](int b) {
+    std::uint32_t* rows = table_.data() + static_cast<std::size_t>(b) * static_cast<std::size_t>(values_) * static_cast<std::size_t>(kpad_);
+    for (int vi = values_ - 1; vi >= 1; --vi) {
+      std::uint32_t* hi = rows + static_cast<std::size_t>(vi) * static_cast<std::size_t>(kpad_);
+      const std::uint32_t* lo = hi - kpad_;
+      for (int j = 0; j < kpad_; ++j) hi[j] -= lo[j];
+    }
+  });
+  value_step_.assign(value_index_.size(), 0);
+  for (std::size_t h = 1; h < value_index_.size(); ++h) {
+    value_step_[h] = value_index_[h] != value_index_[h - 1] ? 1 : 0;
+    if (value_index_[h] != value_index_[h - 1] && value_index_[h] != value_index_[h - 1] + 1) {
+      throw std::logic_error("CodewordMapper: the patch preprocessing is not monotone in the counts");
     }
   }
 }
@@ -256,83 +278,74 @@ void CodewordMapper::map_row(const cv::Mat1b& gray, const cv::Mat1b& ct, const c
   const double area = static_cast<double>(p) * p;
   const auto V = static_cast<std::size_t>(values_);
   const auto kpad = static_cast<std::size_t>(kpad_);
-  auto row_of = [&](int bin, int count) {
-    return table_.data() + (static_cast<std::size_t>(bin) * V + static_cast<std::size_t>(value_index_[static_cast<std::size_t>(count)])) * kpad;
+  // Row of the step from value index vi - 1 to vi of `bin`.
+  auto step_row = [&](int bin, int vi) {
+    return table_.data() + (static_cast<std::size_t>(bin) * V + static_cast<std::size_t>(vi)) * kpad;
   };
-  const std::int32_t* zero_row = table_.data();  // bin 0, value index 0: all zeros
+  const int* value_index = value_index_.data();
+  const std::uint8_t* value_step = value_step_.data();
 
-  std::uint16_t hist[kPatchDims] = {};
-  int old_count[kPatchDims];
-  int stamp[kPatchDims];
-  std::fill(std::begin(stamp), std::end(stamp), -1);
-  int touched[kPatchDims];
-  const std::int32_t* add[2 * kPatchDims];
-  const std::int32_t* sub[2 * kPatchDims];
+  std::vector<std::uint16_t> hist(kPatchDims, 0);
+  std::vector<const std::uint8_t*> ct_rows(static_cast<std::size_t>(p));
+  for (int r = 0; r < p; ++r) ct_rows[static_cast<std::size_t>(r)] = ct.ptr(cy0 + r);
+  std::vector<const std::uint32_t*> plus, minus;
+  plus.reserve(static_cast<std::size_t>(2 * p));
+  minus.reserve(static_cast<std::size_t>(2 * p));
   std::vector<std::uint32_t> dist(kpad);
   std::uint8_t bins[kPatchDims];
   std::uint16_t values[kPatchDims];
   int* line = out.ptr<int>(y);
 
-  // The first window of the row, from scratch.
+  // The first window of the row, from scratch: every step up to each bin's value.
   for (int r = 0; r < p; ++r) {
-    const std::uint8_t* c = ct.ptr(cy0 + r) + (x_first - w.half - core::kCensusBorder);
+    const std::uint8_t* c = ct_rows[static_cast<std::size_t>(r)] + (x_first - w.half - core::kCensusBorder);
     for (int k = 0; k < p; ++k) ++hist[c[k]];
   }
   for (std::size_t j = 0; j < kpad; ++j) dist[j] = static_cast<std::uint32_t>(base_[j]);
-  std::int32_t best = 0;
+  int nonzero = 0;  // bins with a non-zero preprocessed value: the rounding error bound
+  for (int b = 0; b < kPatchDims; ++b) {
+    const int top = value_index[hist[static_cast<std::size_t>(b)]];
+    nonzero += top > 0 ? 1 : 0;
+    for (int vi = 1; vi <= top; ++vi) plus.push_back(step_row(b, vi));
+  }
+  std::int32_t best = apply_updates(dist.data(), plus.data(), static_cast<int>(plus.size()), nullptr, 0, kpad_);
   int decided = kMapOutside;  // the codeword of the last window whose distances were compared
   bool changed = true;        // the distances changed since
-  int nonzero = 0;  // bins with a non-zero preprocessed value: the rounding error bound
-  {
-    int m = 0;
-    for (int b = 0; b < kPatchDims; ++b) {
-      if (value_index_[hist[b]] == 0) continue;
-      add[m] = row_of(b, hist[b]);
-      sub[m] = zero_row;
-      ++m;
-    }
-    nonzero = m;
-    best = apply_updates(dist.data(), add, sub, m, kpad_);
-  }
 
   std::size_t windows = 0, excluded = 0, fallbacks = 0;
   for (int x = x_first; x <= x_last; ++x) {
     if (x > x_first) {
-      // Slide: CT column x_first-... leaving, one entering.
+      // Slide right: CT column out_col leaves the window, in_col enters.
+      // Each unit change of a count moves its bin's value by at most one
+      // step: one row to add or subtract (a bin that loses and gains in the
+      // same slide gets both, which cancel exactly).
       const int out_col = x - 1 - w.half - core::kCensusBorder;
       const int in_col = out_col + p;
-      int n_touched = 0;
+      plus.clear();
+      minus.clear();
       for (int r = 0; r < p; ++r) {
-        const std::uint8_t* c = ct.ptr(cy0 + r);
+        const std::uint8_t* c = ct_rows[static_cast<std::size_t>(r)];
         const int a = c[out_col];
         const int b = c[in_col];
         if (a == b) continue;
-        if (stamp[a] != x) {
-          stamp[a] = x;
-          old_count[a] = hist[a];
-          touched[n_touched++] = a;
+        const int ha = hist[static_cast<std::size_t>(a)];
+        if (value_step[ha]) {
+          const int vi = value_index[ha];
+          minus.push_back(step_row(a, vi));
+          nonzero -= vi == 1 ? 1 : 0;
         }
-        if (stamp[b] != x) {
-          stamp[b] = x;
-          old_count[b] = hist[b];
-          touched[n_touched++] = b;
+        hist[static_cast<std::size_t>(a)] = static_cast<std::uint16_t>(ha - 1);
+        const int hb = hist[static_cast<std::size_t>(b)] + 1;
+        if (value_step[hb]) {
+          const int vi = value_index[hb];
+          plus.push_back(step_row(b, vi));
+          nonzero += vi == 1 ? 1 : 0;
         }
-        --hist[a];
-        ++hist[b];
+        hist[static_cast<std::size_t>(b)] = static_cast<std::uint16_t>(hb);
       }
-      int m = 0;
-      for (int t = 0; t < n_touched; ++t) {
-        const int b = touched[t];
-        const int vi_new = value_index_[hist[b]];
-        const int vi_old = value_index_[static_cast<std::size_t>(old_count[b])];
-        if (vi_new == vi_old) continue;
-        nonzero += (vi_new != 0) - (vi_old != 0);
-        add[m] = row_of(b, hist[b]);
-        sub[m] = row_of(b, old_count[b]);
-        ++m;
-      }
-      if (m > 0) {
-        best = apply_updates(dist.data(), add, sub, m, kpad_);
+      if (!plus.empty() || !minus.empty()) {
+        best = apply_updates(dist.data(), plus.data(), static_cast<int>(plus.size()), minus.data(),
+                             static_cast<int>(minus.size()), kpad_);
         changed = true;
       }
     }
@@ -362,7 +375,7 @@ void CodewordMapper::map_row(const cv::Mat1b& gray, const cv::Mat1b& ct, const c
       decided = first;
     } else {
       ++fallbacks;
-      const int z = preprocess_patch(hist, -1.0f, codebook_.patch_params(), bins, values);
+      const int z = preprocess_patch(hist.data(), -1.0f, codebook_.patch_params(), bins, values);
       decided = z < 0 ? kMapExcluded : codebook_.nearest(bins, values, z);
     }
     line[x] = decided;

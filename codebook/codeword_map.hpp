@@ -14,22 +14,26 @@
 // patch area (patch_set.hpp). The mapper tabulates g_j(b, v) once for every
 // bin b and every preprocessed value v a window can produce (from the
 // codebook's own Codebook::distances, so it never re-implements a kernel), in
-// fixed point (int32, scale 2^s chosen so that no sum can overflow). Along a
-// row the window histogram slides one column at a time (p values out, p in),
-// and only the bins whose preprocessed value changed update the K running
-// distances. The codeword is the arg-min; when the runner-up is within the
-// fixed-point error bound ((z + 2) 2^-s for z non-zero bins) of the minimum, the window is
-// re-assigned with the codebook's exact Codebook::nearest, so the map equals
-// brute-force assignment pixel for pixel.
+// fixed point (units of 2^-s, s chosen from an exact bound on any window's
+// distance so that int32 never overflows), and stores the steps between
+// consecutive values. Along a row the window slides one column at a time (p
+// CT values out, p in); each unit change of a count moves its bin's value by
+// at most one step, i.e. adds or subtracts one row of K integers to the K
+// running distances (exact: integer sums telescope, no drift). The codeword
+// is the arg-min; when the runner-up is within the fixed-point error bound
+// ((z + 2) 2^-s for z non-zero bins) of the minimum, the window is
+// re-assigned with the codebook's exact Codebook::nearest (a few windows per
+// image), so the map equals brute-force assignment pixel for pixel.
 //
-// Cost: building the mapper is 256 * V calls of Codebook::distances (V
-// distinct preprocessed values, 129 for l1 / sqrt at scale 128), O(256 V K);
-// its table takes 256 * V * K' * 4 bytes (K' = K rounded up to 16: 27 MB for
-// K = 200, V = 129). A map costs per row O(p^2 + z K) to start and per pixel
-// O(2p + u K) where u ~ 10-20 is the number of bins whose value changed (~10
-// ms for 256 x 256 and K = 200 on one core with AVX-512, ~25 ms with SSE4),
-// instead of O(p^2 + z K) for brute force. Rows run in parallel (TBB); the
-// result does not depend on the number of threads.
+// Cost: building the mapper is 2 x 256 x V calls of Codebook::distances (V
+// distinct preprocessed values, 129 for l1 / sqrt at scale 128) and a
+// 256 x 256^2 knapsack for the bound: ~0.2 s for K = 200; its table takes
+// 256 V K' 4 bytes (K' = K rounded up to 16: 27 MB for K = 200, V = 129).
+// A map costs per row O(p^2 + sum of values x K) to start and per pixel
+// O(2p + u K), u ~ 5-15 value steps per slide, against O(p^2 + z K) per pixel
+// for brute force: ~30 ms for 256 x 256 and K = 200 on one (shared, busy)
+// core with AVX-512; see benchmarks/codebook/RESULTS-encode.md. Rows run in
+// parallel (TBB); the result does not depend on the number of threads.
 #pragma once
 
 #include <cstddef>
@@ -82,8 +86,11 @@ class CodewordMapper {
   int kpad_ = 0;                         ///< K rounded up to 16
   int values_ = 0;                       ///< V, distinct preprocessed values (incl. 0)
   std::vector<int> value_index_;         ///< raw count h in [0, p^2] -> value index
+  std::vector<std::uint8_t> value_step_;  ///< raw count h -> 1 when value(h) != value(h - 1)
   std::vector<std::int32_t> base_;       ///< A_j * 2^s, kpad_ entries (padding: INT32_MAX / 2)
-  std::vector<std::int32_t> table_;      ///< (bin * V + value index) * kpad_ + j: g_j * 2^s
+  /// (bin * V + vi) * kpad_ + j: (g_j(bin, value vi) - g_j(bin, value vi-1)) * 2^s,
+  /// as uint32 (modular arithmetic); row vi = 0 unused.
+  std::vector<std::uint32_t> table_;
   int scale_bits_ = 0;
 };
 

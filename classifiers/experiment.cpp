@@ -248,7 +248,7 @@ ExperimentResult run_experiment(const LoadedImages& images, const std::vector<Ex
       const int num_classes = config.indoor_outdoor ? 2 : classes;
       auto t = std::chrono::steady_clock::now();
       const classifiers::AnyClassifier classifier = classifiers::AnyClassifier::train(
-          config.params.classifier_params(), select_rows(shared->X, train_rows), train_labels, num_classes, progress);
+          config.params.classifier_params(static_cast<std::size_t>(shared->X.cols())), select_rows(shared->X, train_rows), train_labels, num_classes, progress);
       sr.stage_seconds["classifier"] = seconds_since(t);
       t = std::chrono::steady_clock::now();
       const std::vector<int> predicted = classifier.get().predict_all(select_rows(shared->X, test_rows));

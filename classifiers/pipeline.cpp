@@ -61,8 +61,13 @@ void TrainParams::validate() const {
   if (classifier) classifiers::validate(*classifier);
 }
 
-classifiers::ClassifierParams TrainParams::classifier_params() const {
-  return classifier ? *classifier : default_classifier(encoder);
+classifiers::ClassifierParams TrainParams::classifier_params(std::size_t dimension) const {
+  classifiers::ClassifierParams p = classifier ? *classifier : default_classifier(encoder);
+  if (auto* svm = std::get_if<classifiers::KernelSvmParams>(&p);
+      svm && rbf_gamma_per_dimension && dimension > 0 && svm->kernel.kind == kernels::KernelKind::rbf) {
+    svm->kernel.gamma = 0x1p-7 * 1302.0 / static_cast<double>(dimension);
+  }
+  return p;
 }
 
 std::size_t LoadedImages::usable_count() const {
@@ -235,7 +240,7 @@ Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& tr
   provenance.stage_seconds["encode"] = seconds_since(t);
   t = std::chrono::steady_clock::now();
 
-  classifiers::AnyClassifier classifier = classifiers::AnyClassifier::train(params.classifier_params(), X, labels, classes, progress);
+  classifiers::AnyClassifier classifier = classifiers::AnyClassifier::train(params.classifier_params(static_cast<std::size_t>(X.cols())), X, labels, classes, progress);
   provenance.stage_seconds["classifier"] = seconds_since(t);
   const std::vector<int> predicted = classifier.get().predict_all(X);
   provenance.training_accuracy = classifiers::ConfusionMatrix(labels, predicted, classes).mean_per_class_accuracy();

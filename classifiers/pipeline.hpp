@@ -48,9 +48,17 @@ struct TrainParams {
   /// The classifier; unset: HIK SVM for bag of words, RBF SVM (8, 2^-7) for PACT.
   std::optional<classifiers::ClassifierParams> classifier;
   std::uint64_t seed = 0;
+  /// RBF only: scale gamma with the feature length, gamma = 2^-7 * 1302 / d.
+  /// The paper's 2^-7 was chosen for the 1302-dimensional L = 2 PACT vector;
+  /// on [-1, 1]-scaled features ||x - y||^2 grows with d, so the same gamma
+  /// is far too wide for L = 0 (42 dims) and too narrow with Sobel (2604):
+  /// measured on 15-scene, L = 0 goes from 63% to 73% and Sobel from 82.5%
+  /// to 84.4% (docs/pact.md). Off when --gamma is given.
+  bool rbf_gamma_per_dimension = true;
   /// @throws std::invalid_argument for invalid nested params.
   void validate() const;
-  classifiers::ClassifierParams classifier_params() const;
+  /// The classifier parameters for features of `dimension` values (0: as set).
+  classifiers::ClassifierParams classifier_params(std::size_t dimension = 0) const;
 };
 
 /// The default classifier of an encoder (see TrainParams::classifier).

@@ -105,12 +105,11 @@ nlohmann::json report_json(const ExperimentResult& r, const ExperimentOptions& o
     }
     cj["settings"]["classifier"] = to_string(classifiers::kind_of(p.classifier_params()));
     for (const auto& s : c.splits) {
+      const Eigen::VectorXd per_class = s.confusion.per_class_accuracy();
       cj["splits"].push_back({{"seed", s.seed},
                               {"mean_per_class_accuracy", s.mean_per_class_accuracy},
                               {"overall_accuracy", s.overall_accuracy},
-                              {"per_class_accuracy", std::vector<double>(s.confusion.per_class_accuracy().data(),
-                                                                         s.confusion.per_class_accuracy().data() +
-                                                                             s.confusion.num_classes())},
+                              {"per_class_accuracy", std::vector<double>(per_class.data(), per_class.data() + per_class.size())},
                               {"stage_seconds", s.stage_seconds}});
     }
     j["configurations"].push_back(cj);

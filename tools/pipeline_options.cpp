@@ -34,7 +34,7 @@ void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
                "hik-svm, kernel-svm (RBF), linear-svm or 1nn (default: hik-svm for bow, kernel-svm for pact)")
       ->check(CLI::IsMember({"hik-svm", "kernel-svm", "linear-svm", "1nn"}));
   c.add_option("--C", o.C, "SVM cost C (default: the classifier's: HIK 1, RBF 8, linear 2^-5)")->check(CLI::Range(1e-9, 1e9));
-  c.add_option("--gamma", o.gamma, "RBF gamma (default 2^-7 on [-1, 1]-scaled features)")->check(CLI::Range(1e-12, 1e6));
+  c.add_option("--gamma", o.gamma, "RBF gamma (default 2^-7 * 1302 / feature length, on [-1, 1]-scaled features)")->check(CLI::Range(1e-12, 1e6));
   c.add_option("--seed", o.seed, "random seed (splits, patch sample, k-means)")->capture_default_str();
 }
 
@@ -69,7 +69,10 @@ TrainParams to_train_params(const PipelineOptions& o) {
           if (o.C > 0) params.C = o.C;
         }
         if constexpr (std::is_same_v<T, classifiers::KernelSvmParams>) {
-          if (o.gamma > 0) params.kernel.gamma = o.gamma;
+          if (o.gamma > 0) {
+            params.kernel.gamma = o.gamma;
+            p.rbf_gamma_per_dimension = false;
+          }
         }
         if constexpr (std::is_same_v<T, classifiers::NearestNeighborParams>) {
           // The paper's 1-NN uses PACT without the block statistics.

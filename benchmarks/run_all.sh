@@ -90,7 +90,11 @@ native=$(sed -n 's/^CENTRIST_NATIVE:[A-Z]*=//p' "$build/CMakeCache.txt")
 {
   echo "## Latest results"
   echo
-  echo "Measured $(date -u '+%Y-%m-%d %H:%M UTC') at commit $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)"
+  commit=$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)
+  if [ -n "$(git -C "$root" status --porcelain --untracked-files=no -- . ':!benchmarks/results' ':!benchmarks/README.md' 2>/dev/null)" ]; then
+    commit="$commit plus uncommitted changes"
+  fi
+  echo "Measured $(date -u '+%Y-%m-%d %H:%M UTC') at commit $commit"
   echo "with \`benchmarks/run_all.sh\` (every program in one run, same data; ratio = ours / peer, below 1: ours faster)."
   echo
   cpu_model=$(lscpu | sed -n 's/^Model name: *//p' | head -n 1)

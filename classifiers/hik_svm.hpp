@@ -22,7 +22,9 @@
 // up to double rounding; `table` (HikSumTable) costs O(z T) with the error
 // bound documented in kernels/hik_table.hpp (exact on small integer counts).
 // Memory: support vectors (8 bytes per non-zero) plus the tables
-// (HikSumEvaluator::memory_bytes(), ~15 MB for 1500 BoW vectors, 15 classes).
+// (HikSumEvaluator::memory_bytes(), 8 MB for 1500 BoW vectors of 6200
+// dimensions, 15 classes, one-vs-rest; one-vs-one has 105 outputs, 7 times
+// more, and predicts accordingly slower).
 // Saving archives parameters, support vectors and coefficients; loading
 // rebuilds the tables, which gives bit-identical scores.
 #pragma once

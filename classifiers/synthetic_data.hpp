@@ -36,7 +36,7 @@ struct SyntheticBowParams {
   int num_classes = 15;     ///< 15-scene
   int per_class = 100;      ///< 15-scene's training images per class
   int words = 200;          ///< Wu & Rehg's codebook size
-  int grid = 17;            ///< patches per side (17 x 17 gives ~680 non-zeros at K = 200)
+  int grid = 18;            ///< patches per side (18 x 18 gives ~690 non-zeros at K = 200)
   int topic_words = 12;     ///< favourite words of a class per image region (our choice)
   double topic_weight = 0.5;    ///< share of patches drawn from the favourite words
   double max_confusion = 0.75;  ///< per image, up to this share of patches follow another class

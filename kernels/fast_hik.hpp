@@ -21,9 +21,13 @@
 // dimension (O(d (log n + M)) at worst) instead of the naive O(n d + n M).
 // Dimensions where q is 0 cost nothing: the constant sum_d h_dm(0) is
 // precomputed (so negative values are handled exactly too).
-// Memory: U * 4 + (U + D) * M * 16 bytes for U distinct (dimension, value)
-// pairs over the D dimensions that have non-zeros (about 15 MB for
-// 1500 bag-of-words vectors of 6200 dimensions and M = 15).
+// Memory: U * 4 + (U + d) * M * 16 bytes for U distinct (dimension, value)
+// pairs (8 MB for 1500 bag-of-words vectors of 6200 dimensions with integer
+// counts and M = 15; measured by benchmarks/kernels/bench_kernels). A query
+// touches one 16 M-byte row per non-zero dimension: the rows are located
+// and prefetched a chunk at a time, so that their cache misses overlap
+// (about 20 us per query for that model on one core of the machine of
+// benchmarks/classifiers/RESULTS.md, 10 us when the rows are in cache).
 // Precision: tables and sums in double; the result equals the naive sum up
 // to double rounding (relative ~1e-15 of sum_j |A(j, m)| k(x_j, q)).
 #pragma once

@@ -28,8 +28,10 @@
 // The bound is tested on random data and measured in benchmarks/kernels.
 //
 // Memory: (sum over dimensions of their knot counts) x M floats, plus
-// d x M doubles (slopes below the range) and d x M doubles (bounds): about
-// 12 MB for d = 6200, M = 15 and 32 knots. Building: O(d knots M log u).
+// d x M doubles (slopes below the range) and d x M doubles (bounds): at most
+// d (knots M 4 + M 16) bytes, 15 MB for d = 6200, M = 15 and 32 knots;
+// 3.4 MB for bag-of-words counts, whose dimensions mostly take the integer
+// path with a few knots. Building: O(d knots M log u).
 #pragma once
 
 #include <cstddef>

@@ -41,8 +41,9 @@
 namespace centrist::kernels {
 
 /// Columns non-zero in at least this share of the rows are evaluated densely
-/// (our measurement: a scattered update costs ~20-30 times a vectorised
-/// dense term, and sqrt(1/25) = 0.2).
+/// (our measurement on BoW pyramids: a scattered update costs ~1.5 ns, a
+/// vectorised dense term ~0.09 ns, and a column with n_d rows costs
+/// 1.5 n_d^2 / 2 sparse against 0.09 n^2 / 2 dense: equal at n_d / n ~ 0.24).
 inline constexpr double kDenseColumnShare = 0.2;
 
 /// True when the sparse code computes `kind` exactly on data like `X`:

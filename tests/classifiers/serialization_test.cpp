@@ -53,12 +53,13 @@ TEST(ClassifierSerialization, EveryClassifierRoundTripsToIdenticalBytesAndScores
   KernelSvm rbf;
   rbf.train(d.blob_train.X, d.blob_train.labels, 4);
   expect_round_trip(rbf, d.blob_test.X, "KernelSvm rbf");
-  KernelSvmParams chi;
-  chi.kernel = {kernels::KernelKind::chi2, 1.0};
-  chi.scaling = FeatureScaling::none;
-  KernelSvm chi2(chi);
-  chi2.train(d.bow_train.X, d.bow_train.labels, 5);
-  expect_round_trip(chi2, d.bow_test.X, "KernelSvm chi2");
+  KernelSvmParams lin;
+  lin.kernel = {kernels::KernelKind::linear, 1.0};
+  lin.scaling = FeatureScaling::none;  // no scaler in the archive
+  lin.multiclass.strategy = MulticlassStrategy::one_vs_one;
+  KernelSvm linear_kernel(lin);
+  linear_kernel.train(d.blob_train.X, d.blob_train.labels, 4);
+  expect_round_trip(linear_kernel, d.blob_test.X, "KernelSvm linear, one-vs-one, unscaled");
 
   LinearSvm linear;
   linear.train(d.blob_train.X, d.blob_train.labels, 4);

@@ -1,6 +1,9 @@
 #include "codebook/assign_kernels.hpp"
 
 #include <cstring>
+#include <vector>
+
+#include <tbb/parallel_for.h>
 
 #include "core/simd.hpp"
 
@@ -95,8 +98,9 @@ void table_sum_u32(const std::uint8_t* bins, const std::uint16_t* values, int nn
 }
 
 CENTRIST_MULTIVERSION
-void hik_tables_from_counts(const std::uint32_t* counts, int stride_v, int kpad, std::uint32_t* table) {
-  for (int d = 0; d < 256; ++d) {
+void hik_tables_from_counts(const std::uint32_t* counts, int stride_v, int kpad, std::uint32_t* table, int d_begin,
+                            int d_end) {
+  for (int d = d_begin; d < d_end; ++d) {
     const std::ptrdiff_t base = static_cast<std::ptrdiff_t>(d) * stride_v * kpad;
     // G[v] = #{x_id >= v} by a suffix sum, then T[v] = T[v-1] + G[v].
     std::uint32_t* __restrict t0 = table + base;
@@ -122,10 +126,11 @@ void hik_tables_from_counts(const std::uint32_t* counts, int stride_v, int kpad,
 }
 
 CENTRIST_MULTIVERSION
-void hik_self_sums(const std::uint32_t* counts, const std::uint32_t* table, int stride_v, int kpad, std::uint64_t* b) {
+void hik_self_sums(const std::uint32_t* counts, const std::uint32_t* table, int stride_v, int kpad, std::uint64_t* b,
+                   int d_begin, int d_end) {
   for (int k = 0; k < kpad; ++k) b[k] = 0;
-  const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(256) * stride_v;
-  for (std::ptrdiff_t r = 0; r < rows; ++r) {
+  const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(d_end) * stride_v;
+  for (std::ptrdiff_t r = static_cast<std::ptrdiff_t>(d_begin) * stride_v; r < rows; ++r) {
     const std::uint32_t* __restrict c = counts + r * kpad;
     const std::uint32_t* __restrict t = table + r * kpad;
     std::uint64_t* __restrict o = b;
@@ -145,6 +150,21 @@ std::uint32_t dense_min_sum_u16(const std::uint16_t* x, const std::uint16_t* c) 
   std::uint32_t s = 0;
   for (int d = 0; d < 256; ++d) s += x[d] < c[d] ? x[d] : c[d];
   return s;
+}
+
+void hik_tables_and_sums(const std::uint32_t* counts, int stride_v, int kpad, std::uint32_t* table, std::uint64_t* b) {
+  constexpr int kChunks = 16;  // fixed, so the partial sums are the same whatever the threads
+  std::vector<std::uint64_t> partial(static_cast<std::size_t>(kChunks) * static_cast<std::size_t>(kpad));
+  tbb::parallel_for(0, kChunks, [&](int c) {
+    const int d0 = c * 256 / kChunks, d1 = (c + 1) * 256 / kChunks;
+    hik_tables_from_counts(counts, stride_v, kpad, table, d0, d1);
+    hik_self_sums(counts, table, stride_v, kpad, partial.data() + static_cast<std::size_t>(c) * static_cast<std::size_t>(kpad), d0, d1);
+  });
+  for (int k = 0; k < kpad; ++k) {
+    std::uint64_t s = 0;
+    for (int c = 0; c < kChunks; ++c) s += partial[static_cast<std::size_t>(c) * static_cast<std::size_t>(kpad) + static_cast<std::size_t>(k)];
+    b[k] = s;
+  }
 }
 
 CENTRIST_MULTIVERSION

@@ -41,11 +41,19 @@ void table_sum_u32_16(const std::uint8_t* bins, const std::uint16_t* values, int
 /// [0, stride_v), all entries over k contiguous (kpad of them):
 ///   counts[(d * stride_v + v) * kpad + k] = #{i in cluster k : x_id == v}
 ///   table [(d * stride_v + v) * kpad + k] = sum_{i in k} min(v, x_id)
-/// (the v = 0 counts are ignored). Cost: 2 * 256 * stride_v * kpad additions.
-void hik_tables_from_counts(const std::uint32_t* counts, int stride_v, int kpad, std::uint32_t* table);
+/// (the v = 0 counts are ignored), for the bins d in [d_begin, d_end).
+/// Cost: 2 * (d_end - d_begin) * stride_v * kpad additions.
+void hik_tables_from_counts(const std::uint32_t* counts, int stride_v, int kpad, std::uint32_t* table, int d_begin = 0,
+                            int d_end = 256);
 
-/// b[k] = sum_{d, v} counts[d][v][k] * table[d][v][k] = sum_{i, i' in k} k(x_i, x_i').
-void hik_self_sums(const std::uint32_t* counts, const std::uint32_t* table, int stride_v, int kpad, std::uint64_t* b);
+/// b[k] = sum_{d, v} counts[d][v][k] * table[d][v][k] over d in [d_begin, d_end);
+/// over all bins, sum_{i, i' in k} k(x_i, x_i').
+void hik_self_sums(const std::uint32_t* counts, const std::uint32_t* table, int stride_v, int kpad, std::uint64_t* b,
+                   int d_begin = 0, int d_end = 256);
+
+/// Both, over all bins, in parallel over the bins (integer sums: the
+/// result does not depend on the threads).
+void hik_tables_and_sums(const std::uint32_t* counts, int stride_v, int kpad, std::uint32_t* table, std::uint64_t* b);
 
 /// HIK feature-space squared distance of a point with self-similarity kxx
 /// to a cluster of n members, given a = sum_{i in j} k(x, x_i),

@@ -344,9 +344,8 @@ void Codebook::finish() {
       for (std::uint64_t t = hik_offsets_[j]; t < hik_offsets_[j + 1]; ++t)
         counts[(static_cast<std::size_t>(hik_bins_[t]) * e->stride_v + hik_values_[t]) * kpad + j] += hik_counts_[t];
     e->table.resize(entries);
-    detail::hik_tables_from_counts(counts.data(), e->stride_v, e->kpad, e->table.data());
     std::vector<std::uint64_t> b(kpad);
-    detail::hik_self_sums(counts.data(), e->table.data(), e->stride_v, e->kpad, b.data());
+    detail::hik_tables_and_sums(counts.data(), e->stride_v, e->kpad, e->table.data(), b.data());
     e->c.resize(K);
     e->inv_n.resize(K);
     for (std::size_t j = 0; j < K; ++j) {

@@ -241,9 +241,8 @@ HikSpace::HikSpace(const PatchSet& data, int k, const std::vector<std::size_t>& 
 }
 
 void HikSpace::finish_tables() {
-  hik_tables_from_counts(counts_.data(), stride_v_, kpad_, table_.data());
   std::vector<std::uint64_t> b(static_cast<std::size_t>(kpad_));
-  hik_self_sums(counts_.data(), table_.data(), stride_v_, kpad_, b.data());
+  hik_tables_and_sums(counts_.data(), stride_v_, kpad_, table_.data(), b.data());
   b_.assign(static_cast<std::size_t>(k_), 0);
   // Padding slots: c = +inf makes their distances +inf.
   c_.assign(static_cast<std::size_t>(kpad_), std::numeric_limits<double>::infinity());

@@ -11,8 +11,8 @@
 //
 //   cv::Mat1b ct = centrist::core::census_transform(gray);  // 214 for the paper's example
 //
-// Cost: O(W H), one branch-free pass, 8 compares per pixel that GCC
-// vectorises 16 or 32 pixels at a time. Memory: the output only.
+// Cost: O(W H), one branch-free pass, 8 compares per pixel, 16, 32 or 64
+// pixels at a time (SSE, AVX2 or AVX-512, chosen at run time). Memory: the output only.
 #pragma once
 
 #include <opencv2/core.hpp>

@@ -19,8 +19,8 @@
 // (cell = gcd(patch, step), 8 by default), then each patch is the sum of
 // (patch/cell)^2 cell histograms, added as separable row and column sums:
 // O(W H + N * 256 * 2 patch/cell) instead of O(N * patch^2) scattered
-// increments, where N = number of patches. Memory: the output plus one row of
-// cell histograms.
+// increments, where N = number of patches. Memory: the output plus about
+// (1 + patch/cell) rows of 8-bit cell counts (~30 KB for a 300 px wide image).
 #pragma once
 
 #include <cstddef>

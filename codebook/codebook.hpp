@@ -28,7 +28,8 @@
 // Approximate assignment (AssignMethod::flann) queries a FLANN hierarchical
 // k-means tree over the K explicit centres (the cluster means) for a few
 // candidates and re-scores them exactly; see AssignOptions for the measured
-// agreement with exact assignment.
+// agreement with exact assignment (99.9% at K = 200, 68-90% at K = 4000).
+// Measured exact speed (one core): ~1 us per patch for K = 200, both kernels.
 //
 // Thread safety: const methods may be called concurrently. Assignment of
 // many patches runs in parallel with TBB; its result does not depend on the
@@ -69,8 +70,13 @@ AssignMethod assign_method_from_string(std::string_view name);
 /// the K cluster means returns `candidates` approximate nearest means after
 /// `checks` distance evaluations; they are re-scored exactly under the
 /// codebook's kernel and the best is taken. Worth it only for large K
-/// (thousands); for K = 200 exact assignment is faster. Agreement with exact
-/// assignment: see benchmarks/codebook/RESULTS.md (bench_assign prints it).
+/// (thousands); for K = 200 exact assignment is 12x faster.
+/// Measured agreement with exact assignment on 50,000 15-scene patches
+/// (bench_assign, benchmarks/codebook/RESULTS.md), default candidates = 4:
+///   K = 200,  checks 64: 99.9% (euclidean), 94.8% (hik);
+///   K = 1000, checks 64: 88.7%;
+///   K = 4000, checks 32 / 64 / 128: 68% / 80% / 90%, at 0.5x / 0.8x / 1.3x
+///   the time of exact assignment.
 struct AssignOptions {
   AssignMethod method = AssignMethod::exact;
   int checks = 64;      ///< FLANN leaves visited per query (our choice)

@@ -145,6 +145,48 @@ void chi2_x4(const float* a, const float* const* b, std::size_t n, float* out) n
 
 }  // namespace
 
+CENTRIST_MULTIVERSION
+void hik_u8_x4(const std::uint8_t* a, const std::uint8_t* const* b, std::size_t n, std::uint32_t* out) noexcept {
+  constexpr std::size_t L = 32;
+  std::uint32_t total[4] = {};
+  const std::uint8_t* b0 = b[0];
+  const std::uint8_t* b1 = b[1];
+  const std::uint8_t* b2 = b[2];
+  const std::uint8_t* b3 = b[3];
+  std::size_t i = 0;
+  const std::size_t whole = n - n % L;
+  while (i < whole) {
+    // At most 8192 entries per block: a 16-bit lane sums <= 256 values <= 255.
+    const std::size_t stop = std::min(whole, i + 8192);
+    std::uint16_t acc[4][L] = {};
+    for (; i < stop; i += L) {
+      for (std::size_t k = 0; k < L; ++k) {
+        const std::uint8_t x = a[i + k];
+        acc[0][k] = static_cast<std::uint16_t>(acc[0][k] + std::min(x, b0[i + k]));
+        acc[1][k] = static_cast<std::uint16_t>(acc[1][k] + std::min(x, b1[i + k]));
+        acc[2][k] = static_cast<std::uint16_t>(acc[2][k] + std::min(x, b2[i + k]));
+        acc[3][k] = static_cast<std::uint16_t>(acc[3][k] + std::min(x, b3[i + k]));
+      }
+    }
+    for (int r = 0; r < 4; ++r)
+      for (std::size_t k = 0; k < L; ++k) total[r] += acc[r][k];
+  }
+  for (; i < n; ++i) {
+    total[0] += std::min(a[i], b0[i]);
+    total[1] += std::min(a[i], b1[i]);
+    total[2] += std::min(a[i], b2[i]);
+    total[3] += std::min(a[i], b3[i]);
+  }
+  for (int r = 0; r < 4; ++r) out[r] = total[r];
+}
+
+std::uint32_t hik_u8(const std::uint8_t* a, const std::uint8_t* b, std::size_t n) noexcept {
+  const std::uint8_t* bs[4] = {b, b, b, b};
+  std::uint32_t out[4];
+  hik_u8_x4(a, bs, n, out);
+  return out[0];
+}
+
 void kernel_values_x4(const KernelParams& params, const float* a, const float* const* b, std::size_t n,
                       float* out) noexcept {
   switch (params.kind) {

@@ -28,6 +28,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -76,6 +77,14 @@ float kernel_value(const KernelParams& params, const float* a, const float* b, s
 /// kernel matrices use).
 void kernel_values_x4(const KernelParams& params, const float* a, const float* const* b, std::size_t n,
                       float* out) noexcept;
+
+/// HIK of 8-bit counts (integer histograms, e.g. bag-of-words counts or
+/// libHIK's patch histograms scaled to 128), four pairs (a, b[r]) at once:
+/// out[r] = sum_i min(a_i, b[r]_i), exact. 32 lanes of 16-bit sums (blocks
+/// of at most 8192 entries), so about four times the float loop's speed.
+void hik_u8_x4(const std::uint8_t* a, const std::uint8_t* const* b, std::size_t n, std::uint32_t* out) noexcept;
+/// One pair of 8-bit count vectors.
+std::uint32_t hik_u8(const std::uint8_t* a, const std::uint8_t* b, std::size_t n) noexcept;
 
 /// out[j] = k(q, X.row(j)) for begin <= j < end only, serially (out is
 /// indexed by j). Same bits as kernel_value().

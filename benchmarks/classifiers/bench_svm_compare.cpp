@@ -32,11 +32,18 @@
 //    (independent of the number of support vectors), LIBSVM (kernel values
 //    against its support vectors with the dense vectorised loop, then
 //    svm_predict), OpenCV SVM::predict;
-//  - mean per-class accuracy (SPEC 5) of every model on the test images.
+//  - mean per-class accuracy (SPEC 5) of every model on the test images;
+//  - the lookup-table approximation's error on real-valued features (the
+//    same vectors L1-normalised per pyramid level with the SPM level
+//    weights 1/4, 1/4, 1/2, so that the integer-knot path does not apply):
+//    largest and mean |table - exact| decision value against the documented
+//    bound (kernels/hik_table.hpp), for 8 to 64 knots, and how many test
+//    predictions change.
 // Same C for all (default 1, LIBSVM's default) and the same stopping
 // tolerance 1e-3 (LIBSVM's -e; OpenCV's TermCriteria EPS). Prints Markdown
 // tables; --json writes the ratio rows (benchmarks/README.md convention).
-// Exits 1 when our fast exact decisions disagree with the naive sum.
+// Exits 1 when our fast exact decisions disagree with the naive sum or a
+// table error exceeds its bound.
 #include <algorithm>
 #include <climits>
 #include <cmath>
@@ -54,6 +61,7 @@
 #include "classifiers/metrics.hpp"
 #include "classifiers/synthetic_data.hpp"
 #include "codebook/feature_file.hpp"
+#include "kernels/hik_table.hpp"
 #include "kernels/kernel_matrix.hpp"
 #include "kernels/sparse_kernels.hpp"
 #include "benchmarks/tools/comparison.hpp"
@@ -134,6 +142,30 @@ Dataset load_data(const Options& o) {
   classifiers::split_per_class(all, d.num_classes, o.train_per_class, d.train, d.test);
   d.description = "features of " + *o.features;
   return d;
+}
+
+// Per pyramid level (31 blocks of K words: 1, 5, 25 blocks), L1 norm times
+// the SPM level weight; for other dimensions, the whole vector's L1 norm.
+RowMatrixXf level_normalised(const RowMatrixXf& X) {
+  RowMatrixXf Y = X;
+  const bool pyramid = X.cols() % 31 == 0;
+  const Eigen::Index K = pyramid ? X.cols() / 31 : X.cols();
+  const Eigen::Index first[3] = {0, 1, 6};
+  const Eigen::Index count[3] = {1, 5, 25};
+  const float weight[3] = {0.25f, 0.25f, 0.5f};
+  for (Eigen::Index i = 0; i < Y.rows(); ++i) {
+    if (!pyramid) {
+      const float s = Y.row(i).sum();
+      if (s > 0) Y.row(i) /= s;
+      continue;
+    }
+    for (int l = 0; l < 3; ++l) {
+      auto seg = Y.row(i).segment(first[l] * K, count[l] * K);
+      const float s = seg.sum();
+      if (s > 0) seg *= weight[l] / s;
+    }
+  }
+  return Y;
 }
 
 double accuracy(const std::vector<int>& truth, const std::vector<int>& predicted, int classes) {
@@ -435,11 +467,70 @@ int main(int argc, char** argv) {
       std::cout << "| " << m.name << " | " << bench::format_seconds(m.train_s) << " | "
                 << bench::format_seconds(m.predict_s) << " | " << pct(m.accuracy) << " |\n";
     }
+    // ---- table approximation on real-valued features ------------------------
+    {
+      const RowMatrixXf Xn = level_normalised(X);
+      const RowMatrixXf Xtn = level_normalised(Xt);
+      HikSvmParams np = hp;
+      np.C = 10.0 * opt.C;  // normalised kernel values are ~1: a comparable margin regime
+      const HikSvm exact = classifiers::train_hik_svm(Xn, labels, C, np);
+      const std::vector<int> exact_pred = exact.predict_all(Xtn);
+      std::cout << "\n## Lookup-table approximation on real-valued features\n\n"
+                << "Features L1-normalised per pyramid level with SPM weights, C = " << np.C
+                << "; errors of the decision values over all " << Xtn.rows() << " test images and "
+                << exact.tasks().size() << " binary SVMs (exact mode accuracy " << pct(accuracy(data.test.labels, exact_pred, C))
+                << ").\n\n| knots | table MB | max error | mean error | max bound | mean bound | predictions changed | time per image |\n"
+                << "|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+      const std::size_t T = exact.tasks().size();
+      for (int knots : {8, 16, 32, 64}) {
+        HikSvm approx = exact;
+        approx.set_evaluation(classifiers::HikEvaluation::table, knots);
+        const kernels::HikSumTable bounds(exact.evaluator(), knots);
+        std::vector<double> a(T), b(T), e(T);
+        double max_err = 0, sum_err = 0, max_bound = 0, sum_bound = 0;
+        int changed = 0;
+        for (Eigen::Index i = 0; i < Xtn.rows(); ++i) {
+          exact.decisions(Xtn.row(i).data(), a.data());
+          approx.decisions(Xtn.row(i).data(), b.data());
+          bounds.error_bound(Xtn.row(i).data(), e.data());
+          for (std::size_t t = 0; t < T; ++t) {
+            const double err = std::abs(a[t] - b[t]);
+            if (err > e[t] + 1e-9) ++mismatches;  // the bound must hold
+            max_err = std::max(max_err, err);
+            sum_err += err;
+            max_bound = std::max(max_bound, e[t]);
+            sum_bound += e[t];
+          }
+          changed += approx.predict(Xtn.row(i).data()) != exact_pred[static_cast<std::size_t>(i)];
+        }
+        const double per = bench::min_seconds(
+                               [&] {
+                                 for (Eigen::Index i = 0; i < Xtn.rows(); ++i) pred[static_cast<std::size_t>(i)] = approx.predict(Xtn.row(i).data());
+                               },
+                               opt.reps) /
+                           static_cast<double>(Xtn.rows());
+        const double cells = static_cast<double>(Xtn.rows()) * static_cast<double>(T);
+        std::cout << "| " << knots << " | " << std::setprecision(1) << approx.prediction_memory_bytes() / 1e6 << " | "
+                  << std::scientific << std::setprecision(2) << max_err << " | " << sum_err / cells << " | " << max_bound
+                  << " | " << sum_bound / cells << std::fixed << " | " << changed << " | " << bench::format_seconds(per)
+                  << " |\n";
+      }
+      double exact_per = bench::min_seconds(
+                             [&] {
+                               for (Eigen::Index i = 0; i < Xtn.rows(); ++i) pred[static_cast<std::size_t>(i)] = exact.predict(Xtn.row(i).data());
+                             },
+                             opt.reps) /
+                         static_cast<double>(Xtn.rows());
+      std::cout << "\nExact prediction on these features: " << bench::format_seconds(exact_per) << " per image, tables "
+                << std::setprecision(1) << exact.prediction_memory_bytes() / 1e6 << " MB.\n";
+    }
+
     std::cout << "\nOur kernel matrix alone: " << bench::format_seconds(ours_gram) << " (" << threads << " threads), "
               << bench::format_seconds(ours_gram_1) << " (1 thread); SVM solves on it: " << bench::format_seconds(ours_smo)
               << "; prediction tables " << std::setprecision(1) << ours.prediction_memory_bytes() / 1e6 << " MB ("
               << ours.support_vectors().rows() << " support vectors).\n"
-              << "Fast exact vs naive decision values on 50 test images: " << mismatches << " mismatches.\n";
+              << "Checks: fast exact vs naive decision values on 50 test images, and table errors within their bound: "
+              << mismatches << " failures.\n";
     if (args.json) bench::write_json(*args.json, rows);
     return mismatches == 0 ? 0 : 1;
   } catch (const std::exception& e) {

@@ -91,3 +91,30 @@ TEST(KernelFunctions, NamesRoundTripAndBadParamsThrow) {
 
 }  // namespace
 }  // namespace centrist::kernels
+
+namespace centrist::kernels {
+namespace {
+
+TEST(KernelFunctions, EightBitHikIsExactAcrossBlocksAndTails) {
+  core::Rng rng(17);
+  for (std::size_t n : {0u, 5u, 31u, 32u, 33u, 1000u, 8192u, 8193u, 20000u}) {
+    std::vector<std::uint8_t> a(n);
+    std::vector<std::vector<std::uint8_t>> b(4, std::vector<std::uint8_t>(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      a[i] = static_cast<std::uint8_t>(rng.below(256));
+      for (auto& v : b) v[i] = static_cast<std::uint8_t>(rng.below(256));
+    }
+    const std::uint8_t* bp[4] = {b[0].data(), b[1].data(), b[2].data(), b[3].data()};
+    std::uint32_t out[4];
+    hik_u8_x4(a.data(), bp, n, out);
+    for (std::size_t r = 0; r < 4; ++r) {
+      std::uint32_t expect = 0;
+      for (std::size_t i = 0; i < n; ++i) expect += std::min(a[i], b[r][i]);
+      EXPECT_EQ(out[r], expect) << "n " << n;
+    }
+    EXPECT_EQ(hik_u8(a.data(), b[2].data(), n), out[2]);
+  }
+}
+
+}  // namespace
+}  // namespace centrist::kernels

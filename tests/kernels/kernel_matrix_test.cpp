@@ -88,6 +88,35 @@ TEST(KernelMatrix, SparseIndexRowsAreGramRows) {
   }
 }
 
+TEST(KernelMatrix, CountsUseTheEightBitPathWithTheSameValuesAsFloat) {
+  // Counts up to 255 (dense enough that many columns are dense).
+  const RowMatrixXf counts = test::random_rows(80, 300, 0.4, 12, 255);
+  const SparseKernelIndex index(KernelKind::hik, SparseRows::from_dense(counts));
+  EXPECT_TRUE(index.integer_counts());
+  EXPECT_GT(index.dense_columns(), 0u);
+  const RowMatrixXf sparse = gram_matrix({KernelKind::hik}, counts, GramMethod::sparse);
+  EXPECT_EQ(sparse, gram_matrix({KernelKind::hik}, counts, GramMethod::dense));
+  // A real-valued query against count rows takes the float path: the pair values.
+  RowMatrixXf q = test::random_rows(3, 300, 0.5, 13);
+  const RowMatrixXf rect = kernel_matrix({KernelKind::hik}, q, counts, GramMethod::sparse);
+  std::vector<float> row(80);
+  const SparseRows qs = SparseRows::from_dense(q);
+  for (std::size_t i = 0; i < 3; ++i) {
+    index.row(qs.row_indices(i), qs.row_values(i), qs.row_nnz(i), row.data());
+    for (std::size_t j = 0; j < 80; ++j) {
+      EXPECT_EQ(row[j], rect(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)));
+      EXPECT_NEAR(row[j], hik(q.row(static_cast<Eigen::Index>(i)).data(), counts.row(static_cast<Eigen::Index>(j)).data(), 300),
+                  1e-3f);
+      EXPECT_EQ(row[j], index.value(qs.row_indices(i), qs.row_values(i), qs.row_nnz(i), j));
+    }
+  }
+  // 256 is not an 8-bit count: the float path.
+  RowMatrixXf big = counts;
+  big(0, 0) = 256.0f;
+  EXPECT_FALSE(SparseKernelIndex(KernelKind::hik, SparseRows::from_dense(big)).integer_counts());
+  EXPECT_EQ(gram_matrix({KernelKind::hik}, big, GramMethod::sparse), gram_matrix({KernelKind::hik}, big, GramMethod::dense));
+}
+
 TEST(KernelMatrix, SparsePathRefusesWhatItCannotComputeAndAutomaticFallsBack) {
   const RowMatrixXf neg = test::random_rows(30, 200, 0.05, 9, 0, /*negative=*/0.3);
   EXPECT_THROW(gram_matrix({KernelKind::hik}, neg, GramMethod::sparse), std::invalid_argument);

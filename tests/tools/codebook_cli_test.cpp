@@ -73,6 +73,26 @@ TEST(CodebookCli, BadDataFolderFailsNamingIt) {
   EXPECT_FALSE(fs::exists(dir / "x.cnt"));
 }
 
+TEST(CodebookCli, UnreadableImageFailsNamingIt) {
+  testing::ScratchDir dir("cli-codebook-broken");
+  testing::write_synthetic_dataset(dir / "data", 2, 2);
+  fs::path broken;
+  for (const auto& e : fs::directory_iterator(dir / "data")) {
+    broken = e.path() / "broken.png";
+    break;
+  }
+  {
+    std::ofstream out(broken, std::ios::binary);
+    out << "not an image";
+  }
+  std::string output;
+  const int code =
+      run_command(codebook_cmd({"-q --data", quote(dir / "data"), "--out", quote(dir / "x.cnt"), "--words 4"}), &output);
+  EXPECT_EQ(code, 1) << output;
+  EXPECT_NE(output.find("broken.png"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(dir / "x.cnt"));
+}
+
 TEST(CodebookCli, HelpDocumentsEveryOption) {
   std::string output;
   ASSERT_EQ(run_command(codebook_cmd({"--help"}), &output), 0);

@@ -28,6 +28,11 @@ void run_train(const TrainOptions& o) {
   const TrainParams params = to_train_params(o.pipeline);
   const core::ArchiveFormat archive = core::archive_format_from_string(o.archive);
   const auto start = std::chrono::steady_clock::now();
+  // Fail before the long work when the model cannot be written there.
+  const std::filesystem::path out_dir = std::filesystem::absolute(o.out).parent_path();
+  if (std::error_code ec; !std::filesystem::is_directory(out_dir, ec)) {
+    throw InputError(o.out, "output folder '" + out_dir.string() + "' does not exist");
+  }
   const auto root = resolve_data_dir(o.data);
   const core::Dataset data = core::scan_dataset(root);
   if (data.class_names.size() < 2) {

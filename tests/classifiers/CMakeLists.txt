@@ -23,3 +23,6 @@ else()
   message(STATUS "LIBSVM not found: the LIBSVM agreement test is skipped (apt-get install libsvm-dev)")
   target_compile_definitions(centrist_classifiers_tests PRIVATE CENTRIST_HAVE_LIBSVM=0)
 endif()
+
+# The deployable Model and the training pipeline (centrist::model).
+centrist_add_test_suite(centrist_model_tests model_test.cpp pipeline_test.cpp LIBS centrist_model)

@@ -161,8 +161,18 @@ void Model::save(const std::filesystem::path& file, core::ArchiveFormat archive)
   core::save_object(file, kModelKind, *this, archive);
 }
 
-Model Model::load(const std::filesystem::path& file) {
-  Model m = core::load_object<Model>(file, kModelKind);
+Model Model::load(const std::filesystem::path& file) { return from_bytes(core::read_whole_file(file), file); }
+
+Model Model::from_bytes(const std::string& bytes, const std::filesystem::path& file) {
+  std::string_view payload;
+  const core::FileHeader header = core::unpack_model_file(bytes, file, kModelKind, payload);
+  Model m;
+  try {
+    m = core::deserialize_from_string<Model>(payload, header.archive);
+  } catch (const std::exception& e) {
+    // The checksum matched: an incompatible writer or an unknown class version.
+    throw ModelFileError(file, std::string("cannot decode the model (") + e.what() + ")");
+  }
   try {
     m.check_consistent();
   } catch (const std::invalid_argument& e) {

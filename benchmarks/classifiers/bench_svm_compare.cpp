@@ -402,9 +402,8 @@ int main(int argc, char** argv) {
                  static_cast<double>(Xt.rows());
       }
       const double acc = accuracy(data.test.labels, pred, C);
-      models.push_back({"LIBSVM " + std::to_string(LIBSVM_VERSION) + ", precomputed HIK (dense loop), one-vs-one",
-                        kernel_s + train_s, pred_s, acc});
-      const std::string name = "LIBSVM " + std::to_string(LIBSVM_VERSION);
+      const std::string name = "LIBSVM " + std::to_string(LIBSVM_VERSION / 100) + "." + std::to_string(LIBSVM_VERSION % 100);
+      models.push_back({name + ", precomputed HIK (dense loop), one-vs-one", kernel_s + train_s, pred_s, acc});
       rows.push_back({"HIK kernel matrix " + shape, ours_gram, name + " precomputed kernel, dense vectorised loop, 1 thread", kernel_s});
       rows.push_back({"HIK kernel matrix " + shape + ", ours on 1 thread", ours_gram_1,
                       name + " precomputed kernel, dense vectorised loop, 1 thread", kernel_s});

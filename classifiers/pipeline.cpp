@@ -10,6 +10,7 @@
 #include <tbb/parallel_for.h>
 
 #include "classifiers/metrics.hpp"
+#include "codebook/cache_sample_patches.hpp"
 #include "codebook/kmeans.hpp"
 #include "codebook/patch_set.hpp"
 #include "core/errors.hpp"
@@ -17,37 +18,6 @@
 #include "core/random.hpp"
 
 namespace centrist {
-namespace {
-
-// TODO(lead): move next to codebook::sample_patches and share it.
-codebook::PatchSet sample_image_patches(const core::DenseDescriptors& d, const codebook::PatchSampleParams& params,
-                                        std::uint64_t stream_seed) {
-  codebook::PatchSet valid;
-  codebook::append_patches(d, params.patch, valid);
-  const std::size_t n = valid.size();
-  const auto take = static_cast<std::size_t>(std::floor(params.fraction * static_cast<double>(n) + 0.5));
-  std::vector<std::size_t> idx(n);
-  for (std::size_t i = 0; i < n; ++i) idx[i] = i;
-  core::Rng rng(stream_seed);
-  for (std::size_t i = 0; i < take; ++i) std::swap(idx[i], idx[i + rng.below(n - i)]);
-  idx.resize(take);
-  std::sort(idx.begin(), idx.end());
-  codebook::PatchSet out;
-  for (std::size_t i : idx) out.push_back(valid.bins(i), valid.values(i), valid.nnz(i));
-  return out;
-}
-
-codebook::PatchSet concatenate(std::vector<codebook::PatchSet>& parts) {
-  codebook::PatchSet all;
-  for (auto& p : parts) {
-    for (std::size_t i = 0; i < p.size(); ++i) all.push_back(p.bins(i), p.values(i), p.nnz(i));
-    p = codebook::PatchSet();
-  }
-  return all;
-}
-
-}  // namespace
-
 classifiers::ClassifierParams default_classifier(EncoderKind encoder) {
   return classifiers::default_params(encoder == EncoderKind::bow ? classifiers::ClassifierKind::hik_svm
                                                                  : classifiers::ClassifierKind::kernel_svm);
@@ -136,21 +106,10 @@ codebook::Codebook train_codebook_on(const LoadedImages& loaded, const std::vect
                                      const codebook::CodebookTrainingParams& params, Progress& progress) {
   params.validate();
   if (loaded.descriptors.empty()) throw std::invalid_argument("train_codebook_on: images were loaded without descriptors");
-  std::vector<codebook::PatchSet> per_image(images.size());
-  {
-    ProgressTask task(progress, "sampling patches", images.size());
-    tbb::parallel_for(std::size_t{0}, images.size(), [&](std::size_t j) {
-      const std::size_t i = images[j];
-      const core::DenseDescriptors d = loaded.descriptors.unpack(loaded.packed_index.at(i));
-      // Same sampling rule as codebook::sample_patches: round(fraction * kept)
-      // patches per image, drawn with the image's own stream (its index in
-      // the dataset), so the sample depends on neither threads nor order.
-      per_image[j] = sample_image_patches(d, params.sample, core::derive_seed(params.sample.seed, i));
-      task.advance();
-    });
-  }
-  codebook::PatchSet all = concatenate(per_image);
-  codebook::KMeansResult result = codebook::kmeans(all, params.kmeans, params.sample.patch, progress);
+  std::vector<std::size_t> packed;
+  packed.reserve(images.size());
+  for (std::size_t i : images) packed.push_back(loaded.packed_index.at(i));
+  codebook::KMeansResult result = codebook::train_codebook_packed(loaded.descriptors, packed, params, progress);
   result.codebook.set_dense_params(params.sample.dense);
   return std::move(result.codebook);
 }

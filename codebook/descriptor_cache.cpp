@@ -1,6 +1,7 @@
 #include "codebook/descriptor_cache.hpp"
 
 #include <bit>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -60,7 +61,7 @@ class Reader {
   bool get_array(std::vector<T>& v, std::uint64_t n) {
     if (n > (end_ - pos_) / sizeof(T)) return false;
     v.resize(static_cast<std::size_t>(n));
-    std::memcpy(v.data(), bytes_.data() + pos_, static_cast<std::size_t>(n) * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), bytes_.data() + pos_, static_cast<std::size_t>(n) * sizeof(T));
     pos_ += static_cast<std::size_t>(n) * sizeof(T);
     return true;
   }

@@ -374,7 +374,9 @@ FeatureTable read_binary(const std::string& bytes, const fs::path& file) {
     t.paths.push_back(header.get_string());
   }
   t.features.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(dims));
-  std::memcpy(t.features.data(), bytes.data() + header_size, static_cast<std::size_t>(rows * dims) * sizeof(float));
+  if (rows * dims > 0) {
+    std::memcpy(t.features.data(), bytes.data() + header_size, static_cast<std::size_t>(rows * dims) * sizeof(float));
+  }
   return t;
 }
 
@@ -453,7 +455,9 @@ FeatureTable read_npy(const std::string& bytes, const fs::path& file) {
                                       std::to_string(rows));
   }
   t.features.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
-  std::memcpy(t.features.data(), bytes.data() + 10 + header_len, static_cast<std::size_t>(rows * cols) * sizeof(float));
+  if (rows * cols > 0) {
+    std::memcpy(t.features.data(), bytes.data() + 10 + header_len, static_cast<std::size_t>(rows * cols) * sizeof(float));
+  }
   return t;
 }
 

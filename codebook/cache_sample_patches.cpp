@@ -37,35 +37,11 @@ PatchSet sample_packed_patches(const PackedDescriptors& set, const std::vector<s
     tbb::parallel_for(std::size_t{0}, images.size(), [&](std::size_t f) {
       core::DenseDescriptors& d = scratch.local();
       set.unpack(images[f], d);
-      // The rule of train_codebook.cpp's sample_patches, step by step.
-      PatchSet valid;
-      append_patches(d, params.patch, valid);
-      const std::size_t n = valid.size();
-      const auto take = static_cast<std::size_t>(std::floor(params.fraction * static_cast<double>(n) + 0.5));
-      std::vector<std::size_t> idx(n);
-      for (std::size_t i = 0; i < n; ++i) idx[i] = i;
-      core::Rng rng(core::derive_seed(params.seed, f));
-      for (std::size_t i = 0; i < take; ++i) std::swap(idx[i], idx[i + rng.below(n - i)]);
-      idx.resize(take);
-      std::sort(idx.begin(), idx.end());
-      PatchSet& out = per_image[f];
-      out.reserve(take, take * 80);
-      for (const std::size_t i : idx) out.push_back(valid.bins(i), valid.values(i), valid.nnz(i));
+      per_image[f] = sample_image_patches(d, params, f);
       task.advance();
     });
   }
-  std::size_t rows = 0, nnz = 0;
-  for (const auto& p : per_image) {
-    rows += p.size();
-    nnz += p.total_nnz();
-  }
-  PatchSet all;
-  all.reserve(rows, nnz);
-  for (auto& p : per_image) {
-    for (std::size_t i = 0; i < p.size(); ++i) all.push_back(p.bins(i), p.values(i), p.nnz(i));
-    p = PatchSet();
-  }
-  return all;
+  return concatenate_patch_sets(per_image);
 }
 
 KMeansResult train_codebook_packed(const PackedDescriptors& set, const std::vector<std::size_t>& images,

@@ -26,6 +26,38 @@ void CodebookTrainingParams::validate() const {
   kmeans.validate();
 }
 
+PatchSet sample_image_patches(const core::DenseDescriptors& d, const PatchSampleParams& params, std::uint64_t stream) {
+  PatchSet valid;
+  append_patches(d, params.patch, valid);
+  const std::size_t n = valid.size();
+  const auto take = static_cast<std::size_t>(std::floor(params.fraction * static_cast<double>(n) + 0.5));
+  std::vector<std::size_t> idx(n);
+  for (std::size_t i = 0; i < n; ++i) idx[i] = i;
+  core::Rng rng(core::derive_seed(params.seed, stream));
+  for (std::size_t i = 0; i < take; ++i) std::swap(idx[i], idx[i + rng.below(n - i)]);
+  idx.resize(take);
+  std::sort(idx.begin(), idx.end());
+  PatchSet out;
+  out.reserve(take, take * 80);
+  for (std::size_t i : idx) out.push_back(valid.bins(i), valid.values(i), valid.nnz(i));
+  return out;
+}
+
+PatchSet concatenate_patch_sets(std::vector<PatchSet>& parts) {
+  std::size_t rows = 0, nnz = 0;
+  for (const auto& p : parts) {
+    rows += p.size();
+    nnz += p.total_nnz();
+  }
+  PatchSet all;
+  all.reserve(rows, nnz);
+  for (auto& p : parts) {
+    for (std::size_t i = 0; i < p.size(); ++i) all.push_back(p.bins(i), p.values(i), p.nnz(i));
+    p = PatchSet();
+  }
+  return all;
+}
+
 PatchSet sample_patches(const std::vector<std::filesystem::path>& files, const PatchSampleParams& params,
                         Progress& progress) {
   params.validate();
@@ -37,21 +69,7 @@ PatchSet sample_patches(const std::vector<std::filesystem::path>& files, const P
     tbb::parallel_for(std::size_t{0}, files.size(), [&](std::size_t f) {
       try {
         const core::DenseDescriptors d = core::dense_centrist(core::load_gray(files[f], min_side), params.dense);
-        PatchSet valid;
-        append_patches(d, params.patch, valid);
-        // round(fraction * valid) of them, by a partial Fisher-Yates shuffle
-        // of the indices, kept in grid order.
-        const std::size_t n = valid.size();
-        const auto take = static_cast<std::size_t>(std::floor(params.fraction * static_cast<double>(n) + 0.5));
-        std::vector<std::size_t> idx(n);
-        for (std::size_t i = 0; i < n; ++i) idx[i] = i;
-        core::Rng rng(core::derive_seed(params.seed, f));
-        for (std::size_t i = 0; i < take; ++i) std::swap(idx[i], idx[i + rng.below(n - i)]);
-        idx.resize(take);
-        std::sort(idx.begin(), idx.end());
-        PatchSet& out = per_image[f];
-        out.reserve(take, take * 80);
-        for (std::size_t i : idx) out.push_back(valid.bins(i), valid.values(i), valid.nnz(i));
+        per_image[f] = sample_image_patches(d, params, f);
       } catch (const InputError&) {
         errors[f] = std::current_exception();
       }
@@ -60,18 +78,7 @@ PatchSet sample_patches(const std::vector<std::filesystem::path>& files, const P
   }
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);  // the first unreadable file, whatever the threads did
-  std::size_t rows = 0, nnz = 0;
-  for (const auto& p : per_image) {
-    rows += p.size();
-    nnz += p.total_nnz();
-  }
-  PatchSet all;
-  all.reserve(rows, nnz);
-  for (auto& p : per_image) {
-    for (std::size_t i = 0; i < p.size(); ++i) all.push_back(p.bins(i), p.values(i), p.nnz(i));
-    p = PatchSet();
-  }
-  return all;
+  return concatenate_patch_sets(per_image);
 }
 
 KMeansResult train_codebook(const std::vector<std::filesystem::path>& files, const CodebookTrainingParams& params,

@@ -41,6 +41,15 @@ struct CodebookTrainingParams {
   void validate() const;
 };
 
+/// The sample of one image: round(fraction * kept patches) of its
+/// preprocessed patches, drawn by a partial Fisher-Yates shuffle with the
+/// stream derive_seed(params.seed, stream), kept in grid order. Every
+/// sampler (from files, from packed descriptors) uses this one rule.
+PatchSet sample_image_patches(const core::DenseDescriptors& d, const PatchSampleParams& params, std::uint64_t stream);
+
+/// The patch sets one after another (the parts are emptied).
+PatchSet concatenate_patch_sets(std::vector<PatchSet>& parts);
+
 /// Describes `files` and returns the sampled, preprocessed patches (in file
 /// order). @throws InputError naming the first file that cannot be read.
 PatchSet sample_patches(const std::vector<std::filesystem::path>& files, const PatchSampleParams& params,

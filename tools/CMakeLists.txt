@@ -14,3 +14,4 @@ target_link_libraries(centrist PRIVATE centrist::codebook)  # encode, visualize 
 target_sources(centrist PRIVATE cmd_codebook.cpp)  # codebook (helper B; links centrist::codebook above)
 target_sources(centrist PRIVATE cmd_train.cpp cmd_predict.cpp cmd_model.cpp cmd_experiment.cpp pipeline_options.cpp)  # train, predict, model (lead)
 target_link_libraries(centrist PRIVATE centrist::model)
+target_sources(centrist PRIVATE cmd_bench.cpp bench_stages.cpp bench_report.cpp bench_chart.cpp peak_memory.cpp)  # bench (helper G)

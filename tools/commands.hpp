@@ -15,5 +15,6 @@ void add_train_command(CLI::App& app);
 void add_predict_command(CLI::App& app);
 void add_model_command(CLI::App& app);
 void add_experiment_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
 
 }  // namespace centrist::tools

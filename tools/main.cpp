@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   add_predict_command(app);
   add_model_command(app);
   add_experiment_command(app);
+  add_bench_command(app);
 
   install_interrupt_handlers();
   try {

@@ -5,5 +5,15 @@ centrist_add_test_suite(centrist_tools_tests
   visualize_cli_test.cpp   # helper C
   train_predict_cli_test.cpp  # helper F
   experiment_cli_test.cpp     # helper F
+  cv_cli_test.cpp             # helper I (--C auto)
+  bench_cli_test.cpp          # helper G
   LIBS centrist::codebook centrist::model)
 add_dependencies(centrist_tools_tests centrist)
+# Reliability (helper H): bad inputs, interrupts and failing output locations,
+# determinism, through the CLI.
+centrist_add_test_suite(centrist_reliability_tests
+  bad_input_cli_test.cpp
+  determinism_cli_test.cpp
+  fault_tolerance_cli_test.cpp
+  LIBS centrist::codebook centrist::model)
+add_dependencies(centrist_reliability_tests centrist)

@@ -66,7 +66,20 @@ cv::Mat3b draw_bench_chart(const BenchResult& result, const BenchParams& params,
   const double step = tick_step(top_value);
   const double axis_max = std::ceil(top_value / step - 1e-9) * step;
 
-  const int bar_width = 110, gap = 70, left = 100, plot_top = 70, plot_height = 360, legend_width = 240;
+  // Legend entries: the stage and its median time at every thread count,
+  // so that stages too thin to label in the bars still have their numbers.
+  std::vector<std::string> legend_times(result.stages.size());
+  int legend_text = 0, name_width = 0;
+  for (std::size_t s = 0; s < result.stages.size(); ++s) {
+    int name_baseline = 0;
+    name_width = std::max(name_width, cv::getTextSize(to_string(result.stages[s].stage), kFont, 0.5, 1, &name_baseline).width);
+    for (std::size_t b = 0; b < bars; ++b) legend_times[s] += (b ? " | " : "") + seconds_label(medians[b][s]);
+    int baseline = 0;
+    legend_text = std::max(legend_text, cv::getTextSize(legend_times[s], kFont, 0.42, 1, &baseline).width);
+  }
+  const int bar_width = 110, gap = 70, left = 100, plot_top = 70, plot_height = 360;
+  const int times_x = 24 + name_width + 14;  // from the legend's left edge
+  const int legend_width = std::max(200, times_x + legend_text + 30);
   const int plot_width = static_cast<int>(bars) * (bar_width + gap);
   const int width = left + plot_width + legend_width;
   const int height = plot_top + plot_height + 90;
@@ -135,10 +148,12 @@ cv::Mat3b draw_bench_chart(const BenchResult& result, const BenchParams& params,
   // Legend, top to bottom in the order the segments are stacked (top first).
   const int legend_x = left + plot_width + 20;
   cv::putText(image, "stage", {legend_x, plot_top + 4}, kFont, 0.5, ink, 1, cv::LINE_AA);
-  int y = plot_top + 24;
-  for (auto it = result.stages.rbegin(); it != result.stages.rend(); ++it) {
-    cv::rectangle(image, cv::Rect(legend_x, y - 12, 16, 16), stage_colour(it->stage), cv::FILLED);
-    cv::putText(image, to_string(it->stage), {legend_x + 24, y + 1}, kFont, 0.5, ink, 1, cv::LINE_AA);
+  cv::putText(image, "median per bar", {legend_x + times_x, plot_top + 4}, kFont, 0.42, grey, 1, cv::LINE_AA);
+  int y = plot_top + 26;
+  for (std::size_t k = result.stages.size(); k-- > 0;) {
+    cv::rectangle(image, cv::Rect(legend_x, y - 12, 16, 16), stage_colour(result.stages[k].stage), cv::FILLED);
+    cv::putText(image, to_string(result.stages[k].stage), {legend_x + 24, y + 1}, kFont, 0.5, ink, 1, cv::LINE_AA);
+    cv::putText(image, legend_times[k], {legend_x + times_x, y + 1}, kFont, 0.42, grey, 1, cv::LINE_AA);
     y += 26;
   }
   return image;

@@ -5,6 +5,7 @@
 add_library(centrist_classifiers
   any_classifier.cpp
   classifier.cpp
+  cross_validation.cpp
   feature_scaler.cpp
   hik_svm.cpp
   kernel_rows.cpp

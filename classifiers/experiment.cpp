@@ -247,8 +247,22 @@ ExperimentResult run_experiment(const LoadedImages& images, const std::vector<Ex
       }
       const int num_classes = config.indoor_outdoor ? 2 : classes;
       auto t = std::chrono::steady_clock::now();
-      const classifiers::AnyClassifier classifier = classifiers::AnyClassifier::train(
-          config.params.classifier_params(static_cast<std::size_t>(shared->X.cols())), select_rows(shared->X, train_rows), train_labels, num_classes, progress);
+      const RowMatrixXf X_train = select_rows(shared->X, train_rows);
+      classifiers::CvResult cv;
+      const classifiers::ClassifierParams cp =
+          resolve_classifier_params(config.params, X_train, train_labels, num_classes, seed, &cv, progress);
+      if (config.params.auto_C) {
+        sr.stage_seconds["cross-validation"] = seconds_since(t);
+        t = std::chrono::steady_clock::now();
+        const classifiers::CvPoint& best = cv.best_point();
+        progress.note("  " + config.name + ": cross-validation chose C = " + std::to_string(best.C) +
+                      (best.gamma > 0 ? ", gamma = " + std::to_string(best.gamma) : std::string()) + " (" +
+                      std::to_string(100.0 * best.mean_per_class_accuracy).substr(0, 5) + "% on " +
+                      std::to_string(cv.folds) + " folds)");
+        sr.cv = std::move(cv);
+      }
+      const classifiers::AnyClassifier classifier =
+          classifiers::AnyClassifier::train(cp, X_train, train_labels, num_classes, progress);
       sr.stage_seconds["classifier"] = seconds_since(t);
       t = std::chrono::steady_clock::now();
       const std::vector<int> predicted = classifier.get().predict_all(select_rows(shared->X, test_rows));

@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,9 @@ struct SplitResult {
   double overall_accuracy = 0.0;
   classifiers::ConfusionMatrix confusion{1};
   std::map<std::string, double> stage_seconds;
+  /// The cross-validation table when the configuration chose C automatically
+  /// (TrainParams::auto_C; folds seeded from this split's seed).
+  std::optional<classifiers::CvResult> cv;
 };
 
 struct ConfigResult {

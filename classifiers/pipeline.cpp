@@ -29,6 +29,24 @@ void TrainParams::validate() const {
   assign.validate();
   pact.validate();
   if (classifier) classifiers::validate(*classifier);
+  cv.validate();
+  if (auto_C && classifiers::kind_of(classifier_params()) == classifiers::ClassifierKind::nearest_neighbor) {
+    throw std::invalid_argument("TrainParams: automatic C with the nearest-neighbour classifier, which has no C");
+  }
+}
+
+classifiers::ClassifierParams resolve_classifier_params(const TrainParams& params, const RowsRef& X,
+                                                        const std::vector<int>& labels, int num_classes,
+                                                        std::uint64_t seed, classifiers::CvResult* cv,
+                                                        Progress& progress) {
+  classifiers::ClassifierParams p = params.classifier_params(static_cast<std::size_t>(X.cols()));
+  if (!params.auto_C) return p;
+  classifiers::CvParams cvp = params.cv;
+  cvp.seed = core::derive_seed(seed, 3);
+  classifiers::CvResult r = classifiers::cross_validate(p, X, labels, num_classes, cvp, progress);
+  p = r.chosen;
+  if (cv) *cv = std::move(r);
+  return p;
 }
 
 classifiers::ClassifierParams TrainParams::classifier_params(std::size_t dimension) const {
@@ -161,7 +179,7 @@ std::string utc_timestamp() {
 }
 
 Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& train_all, const TrainParams& params,
-                  ModelProvenance provenance, Progress& progress) {
+                  ModelProvenance provenance, Progress& progress, classifiers::CvResult* cv) {
   params.validate();
   const std::vector<std::size_t> train = loaded.usable_only(train_all);
   std::vector<int> labels;
@@ -199,7 +217,12 @@ Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& tr
   provenance.stage_seconds["encode"] = seconds_since(t);
   t = std::chrono::steady_clock::now();
 
-  classifiers::AnyClassifier classifier = classifiers::AnyClassifier::train(params.classifier_params(static_cast<std::size_t>(X.cols())), X, labels, classes, progress);
+  const classifiers::ClassifierParams cp = resolve_classifier_params(params, X, labels, classes, params.seed, cv, progress);
+  if (params.auto_C) {
+    provenance.stage_seconds["cross-validation"] = seconds_since(t);
+    t = std::chrono::steady_clock::now();
+  }
+  classifiers::AnyClassifier classifier = classifiers::AnyClassifier::train(cp, X, labels, classes, progress);
   provenance.stage_seconds["classifier"] = seconds_since(t);
   const std::vector<int> predicted = classifier.get().predict_all(X);
   provenance.training_accuracy = classifiers::ConfusionMatrix(labels, predicted, classes).mean_per_class_accuracy();

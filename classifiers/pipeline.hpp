@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "classifiers/any_classifier.hpp"
+#include "classifiers/cross_validation.hpp"
 #include "classifiers/model.hpp"
 #include "codebook/bow_encoder.hpp"
 #include "codebook/cache_packed_descriptors.hpp"
@@ -35,6 +36,7 @@
 namespace centrist {
 
 using kernels::RowMatrixXf;
+using kernels::RowsRef;
 
 /// Everything `train` can be told. Defaults: the paper's settings, with the
 /// choices that measured best on 15-scene where the paper leaves room
@@ -55,11 +57,28 @@ struct TrainParams {
   /// measured on 15-scene, L = 0 goes from 63% to 73% and Sobel from 82.5%
   /// to 84.4% (docs/pact.md). Off when --gamma is given.
   bool rbf_gamma_per_dimension = true;
-  /// @throws std::invalid_argument for invalid nested params.
+  /// Choose the classifier's C (and, for the RBF SVM, gamma around the rule
+  /// above) by cross-validation on the training features before the final
+  /// training (classifiers/cross_validation.hpp; `--C auto`). Off: the fixed
+  /// defaults. The folds' seed is derived from `seed` (cv.seed is not used).
+  bool auto_C = false;
+  classifiers::CvParams cv;  ///< 5 folds, the classifier's default grid
+  /// @throws std::invalid_argument for invalid nested params, or auto_C with
+  ///         the nearest-neighbour classifier (no C).
   void validate() const;
   /// The classifier parameters for features of `dimension` values (0: as set).
   classifiers::ClassifierParams classifier_params(std::size_t dimension = 0) const;
 };
+
+/// The classifier parameters for the training features X (labels 0..num_classes-1):
+/// params.classifier_params(X.cols()), then, when params.auto_C, the
+/// cross-validated choice with folds from derive_seed(seed, 3) (`cv`, when
+/// not null, receives the table). `seed`: the run's seed (params.seed for
+/// one model, the split's seed in an experiment).
+classifiers::ClassifierParams resolve_classifier_params(const TrainParams& params, const RowsRef& X,
+                                                        const std::vector<int>& labels, int num_classes,
+                                                        std::uint64_t seed, classifiers::CvResult* cv = nullptr,
+                                                        Progress& progress = no_progress());
 
 /// The default classifier of an encoder (see TrainParams::classifier).
 classifiers::ClassifierParams default_classifier(EncoderKind encoder);
@@ -120,9 +139,13 @@ RowMatrixXf select_rows(const RowMatrixXf& X, const std::vector<std::size_t>& ro
 
 /// The whole pipeline on the training images `train` (indices into
 /// loaded.data.images; unusable ones are skipped): encoder, features,
-/// classifier, and the training accuracy in the provenance.
+/// classifier, and the training accuracy in the provenance. With
+/// params.auto_C, C is chosen by cross-validation first (stage
+/// "cross-validation" in the provenance's stage_seconds; the chosen value is
+/// in the model's classifier parameters) and `cv`, when not null, receives
+/// the table.
 Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& train, const TrainParams& params,
-                  ModelProvenance provenance, Progress& progress = no_progress());
+                  ModelProvenance provenance, Progress& progress = no_progress(), classifiers::CvResult* cv = nullptr);
 
 /// Current UTC time as ISO 8601 (for provenance).
 std::string utc_timestamp();

@@ -16,6 +16,7 @@
 #include "tools/cli_common.hpp"
 #include "tools/commands.hpp"
 #include "tools/draw_confusion.hpp"
+#include "tools/pipeline_options.hpp"
 #include "tools/terminal_progress.hpp"
 
 namespace centrist::tools {
@@ -36,6 +37,8 @@ struct ExperimentOptions {
   int patch_scale = 0;
   double min_variance = -1;
   double bow_C = 0;
+  std::string C;  // every SVM's C: a number or auto (cross-validation)
+  int cv_folds = 5;
   CommonOptions common;
 };
 
@@ -56,6 +59,38 @@ void apply_overrides(const ExperimentOptions& o, std::vector<ExperimentConfig>& 
       p.classifier = cp;
     }
   }
+  if (o.C.empty()) return;
+  const std::optional<double> value = parse_c_value(o.C);
+  for (auto& c : configs) {
+    auto& p = c.params;
+    classifiers::ClassifierParams cp = p.classifier_params();
+    if (classifiers::kind_of(cp) == classifiers::ClassifierKind::nearest_neighbor) continue;  // no C
+    if (value) {
+      std::visit(
+          [&](auto& q) {
+            if constexpr (requires { q.C; }) q.C = *value;
+          },
+          cp);
+      p.classifier = cp;
+    } else {
+      p.auto_C = true;
+      p.cv.folds = o.cv_folds;
+    }
+  }
+}
+
+nlohmann::json cv_json(const classifiers::CvResult& cv) {
+  nlohmann::json j;
+  j["folds"] = cv.folds;
+  j["chosen_C"] = cv.best_point().C;
+  if (cv.best_point().gamma > 0) j["chosen_gamma"] = cv.best_point().gamma;
+  j["chosen_mean_per_class_accuracy"] = cv.best_point().mean_per_class_accuracy;
+  for (const auto& p : cv.points) {
+    nlohmann::json pj{{"C", p.C}, {"mean_per_class_accuracy", p.mean_per_class_accuracy}, {"overall_accuracy", p.overall_accuracy}};
+    if (p.gamma > 0) pj["gamma"] = p.gamma;
+    j["grid"].push_back(pj);
+  }
+  return j;
 }
 
 std::string percent(double v) {
@@ -103,14 +138,27 @@ nlohmann::json report_json(const ExperimentResult& r, const ExperimentOptions& o
       cj["settings"]["sobel"] = p.pact.sobel;
       cj["settings"]["block_stats"] = p.pact.block_stats;
     }
-    cj["settings"]["classifier"] = to_string(classifiers::kind_of(p.classifier_params()));
+    const classifiers::ClassifierParams classifier = p.classifier_params();
+    cj["settings"]["classifier"] = to_string(classifiers::kind_of(classifier));
+    if (p.auto_C) {
+      cj["settings"]["C"] = "auto";
+      cj["settings"]["cv_folds"] = p.cv.folds;
+    } else {
+      std::visit(
+          [&cj](const auto& q) {
+            if constexpr (requires { q.C; }) cj["settings"]["C"] = q.C;
+          },
+          classifier);
+    }
     for (const auto& s : c.splits) {
       const Eigen::VectorXd per_class = s.confusion.per_class_accuracy();
-      cj["splits"].push_back({{"seed", s.seed},
-                              {"mean_per_class_accuracy", s.mean_per_class_accuracy},
-                              {"overall_accuracy", s.overall_accuracy},
-                              {"per_class_accuracy", std::vector<double>(per_class.data(), per_class.data() + per_class.size())},
-                              {"stage_seconds", s.stage_seconds}});
+      nlohmann::json sj{{"seed", s.seed},
+                        {"mean_per_class_accuracy", s.mean_per_class_accuracy},
+                        {"overall_accuracy", s.overall_accuracy},
+                        {"per_class_accuracy", std::vector<double>(per_class.data(), per_class.data() + per_class.size())},
+                        {"stage_seconds", s.stage_seconds}};
+      if (s.cv) sj["cross_validation"] = cv_json(*s.cv);
+      cj["splits"].push_back(sj);
     }
     j["configurations"].push_back(cj);
   }
@@ -128,6 +176,25 @@ std::string report_markdown(const ExperimentResult& r, const fs::path& root, dou
     md << "| " << c.config.name << ": " << c.config.description << " | " << percent(c.mean()) << " | "
        << percent(c.stddev()) << " | " << percent(c.mean_overall()) << " | "
        << (c.config.paper_rate > 0 ? std::to_string(c.config.paper_rate).substr(0, 5) : std::string("-")) << " |\n";
+  }
+  for (const auto& c : r.configs) {
+    std::string chosen;
+    for (const auto& s : c.splits) {
+      if (!s.cv) continue;
+      char buf[96];
+      const auto& b = s.cv->best_point();
+      if (b.gamma > 0) {
+        std::snprintf(buf, sizeof buf, " C = %g, gamma = %g (%.2f%%);", b.C, b.gamma, 100.0 * b.mean_per_class_accuracy);
+      } else {
+        std::snprintf(buf, sizeof buf, " C = %g (%.2f%%);", b.C, 100.0 * b.mean_per_class_accuracy);
+      }
+      chosen += buf;
+    }
+    if (!chosen.empty()) {
+      chosen.pop_back();
+      md << "\nCross-validation of " << c.config.name << " (per split, " << c.splits.front().cv->folds
+         << " folds):" << chosen << ".\n";
+    }
   }
   md << "\nTime per stage (s, summed over splits):";
   for (const auto& [stage, sec] : r.stage_seconds) md << " " << stage << " " << percent(sec / 100.0);
@@ -223,5 +290,10 @@ void add_experiment_command(CLI::App& app) {
   add_common_options(*cmd, o->common);
   cmd->callback([o] { run_experiment_command(*o); });
 }
+  cmd->add_option("--C,--c", o->C,
+                  "override: C of every configuration's SVM, a number or auto (cross-validation on each split's "
+                  "training set; RBF: also gamma)")
+      ->check(c_value_validator());
+  cmd->add_option("--cv-folds", o->cv_folds, "folds of the cross-validation of --C auto")->check(CLI::Range(2, 100))->capture_default_str();
 
 }  // namespace centrist::tools

@@ -56,7 +56,8 @@ void run_train(const TrainOptions& o) {
   ModelProvenance provenance;
   provenance.data_path = std::filesystem::absolute(root).string();
   provenance.train_per_class = o.train_per_class;
-  const Model model = train_model(images, train, params, provenance, progress);
+  classifiers::CvResult cv;
+  const Model model = train_model(images, train, params, provenance, progress, &cv);
   model.save(o.out, archive);
 
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -64,6 +65,13 @@ void run_train(const TrainOptions& o) {
               static_cast<unsigned long long>(model.provenance().training_images), model.num_classes(), o.out.c_str());
   std::printf("training mean per-class accuracy %.2f%%\n", 100.0 * model.provenance().training_accuracy);
   if (!held_out.empty()) {
+  if (params.auto_C) {
+    const classifiers::CvPoint& best = cv.best_point();
+    std::printf("cross-validation (%d folds, mean per-class accuracy) chose C = %g", cv.folds, best.C);
+    if (best.gamma > 0) std::printf(", gamma = %g", best.gamma);
+    std::printf(" (%.2f%%):\n", 100.0 * best.mean_per_class_accuracy);
+    for (const std::string& line : cv_table_lines(cv)) std::printf("%s\n", line.c_str());
+  }
     const std::vector<std::size_t> test = images.usable_only(held_out);
     RowMatrixXf X;
     if (model.encoder() == EncoderKind::bow) {

@@ -1,5 +1,7 @@
 #include "tools/pipeline_options.hpp"
 
+#include <cstdio>
+#include <stdexcept>
 #include <type_traits>
 #include <variant>
 
@@ -33,7 +35,11 @@ void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
   c.add_option("--classifier", o.classifier,
                "hik-svm, kernel-svm (RBF), linear-svm or 1nn (default: hik-svm for bow, kernel-svm for pact)")
       ->check(CLI::IsMember({"hik-svm", "kernel-svm", "linear-svm", "1nn"}));
-  c.add_option("--C", o.C, "SVM cost C (default: the classifier's: HIK 1, RBF 8, linear 2^-5)")->check(CLI::Range(1e-9, 1e9));
+  c.add_option("--C,--c", o.C,
+               "SVM cost C: a number (default: the classifier's: HIK 1, RBF 8, linear 2^-5) or auto (chosen by "
+               "cross-validation on the training set; for RBF also gamma, unless --gamma is given)")
+      ->check(c_value_validator());
+  c.add_option("--cv-folds", o.cv_folds, "folds of the cross-validation of --C auto")->check(CLI::Range(2, 100))->capture_default_str();
   c.add_option("--gamma", o.gamma, "RBF gamma (default 2^-7 * 1302 / feature length, on [-1, 1]-scaled features)")->check(CLI::Range(1e-12, 1e6));
   c.add_option("--seed", o.seed, "random seed (splits, patch sample, k-means)")->capture_default_str();
 }
@@ -59,6 +65,11 @@ TrainParams to_train_params(const PipelineOptions& o) {
   p.pact.sobel = o.sobel;
   p.pact.components = o.components;
 
+  const std::optional<double> c_value = o.C.empty() ? std::optional<double>(0.0) : parse_c_value(o.C);
+  p.auto_C = !c_value.has_value();
+  p.cv.folds = o.cv_folds;
+  // An explicit gamma stays fixed; --C auto then searches C only.
+  if (o.gamma > 0) p.cv.gamma_factors = {1.0};
   classifiers::ClassifierParams cp =
       o.classifier.empty() ? default_classifier(p.encoder)
                            : classifiers::default_params(classifiers::classifier_kind_from_string(o.classifier));
@@ -66,7 +77,7 @@ TrainParams to_train_params(const PipelineOptions& o) {
       [&](auto& params) {
         using T = std::decay_t<decltype(params)>;
         if constexpr (requires { params.C; }) {
-          if (o.C > 0) params.C = o.C;
+          if (c_value && *c_value > 0) params.C = *c_value;
         }
         if constexpr (std::is_same_v<T, classifiers::KernelSvmParams>) {
           if (o.gamma > 0) {
@@ -83,6 +94,51 @@ TrainParams to_train_params(const PipelineOptions& o) {
   p.classifier = cp;
   p.validate();
   return p;
+}
+
+std::optional<double> parse_c_value(const std::string& text) {
+  if (text == "auto") return std::nullopt;
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !(v >= 1e-9 && v <= 1e9)) {
+    throw std::invalid_argument("--C: expected a number in [1e-9, 1e9] or auto, got '" + text + "'");
+  }
+  return v;
+}
+
+CLI::Validator c_value_validator() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        try {
+          parse_c_value(text);
+        } catch (const std::invalid_argument& e) {
+          return e.what();
+        }
+        return {};
+      },
+      "NUMBER|auto");
+}
+
+std::vector<std::string> cv_table_lines(const classifiers::CvResult& cv) {
+  std::vector<std::string> lines;
+  const bool gamma = !cv.points.empty() && cv.points.front().gamma > 0;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "  %12s%s %10s %10s", "C", gamma ? "        gamma" : "", "mean %", "overall %");
+  lines.emplace_back(buf);
+  for (std::size_t i = 0; i < cv.points.size(); ++i) {
+    const classifiers::CvPoint& p = cv.points[i];
+    char g[32] = "";
+    if (gamma) std::snprintf(g, sizeof g, " %12.6g", p.gamma);
+    std::snprintf(buf, sizeof buf, "%s %12.6g%s %10.2f %10.2f", i == cv.best ? "*" : " ", p.C, g,
+                  100.0 * p.mean_per_class_accuracy, 100.0 * p.overall_accuracy);
+    lines.emplace_back(buf);
+  }
+  return lines;
 }
 
 }  // namespace centrist::tools

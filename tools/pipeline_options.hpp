@@ -3,7 +3,9 @@
 // flag means the same in both.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -28,7 +30,8 @@ struct PipelineOptions {
   bool sobel = false;
   int components = 40;
   std::string classifier;   // empty: the encoder's default
-  double C = 0;             // 0: the classifier's default
+  std::string C;            // empty: the classifier's default; a number; or "auto" (cross-validation)
+  int cv_folds = 5;         // folds of --C auto
   double gamma = 0;         // 0: the default (RBF only)
   std::uint64_t seed = 0;
 };
@@ -38,5 +41,15 @@ void add_pipeline_options(CLI::App& command, PipelineOptions& options);
 
 /// TrainParams from the flags. @throws std::invalid_argument for bad values.
 TrainParams to_train_params(const PipelineOptions& options);
+
+/// Validator of a `--C` value: a number in [1e-9, 1e9] or `auto`.
+CLI::Validator c_value_validator();
+/// The value of a valid `--C` text: nullopt for `auto`.
+/// @throws std::invalid_argument for anything else.
+std::optional<double> parse_c_value(const std::string& text);
+
+/// The cross-validation table as printable lines ("C  gamma  accuracy", the
+/// chosen row marked).
+std::vector<std::string> cv_table_lines(const classifiers::CvResult& cv);
 
 }  // namespace centrist::tools

@@ -4,6 +4,7 @@ find_path(CENTRIST_TEST_LIBSVM_INCLUDE_DIR NAMES libsvm/svm.h svm.h)
 find_library(CENTRIST_TEST_LIBSVM_LIBRARY svm)
 
 centrist_add_test_suite(centrist_classifiers_tests
+  cross_validation_test.cpp
   feature_scaler_test.cpp
   hik_svm_test.cpp
   kernel_svm_test.cpp

@@ -33,7 +33,11 @@
 // before it (the prepared inputs: the file bytes, the gray images, ~155
 // bytes per patch of packed descriptors, the BoW vectors).
 // Cost: the stage work times (warm-up + repeat) times the number of thread
-// counts, plus one preparation pass.
+// counts, plus one preparation pass: with the defaults on 15-scene (300
+// images, threads 1 and 2) about 25 s on 2 loaded cores, of which the
+// codebook's k-means is more than half. Memory: the prepared inputs (about
+// 215 MB for 300 15-scene images) plus the largest stage's working set
+// (k-means: ~115 MB more).
 #pragma once
 
 #include <cstddef>
@@ -69,10 +73,10 @@ std::vector<int> parse_thread_counts(std::string_view list);
 
 struct BenchParams {
   std::vector<BenchStage> stages = all_bench_stages();
-  std::vector<int> threads{1};   ///< TBB thread counts, each run in turn
-  int repeat = 3;                ///< measured runs per stage and thread count
-  int warmup = 1;                ///< unrecorded runs per stage and thread count first
-  std::size_t images = 300;      ///< sample size, round-robin over the classes (0: all)
+  std::vector<int> threads{1};   ///< TBB thread counts, each run in turn (the CLI: 1 and all cores)
+  int repeat = 3;                ///< measured runs per stage and thread count (our choice: a median and a spread)
+  int warmup = 1;                ///< unrecorded runs per stage and thread count first (our choice)
+  std::size_t images = 300;      ///< sample size, round-robin over the classes (0: all); our choice: 20 per 15-scene class, ~25 s in all
   int words = 200;               ///< codebook size (Wu & Rehg IV-E: 200)
   bool hik_codebook = true;      ///< HIK k-means (the CLI's default), else Euclidean
   double sample = 0.25;          ///< fraction of the training images' patches clustered (SPEC 4: 1/4)

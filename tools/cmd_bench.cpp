@@ -32,17 +32,24 @@ std::string default_threads() {
   return n > 1 ? "1," + std::to_string(n) : "1";
 }
 
+std::string all_stages() {
+  std::string list;
+  for (const BenchStage s : all_bench_stages()) list += (list.empty() ? "" : ",") + to_string(s);
+  return list;
+}
+
+// Defaults come from BenchParams (set once there).
 struct BenchOptions {
   std::string data;
-  std::string stages = "decode,describe,codebook,encode,train,predict,pact";
+  std::string stages = all_stages();
   std::string threads = default_threads();
-  int repeat = 3;
-  int warmup = 1;
-  std::size_t images = 300;
-  int words = 200;
-  std::string kernel = "hik";
-  double sample = 0.25;
-  std::uint64_t seed = 0;
+  int repeat = BenchParams{}.repeat;
+  int warmup = BenchParams{}.warmup;
+  std::size_t images = BenchParams{}.images;
+  int words = BenchParams{}.words;
+  std::string kernel = BenchParams{}.hik_codebook ? "hik" : "euclidean";
+  double sample = BenchParams{}.sample;
+  std::uint64_t seed = BenchParams{}.seed;
   std::string format = "table";
   std::string out;
   bool quiet = false;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <numeric>
 #include <sstream>
@@ -255,10 +256,12 @@ ExperimentResult run_experiment(const LoadedImages& images, const std::vector<Ex
         sr.stage_seconds["cross-validation"] = seconds_since(t);
         t = std::chrono::steady_clock::now();
         const classifiers::CvPoint& best = cv.best_point();
-        progress.note("  " + config.name + ": cross-validation chose C = " + std::to_string(best.C) +
-                      (best.gamma > 0 ? ", gamma = " + std::to_string(best.gamma) : std::string()) + " (" +
-                      std::to_string(100.0 * best.mean_per_class_accuracy).substr(0, 5) + "% on " +
-                      std::to_string(cv.folds) + " folds)");
+        char gamma[48] = "";
+        if (best.gamma > 0) std::snprintf(gamma, sizeof gamma, ", gamma = %g", best.gamma);
+        char line[200];
+        std::snprintf(line, sizeof line, "  %s: cross-validation chose C = %g%s (%.2f%% on %d folds)", config.name.c_str(),
+                      best.C, gamma, 100.0 * best.mean_per_class_accuracy, cv.folds);
+        progress.note(line);
         sr.cv = std::move(cv);
       }
       const classifiers::AnyClassifier classifier =

@@ -121,12 +121,15 @@ TEST_F(CvCli, BadValuesAreClearErrors) {
 TEST_F(CvCli, ExperimentAutoStoresTheTablePerSplit) {
   const fs::path out = *dir_ / "experiment";
   std::string output;
-  ASSERT_EQ(run_command(centrist_cmd({"experiment -q --data", quote(*dir_ / "data"),
+  ASSERT_EQ(run_command(centrist_cmd({"experiment --data", quote(*dir_ / "data"),
                                       "--splits 1 --train-per-class 8 --configs bow-hik,pact-rbf,pact-1nn --words 16",
                                       "--C auto --out", quote(out)}),
                         &output),
             0)
       << output;
+  // The choice is noted as it is made (progress lines on stderr).
+  EXPECT_TRUE(std::regex_search(output, std::regex(R"(bow-hik: cross-validation chose C = [0-9.e+-]+ \()"))) << output;
+  EXPECT_TRUE(std::regex_search(output, std::regex(R"(pact-rbf: cross-validation chose C = [0-9.e+-]+, gamma = )"))) << output;
   std::ifstream in(out / "report.json");
   const nlohmann::json report = nlohmann::json::parse(in);
   ASSERT_EQ(report["configurations"].size(), 3u);

@@ -44,9 +44,7 @@ find_package(nlohmann_json 3 REQUIRED)
 # Libraries in dependency order (ARCHITECTURE.md): core <- kernels <-
 # codebook <- classifiers <- tools.
 foreach(module core kernels codebook classifiers tools)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-  endif()
+  add_subdirectory(${module})
 endforeach()
 
 if(CENTRIST_BUILD_TESTS)
@@ -62,12 +60,7 @@ endif()
 
 # ---- install + package config: find_package(centrist) / centrist::centrist ----
 include(CMakePackageConfigHelpers)
-set(centrist_libraries)
-foreach(lib centrist_core centrist_kernels centrist_codebook centrist_classifiers centrist_model)
-  if(TARGET ${lib})
-    list(APPEND centrist_libraries ${lib})
-  endif()
-endforeach()
+set(centrist_libraries centrist_core centrist_kernels centrist_codebook centrist_classifiers centrist_model)
 add_library(centrist_all INTERFACE)
 set_target_properties(centrist_all PROPERTIES EXPORT_NAME centrist)
 target_link_libraries(centrist_all INTERFACE ${centrist_libraries})

@@ -25,7 +25,5 @@ function(centrist_add_test_suite name)
 endfunction()
 
 foreach(module core kernels codebook classifiers tools)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-  endif()
+  add_subdirectory(${module})
 endforeach()

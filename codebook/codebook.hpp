@@ -72,7 +72,7 @@ AssignMethod assign_method_from_string(std::string_view name);
 /// codebook's kernel and the best is taken. Worth it only for large K
 /// (thousands); for K = 200 exact assignment is 12x faster.
 /// Measured agreement with exact assignment on 50,000 15-scene patches
-/// (bench_assign, benchmarks/codebook/RESULTS.md), default candidates = 4:
+/// (bench_assign, benchmarks/README.md, "Nearest-codeword assignment"), default candidates = 4:
 ///   K = 200,  checks 64: 99.9% (euclidean), 94.8% (hik);
 ///   K = 1000, checks 64: 88.7%;
 ///   K = 4000, checks 32 / 64 / 128: 68% / 80% / 90%, at 0.5x / 0.8x / 1.3x

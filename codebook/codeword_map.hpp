@@ -32,7 +32,7 @@
 // A map costs per row O(p^2 + sum of values x K) to start and per pixel
 // O(2p + u K), u ~ 5-15 value steps per slide, against O(p^2 + z K) per pixel
 // for brute force: ~30 ms for 256 x 256 and K = 200 on one (shared, busy)
-// core with AVX-512; see benchmarks/codebook/RESULTS-encode.md. Rows run in
+// core with AVX-512; see benchmarks/README.md ("Bag-of-words encoding"). Rows run in
 // parallel (TBB); the result does not depend on the number of threads.
 #pragma once
 

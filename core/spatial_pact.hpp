@@ -38,7 +38,7 @@
 // Cost: describe is O(W H) for the levels and histograms plus
 // O(blocks x 254 x components) for the projection (about 0.3 M multiply-adds
 // for L = 2): about 0.1 ms for a 270 x 250 image on one core, half a JPEG
-// decode (benchmarks/core/RESULTS-pact.md); Sobel doubles it and adds the
+// decode (benchmarks/README.md, section "Spatial PACT extraction"); Sobel doubles it and adds the
 // Sobel filter. train is describe's block stage per image plus O(blocks x 254^2)
 // per image for the moments, then an O(254^3) eigensolve (about 25 ms).
 // Memory: the basis (components x 254 floats per channel, 40 KB); describe

@@ -7,6 +7,7 @@
 
 #include <tbb/info.h>
 
+#include "core/memory.hpp"
 #include "kernels/kernel_functions.hpp"
 #include "kernels/kernel_matrix.hpp"
 #include "kernels/sparse_kernels.hpp"
@@ -62,6 +63,7 @@ void HikSvm::do_train(const RowsRef& X, const std::vector<int>& labels, int num_
   std::optional<KernelSource> source;
   kernels::SparseKernelIndex index;
   if (static_cast<double>(n) * static_cast<double>(n) * sizeof(float) <= budget) {
+    core::require_memory("HikSvm: HIK kernel matrix", n, n, sizeof(float));
     ProgressTask task(progress, "HIK kernel matrix", 0);
     gram = sparse ? kernels::sparse_gram_matrix(kernels::KernelKind::hik, S)
                   : kernels::gram_matrix({kernels::KernelKind::hik}, X, kernels::GramMethod::dense);

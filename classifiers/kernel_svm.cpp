@@ -6,6 +6,7 @@
 
 #include <tbb/info.h>
 
+#include "core/memory.hpp"
 #include "kernels/kernel_matrix.hpp"
 
 namespace centrist::classifiers {
@@ -37,6 +38,7 @@ void KernelSvm::do_train(const RowsRef& X_in, const std::vector<int>& labels, in
   RowMatrixXf gram;
   std::optional<KernelSource> source;
   if (static_cast<double>(n) * static_cast<double>(n) * sizeof(float) <= budget) {
+    core::require_memory("KernelSvm: " + to_string(params_.kernel.kind) + " kernel matrix", n, n, sizeof(float));
     ProgressTask task(progress, to_string(params_.kernel.kind) + " kernel matrix", 0);
     gram = kernels::gram_matrix(params_.kernel, X);
     source.emplace(gram);

@@ -8,6 +8,7 @@ add_library(centrist_core
   dense_grid.cpp
   describe.cpp
   image.cpp
+  memory.cpp
   model_file.cpp
   progress.cpp
   spatial_pyramid.cpp

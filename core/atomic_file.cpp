@@ -46,9 +46,17 @@ void write_file_atomically(const fs::path& target, const std::function<void(std:
       if (!out) {
         throw InputError(target, std::string("cannot create output file (") + std::strerror(errno) + ")");
       }
+      errno = 0;
       write(out);
       out.flush();
-      if (!out) throw InputError(target, "write failed (disk full or I/O error)");
+      if (out) out.close();  // close() flushes what is left and reports its errors
+      if (!out) {
+        // errno of the failing write(2)/close(2): ENOSPC, EFBIG (file size
+        // limit), EDQUOT, EIO...
+        const int err = errno;
+        throw InputError(target, std::string("write failed (") + (err ? std::strerror(err) : "I/O error") +
+                                     "; disk full or file size limit?)");
+      }
     }
     sync_file(tmp);
     fs::rename(tmp, target, ec);

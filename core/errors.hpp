@@ -2,6 +2,7 @@
 // (or the function) and the problem, so the CLI can print it as it is.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -29,6 +30,20 @@ class ModelFileError : public std::runtime_error {
 
  private:
   std::filesystem::path file_;
+};
+
+/// A request that would exceed the memory this process can still get (see
+/// core/memory.hpp): thrown before allocating, instead of being OOM-killed.
+class ResourceError : public std::runtime_error {
+ public:
+  ResourceError(const std::string& what, std::uint64_t bytes_needed, std::uint64_t bytes_available)
+      : std::runtime_error(what), needed_(bytes_needed), available_(bytes_available) {}
+  std::uint64_t bytes_needed() const noexcept { return needed_; }
+  std::uint64_t bytes_available() const noexcept { return available_; }
+
+ private:
+  std::uint64_t needed_;
+  std::uint64_t available_;
 };
 
 /// Thrown from a progress callback when the user interrupted the job

@@ -32,9 +32,32 @@ cv::Mat1b to_gray8(const cv::Mat& image) {
   return gray.isContinuous() ? gray : cv::Mat1b(gray.clone());
 }
 
+namespace {
+
+// libjpeg decodes a JPEG cut short without an error (the missing rows come
+// out grey), which would silently give wrong descriptors. A whole JPEG has an
+// end-of-image marker (FF D9) after its last start-of-scan marker (FF DA):
+// neither can occur inside entropy-coded data (FF is stuffed as FF 00 there),
+// and an EXIF thumbnail's markers all come before the main image's scans.
+bool is_truncated_jpeg(const std::vector<unsigned char>& b) {
+  if (b.size() < 2 || b[0] != 0xFF || b[1] != 0xD8) return false;  // not a JPEG
+  std::size_t last_sos = 0, last_eoi = 0;
+  bool sos = false, eoi = false;
+  for (std::size_t i = 2; i + 1 < b.size(); ++i) {
+    if (b[i] != 0xFF) continue;
+    if (b[i + 1] == 0xDA) last_sos = i, sos = true;
+    if (b[i + 1] == 0xD9) last_eoi = i, eoi = true;
+  }
+  return sos && (!eoi || last_eoi < last_sos);
+}
+
+}  // namespace
+
 cv::Mat1b decode_gray(const std::vector<unsigned char>& bytes, const std::filesystem::path& name,
                       int min_side) {
   if (bytes.empty()) throw InputError(name, "empty file (0 bytes)");
+  if (is_truncated_jpeg(bytes))
+    throw InputError(name, "truncated JPEG (" + std::to_string(bytes.size()) + " bytes, no end-of-image marker)");
   cv::Mat decoded;
   try {
     // IMREAD_UNCHANGED keeps 16-bit and alpha so that to_gray8 converts them

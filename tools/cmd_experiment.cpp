@@ -205,7 +205,8 @@ std::string report_markdown(const ExperimentResult& r, const fs::path& root, dou
   return md.str();
 }
 
-void run_experiment_command(ExperimentOptions o) {
+// Returns 3 when unusable images were skipped (named on stderr), else 0.
+int run_experiment_command(ExperimentOptions o) {
   ThreadLimit threads(o.common.threads);
   TerminalProgress progress(o.common.quiet);
   const auto start = std::chrono::steady_clock::now();
@@ -219,6 +220,9 @@ void run_experiment_command(ExperimentOptions o) {
 
   const fs::path root = resolve_data_dir(o.data);
   const core::Dataset data = core::scan_dataset(root);
+  if (data.class_names.size() < 2) {
+    throw InputError(root, "only one class folder ('" + data.class_names[0] + "'): a classifier needs at least two");
+  }
   // Fail before the long work when the output folder cannot be made.
   std::error_code ec;
   fs::create_directories(o.out, ec);
@@ -229,7 +233,8 @@ void run_experiment_command(ExperimentOptions o) {
   load.gray = std::any_of(configs.begin(), configs.end(), [](auto& c) { return c.params.encoder == EncoderKind::pact; });
   load.min_side = load.gray ? core::pact_min_image_side(2) : 18;
   const LoadedImages images = load_images(data, load, core::DenseParams{}, progress);
-  for (const auto& f : images.failures) progress.note("skipped " + f);
+  // Skipped images are warnings: printed even with --quiet, and exit code 3.
+  for (const auto& f : images.failures) std::fprintf(stderr, "centrist: skipped %s\n", f.c_str());
   const ExperimentResult result = run_experiment(images, configs, params, progress);
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -263,6 +268,7 @@ void run_experiment_command(ExperimentOptions o) {
   core::write_file_atomically(out / "confusion.png", std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
   core::write_file_atomically(out / "confusion.csv", confusion_matrix_csv(counts, best->class_names));
   std::printf("wrote %s/{report.json,report.md,confusion.png,confusion.csv}\n", o.out.c_str());
+  return images.failures.empty() ? 0 : 3;
 }
 
 }  // namespace
@@ -288,7 +294,10 @@ void add_experiment_command(CLI::App& app) {
   cmd->add_option("--level-weights", o->level_weights, "override: uniform, spm or power2")->check(CLI::IsMember({"uniform", "spm", "power2"}));
   cmd->add_option("--bow-C", o->bow_C, "override: C of the HIK SVM")->check(CLI::Range(1e-9, 1e9));
   add_common_options(*cmd, o->common);
-  cmd->callback([o] { run_experiment_command(*o); });
+  cmd->callback([o] {
+    const int code = run_experiment_command(*o);
+    if (code != 0) throw CLI::RuntimeError(code);
+  });
 }
   cmd->add_option("--C,--c", o->C,
                   "override: C of every configuration's SVM, a number or auto (cross-validation on each split's "

@@ -22,7 +22,8 @@ struct TrainOptions {
   CommonOptions common;
 };
 
-void run_train(const TrainOptions& o) {
+// Returns 3 when unusable images were skipped (named on stderr), else 0.
+int run_train(const TrainOptions& o) {
   ThreadLimit threads(o.common.threads);
   TerminalProgress progress(o.common.quiet);
   const TrainParams params = to_train_params(o.pipeline);
@@ -51,7 +52,8 @@ void run_train(const TrainOptions& o) {
   load.gray = params.encoder == EncoderKind::pact;
   load.min_side = params.encoder == EncoderKind::pact ? core::pact_min_image_side(params.pact.levels) : 18;
   const LoadedImages images = load_images(data, load, params.codebook.sample.dense, progress);
-  for (const auto& failure : images.failures) progress.note("skipped " + failure);
+  // Skipped images are warnings: printed even with --quiet, and exit code 3.
+  for (const auto& failure : images.failures) std::fprintf(stderr, "centrist: skipped %s\n", failure.c_str());
 
   ModelProvenance provenance;
   provenance.data_path = std::filesystem::absolute(root).string();
@@ -63,8 +65,6 @@ void run_train(const TrainOptions& o) {
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("trained %s model on %llu images of %d classes -> %s\n", to_string(model.encoder()).c_str(),
               static_cast<unsigned long long>(model.provenance().training_images), model.num_classes(), o.out.c_str());
-  std::printf("training mean per-class accuracy %.2f%%\n", 100.0 * model.provenance().training_accuracy);
-  if (!held_out.empty()) {
   if (params.auto_C) {
     const classifiers::CvPoint& best = cv.best_point();
     std::printf("cross-validation (%d folds, mean per-class accuracy) chose C = %g", cv.folds, best.C);
@@ -72,6 +72,8 @@ void run_train(const TrainOptions& o) {
     std::printf(" (%.2f%%):\n", 100.0 * best.mean_per_class_accuracy);
     for (const std::string& line : cv_table_lines(cv)) std::printf("%s\n", line.c_str());
   }
+  std::printf("training mean per-class accuracy %.2f%%\n", 100.0 * model.provenance().training_accuracy);
+  if (!held_out.empty()) {
     const std::vector<std::size_t> test = images.usable_only(held_out);
     RowMatrixXf X;
     if (model.encoder() == EncoderKind::bow) {
@@ -90,6 +92,7 @@ void run_train(const TrainOptions& o) {
   std::printf("time:");
   for (const auto& [stage, seconds] : model.provenance().stage_seconds) std::printf(" %s %.2fs", stage.c_str(), seconds);
   std::printf(", total %.2fs\n", total);
+  return images.failures.empty() ? 0 : 3;
 }
 
 }  // namespace
@@ -106,7 +109,10 @@ void add_train_command(CLI::App& app) {
       ->check(CLI::IsMember({"binary", "text", "xml"}))->capture_default_str();
   add_pipeline_options(*cmd, o->pipeline);
   add_common_options(*cmd, o->common);
-  cmd->callback([o] { run_train(*o); });
+  cmd->callback([o] {
+    const int code = run_train(*o);
+    if (code != 0) throw CLI::RuntimeError(code);
+  });
 }
 
 }  // namespace centrist::tools

@@ -10,6 +10,7 @@ centrist_add_test_suite(centrist_classifiers_tests
   kernel_svm_test.cpp
   libsvm_agreement_test.cpp
   linear_svm_test.cpp
+  memory_limit_test.cpp
   metrics_test.cpp
   multiclass_test.cpp
   nearest_neighbor_test.cpp

@@ -5,8 +5,10 @@ centrist_add_test_suite(centrist_core_tests
   dense_grid_fast_path_test.cpp
   dense_grid_test.cpp
   image_test.cpp
+  memory_test.cpp
   model_file_test.cpp
   spatial_pyramid_test.cpp
+  truncated_jpeg_test.cpp
   LIBS centrist::core)
 
 # Spatial PACT (helper D).

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "classifiers/linear_svm.hpp"
 #include "core/random.hpp"
 
 namespace centrist {
@@ -38,11 +39,15 @@ std::vector<ExperimentConfig> all_configs() {
     p.encoder = EncoderKind::bow;
     p.codebook.kmeans.kernel = codebook::CodebookKernel::hik;
   }));
-  configs.push_back(make("pact-rbf", "spatial PACT L=2, RBF SVM (8, 2^-7)", 83.10,
+  configs.push_back(make("pact-rbf", "spatial PACT L=2, RBF SVM (8, 2^-7), one-vs-one", 83.10,
                          [](TrainParams& p) { p.encoder = EncoderKind::pact; }));
-  configs.push_back(make("pact-linear", "spatial PACT L=2, linear SVM (C=2^-5)", 81.78, [](TrainParams& p) {
+  configs.push_back(make("pact-linear", "spatial PACT L=2, linear SVM (C=2^-5), one-vs-one", 81.78, [](TrainParams& p) {
     p.encoder = EncoderKind::pact;
-    p.classifier = classifiers::default_params(ClassifierKind::linear_svm);
+    // The paper's linear SVM is LIBSVM's (one-vs-one): +2.5 points over
+    // one-vs-rest on 15-scene (docs/pact-accuracy.md).
+    classifiers::LinearSvmParams linear;
+    linear.multiclass.strategy = classifiers::MulticlassStrategy::one_vs_one;
+    p.classifier = linear;
   }));
   configs.push_back(make("pact-1nn", "spatial PACT L=2 without block statistics, 1-NN", 63.84, [](TrainParams& p) {
     p.encoder = EncoderKind::pact;
@@ -57,7 +62,12 @@ std::vector<ExperimentConfig> all_configs() {
     p.encoder = EncoderKind::pact;
     p.pact.sobel = true;
   }));
-  ExperimentConfig io = make("indoor-outdoor", "indoor vs outdoor (14 classes), spatial PACT L=2, RBF SVM", 98.02,
+  // Indoor/outdoor: the paper's 98.02 is the share of test images labelled
+  // correctly (overall accuracy). The SVM is trained on the 14 scene classes
+  // and a prediction counts by its class's group: +0.8 point over a
+  // two-class SVM on the same features (docs/pact-accuracy.md).
+  ExperimentConfig io = make("indoor-outdoor",
+                             "indoor/outdoor: PACT L=2, RBF SVM on 14 scenes, by group", 98.02,
                              [](TrainParams& p) { p.encoder = EncoderKind::pact; });
   io.indoor_outdoor = true;
   configs.push_back(io);
@@ -229,11 +239,21 @@ ExperimentResult run_experiment(const LoadedImages& images, const std::vector<Ex
         shared = std::make_shared<const SplitFeatures>(compute_features(images, train, config.params, seed, progress));
         sr.stage_seconds = shared->seconds;
       }
-      // Labels of this configuration (indoor/outdoor leaves `industrial` out).
-      auto label_of = [&](std::size_t i) {
-        const int label = data.images[i].label;
-        return config.indoor_outdoor ? indoor_outdoor_label(data.class_names[static_cast<std::size_t>(label)]) : label;
-      };
+      // Labels of this configuration. Indoor/outdoor leaves `industrial` out,
+      // trains on the remaining scene classes (renumbered 0..13) and scores a
+      // prediction by its scene's group (group_of).
+      std::vector<int> train_label_of(static_cast<std::size_t>(classes), -1);
+      std::vector<int> group_of;
+      for (int c = 0; c < classes; ++c) {
+        if (!config.indoor_outdoor) {
+          train_label_of[static_cast<std::size_t>(c)] = c;
+        } else if (const int group = indoor_outdoor_label(data.class_names[static_cast<std::size_t>(c)]); group >= 0) {
+          train_label_of[static_cast<std::size_t>(c)] = static_cast<int>(group_of.size());
+          group_of.push_back(group);
+        }
+      }
+      auto label_of = [&](std::size_t i) { return train_label_of[static_cast<std::size_t>(data.images[i].label)]; };
+      auto scored_label = [&](int label) { return config.indoor_outdoor ? group_of[static_cast<std::size_t>(label)] : label; };
       std::vector<std::size_t> train_rows, test_rows;
       std::vector<int> train_labels, test_labels;
       for (std::size_t i : train) {
@@ -244,9 +264,10 @@ ExperimentResult run_experiment(const LoadedImages& images, const std::vector<Ex
       for (std::size_t i : test) {
         if (label_of(i) < 0) continue;
         test_rows.push_back(shared->row_of[i]);
-        test_labels.push_back(label_of(i));
+        test_labels.push_back(scored_label(label_of(i)));
       }
-      const int num_classes = config.indoor_outdoor ? 2 : classes;
+      const int num_classes = config.indoor_outdoor ? static_cast<int>(group_of.size()) : classes;
+      const int scored_classes = config.indoor_outdoor ? 2 : classes;
       auto t = std::chrono::steady_clock::now();
       const RowMatrixXf X_train = select_rows(shared->X, train_rows);
       classifiers::CvResult cv;
@@ -268,9 +289,10 @@ ExperimentResult run_experiment(const LoadedImages& images, const std::vector<Ex
           classifiers::AnyClassifier::train(cp, X_train, train_labels, num_classes, progress);
       sr.stage_seconds["classifier"] = seconds_since(t);
       t = std::chrono::steady_clock::now();
-      const std::vector<int> predicted = classifier.get().predict_all(select_rows(shared->X, test_rows));
+      std::vector<int> predicted = classifier.get().predict_all(select_rows(shared->X, test_rows));
+      for (int& label : predicted) label = scored_label(label);
       sr.stage_seconds["predict"] = seconds_since(t);
-      sr.confusion = classifiers::ConfusionMatrix(test_labels, predicted, num_classes);
+      sr.confusion = classifiers::ConfusionMatrix(test_labels, predicted, scored_classes);
       sr.mean_per_class_accuracy = sr.confusion.mean_per_class_accuracy();
       sr.overall_accuracy = sr.confusion.overall_accuracy();
       for (const auto& [stage, sec] : sr.stage_seconds) result.stage_seconds[stage] += sec;

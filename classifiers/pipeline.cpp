@@ -9,6 +9,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "classifiers/kernel_svm.hpp"
 #include "classifiers/metrics.hpp"
 #include "codebook/cache_sample_patches.hpp"
 #include "codebook/kmeans.hpp"
@@ -19,8 +20,14 @@
 
 namespace centrist {
 classifiers::ClassifierParams default_classifier(EncoderKind encoder) {
-  return classifiers::default_params(encoder == EncoderKind::bow ? classifiers::ClassifierKind::hik_svm
-                                                                 : classifiers::ClassifierKind::kernel_svm);
+  if (encoder == EncoderKind::bow) return classifiers::default_params(classifiers::ClassifierKind::hik_svm);
+  // PACT: the paper's RBF SVM is LIBSVM's C-SVC, whose multi-class scheme is
+  // one-vs-one (Wu & Rehg's (C, gamma) = (8, 2^-7) were chosen with it).
+  // Measured on 15-scene (docs/pact-accuracy.md), one-vs-one gains 0.5 point
+  // at L = 2, 0.6 with Sobel and 1 to 6 points at L = 0 over one-vs-rest.
+  classifiers::KernelSvmParams svm;
+  svm.multiclass.strategy = classifiers::MulticlassStrategy::one_vs_one;
+  return svm;
 }
 
 void TrainParams::validate() const {

@@ -27,4 +27,4 @@ else()
 endif()
 
 # The deployable Model and the training pipeline (centrist::model).
-centrist_add_test_suite(centrist_model_tests model_test.cpp pipeline_test.cpp LIBS centrist_model)
+centrist_add_test_suite(centrist_model_tests model_test.cpp pact_experiment_test.cpp pipeline_test.cpp LIBS centrist_model)

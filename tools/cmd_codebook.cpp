@@ -18,7 +18,7 @@ struct CodebookOptions {
   std::string data;
   std::string out;
   std::string kernel = "euclidean";
-  std::string normalization = "l1";
+  std::string normalization = codebook::to_string(codebook::PatchParams{}.normalization);
   std::string archive = "binary";
   std::size_t train_per_class = 0;
   codebook::CodebookTrainingParams params;

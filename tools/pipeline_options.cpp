@@ -17,7 +17,7 @@ void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
       ->check(CLI::Range(1e-6, 1.0))->capture_default_str();
   c.add_option("--patch", o.patch, "patch side in pixels (bow)")->check(CLI::Range(2, 16))->capture_default_str();
   c.add_option("--step", o.step, "patch grid step in pixels (bow)")->check(CLI::Range(1, 256))->capture_default_str();
-  c.add_option("--patch-norm", o.patch_norm, "patch histogram preprocessing: none, l1 or sqrt (default l1)")
+  c.add_option("--patch-norm", o.patch_norm, "patch histogram preprocessing: none, l1 or sqrt (default sqrt)")
       ->check(CLI::IsMember({"none", "l1", "sqrt"}));
   c.add_option("--patch-scale", o.patch_scale, "integer total of a normalised patch histogram (default 128)")
       ->check(CLI::Range(1, 4096));
@@ -36,7 +36,7 @@ void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
                "hik-svm, kernel-svm (RBF), linear-svm or 1nn (default: hik-svm for bow, kernel-svm for pact)")
       ->check(CLI::IsMember({"hik-svm", "kernel-svm", "linear-svm", "1nn"}));
   c.add_option("--C,--c", o.C,
-               "SVM cost C: a number (default: the classifier's: HIK 1, RBF 8, linear 2^-5) or auto (chosen by "
+               "SVM cost C: a number (default: the classifier's: HIK 8, RBF 8, linear 2^-5) or auto (chosen by "
                "cross-validation on the training set; for RBF also gamma, unless --gamma is given)")
       ->check(c_value_validator());
   c.add_option("--cv-folds", o.cv_folds, "folds of the cross-validation of --C auto")->check(CLI::Range(2, 100))->capture_default_str();

@@ -293,16 +293,16 @@ void add_experiment_command(CLI::App& app) {
   cmd->add_option("--bow-norm", o->bow_norm, "override: none, block, level or global")->check(CLI::IsMember({"none", "block", "level", "global"}));
   cmd->add_option("--level-weights", o->level_weights, "override: uniform, spm or power2")->check(CLI::IsMember({"uniform", "spm", "power2"}));
   cmd->add_option("--bow-C", o->bow_C, "override: C of the HIK SVM")->check(CLI::Range(1e-9, 1e9));
+  cmd->add_option("--C,--c", o->C,
+                  "override: C of every configuration's SVM, a number or auto (cross-validation on each split's "
+                  "training set; RBF: also gamma)")
+      ->check(c_value_validator());
+  cmd->add_option("--cv-folds", o->cv_folds, "folds of the cross-validation of --C auto")->check(CLI::Range(2, 100))->capture_default_str();
   add_common_options(*cmd, o->common);
   cmd->callback([o] {
     const int code = run_experiment_command(*o);
     if (code != 0) throw CLI::RuntimeError(code);
   });
 }
-  cmd->add_option("--C,--c", o->C,
-                  "override: C of every configuration's SVM, a number or auto (cross-validation on each split's "
-                  "training set; RBF: also gamma)")
-      ->check(c_value_validator());
-  cmd->add_option("--cv-folds", o->cv_folds, "folds of the cross-validation of --C auto")->check(CLI::Range(2, 100))->capture_default_str();
 
 }  // namespace centrist::tools

@@ -32,7 +32,9 @@ struct ExperimentConfig {
   std::string description;  ///< what it is, e.g. "BoW, HIK codebook K=200, HIK SVM"
   TrainParams params;
   /// Indoor/outdoor (SPEC 5): 15-scene without `industrial`, 5 indoor vs 9
-  /// outdoor classes, a two-class problem on the same splits.
+  /// outdoor classes on the same splits. The SVM is trained on the 14 scene
+  /// classes and each prediction is scored by its scene's group (better than
+  /// a two-class SVM in every trial: docs/pact-accuracy.md).
   bool indoor_outdoor = false;
   double paper_rate = 0.0;  ///< published mean per-class accuracy (%), 0 if none
 };

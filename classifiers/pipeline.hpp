@@ -47,7 +47,8 @@ struct TrainParams {
   codebook::BowParams bow;                    ///< level 2 pyramid (31 blocks)
   codebook::AssignOptions assign;             ///< exact nearest codeword
   core::PactParams pact;                      ///< L = 2, 40 components
-  /// The classifier; unset: HIK SVM for bag of words, RBF SVM (8, 2^-7) for PACT.
+  /// The classifier; unset: HIK SVM (one-vs-rest) for bag of words, RBF SVM
+  /// (8, 2^-7, one-vs-one as LIBSVM, the paper's tool) for PACT.
   std::optional<classifiers::ClassifierParams> classifier;
   std::uint64_t seed = 0;
   /// RBF only: scale gamma with the feature length, gamma = 2^-7 * 1302 / d.

@@ -106,6 +106,28 @@ ScratchDir::~ScratchDir() {
 
 fs::path centrist_executable() { return fs::path(CENTRIST_BINARY_DIR) / "tools" / "centrist"; }
 
+std::string quote(const fs::path& path) {
+  std::string s = "\"";
+  s += path.string();
+  s += '"';
+  return s;
+}
+
+// Built with += only: GCC 12 warns falsely on chains of string literals and
+// temporaries.
+std::string centrist_command(std::string_view subcommand, std::initializer_list<std::string> args) {
+  std::string s = quote(centrist_executable());
+  if (!subcommand.empty()) {
+    s += ' ';
+    s += subcommand;
+  }
+  for (const auto& a : args) {
+    s += ' ';
+    s += a;
+  }
+  return s;
+}
+
 int run_command(const std::string& command, std::string* output) {
   const std::string full = command + " 2>&1";
   FILE* pipe = ::popen(full.c_str(), "r");

@@ -4,8 +4,10 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <initializer_list>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include <opencv2/core.hpp>
 
@@ -54,6 +56,14 @@ class ScratchDir {
 
 /// Path of the built `centrist` executable.
 std::filesystem::path centrist_executable();
+
+/// `path` in double quotes, for a shell command line.
+std::string quote(const std::filesystem::path& path);
+
+/// `centrist [subcommand] <args...>` as one shell command line: the built
+/// program, then the subcommand (if not empty) and the arguments joined by
+/// spaces (quote paths with quote()).
+std::string centrist_command(std::string_view subcommand, std::initializer_list<std::string> args);
 
 /// Runs a shell command, returns its exit status and captures stdout+stderr.
 int run_command(const std::string& command, std::string* output = nullptr);

@@ -18,22 +18,10 @@ namespace {
 namespace fs = std::filesystem;
 using testing::run_command;
 
-std::string quote(const fs::path& p) {
-  std::string s = "\"";
-  s += p.string();
-  s += '"';
-  return s;
-}
+using centrist::testing::quote;
 
-std::string bench_cmd(std::initializer_list<std::string> args) {
-  std::string s = quote(testing::centrist_executable());
-  s += " bench";
-  for (const auto& a : args) {
-    s += ' ';
-    s += a;
-  }
-  return s;
-}
+// `centrist bench` with the given arguments.
+std::string bench_cmd(std::initializer_list<std::string> args) { return centrist::testing::centrist_command("bench", args); }
 
 nlohmann::json read_json(const fs::path& file) {
   std::ifstream in(file);

@@ -24,23 +24,11 @@
 namespace centrist::testing::cli {
 namespace fs = std::filesystem;
 
-inline std::string quote(const fs::path& p) {
-  std::string s = "\"";
-  s += p.string();
-  s += '"';
-  return s;
-}
+using testing::quote;
 
 /// `centrist <args...>` as one shell command line (arguments joined by spaces;
 /// quote paths with quote()).
-inline std::string centrist(std::initializer_list<std::string> args) {
-  std::string s = quote(centrist_executable());
-  for (const auto& a : args) {
-    s += ' ';
-    s += a;
-  }
-  return s;
-}
+inline std::string centrist(std::initializer_list<std::string> args) { return centrist_command("", args); }
 
 inline std::string slurp(const fs::path& f) {
   std::ifstream in(f, std::ios::binary);

@@ -10,24 +10,10 @@ namespace {
 namespace fs = std::filesystem;
 using testing::run_command;
 
-std::string quote(const fs::path& p) {
-  std::string s = "\"";
-  s += p.string();
-  s += '"';
-  return s;
-}
+using centrist::testing::quote;
 
-// `centrist codebook` with the given arguments (built with += only: GCC 12
-// warns falsely on chains of string literals and temporaries).
-std::string codebook_cmd(std::initializer_list<std::string> args) {
-  std::string s = quote(testing::centrist_executable());
-  s += " codebook";
-  for (const auto& a : args) {
-    s += ' ';
-    s += a;
-  }
-  return s;
-}
+// `centrist codebook` with the given arguments.
+std::string codebook_cmd(std::initializer_list<std::string> args) { return centrist::testing::centrist_command("codebook", args); }
 
 TEST(CodebookCli, WritesALoadableCodebook) {
   testing::ScratchDir dir("cli-codebook");

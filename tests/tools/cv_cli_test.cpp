@@ -17,21 +17,10 @@ namespace {
 namespace fs = std::filesystem;
 using testing::run_command;
 
-std::string quote(const fs::path& p) {
-  std::string s = "\"";
-  s += p.string();
-  s += '"';
-  return s;
-}
+using centrist::testing::quote;
 
-std::string centrist_cmd(std::initializer_list<std::string> args) {
-  std::string s = quote(testing::centrist_executable());
-  for (const auto& a : args) {
-    s += ' ';
-    s += a;
-  }
-  return s;
-}
+// `centrist <args...>`.
+std::string centrist_cmd(std::initializer_list<std::string> args) { return centrist::testing::centrist_command("", args); }
 
 // The C printed in "cross-validation (...) chose C = <value>", or -1.
 double printed_choice(const std::string& output) {

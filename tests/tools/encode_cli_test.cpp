@@ -16,22 +16,10 @@ namespace {
 namespace fs = std::filesystem;
 using centrist::testing::run_command;
 
-std::string quote(const fs::path& p) {
-  std::string s = "\"";
-  s += p.string();
-  s += '"';
-  return s;
-}
+using centrist::testing::quote;
 
-std::string encode_cmd(std::initializer_list<std::string> args) {
-  std::string s = quote(centrist::testing::centrist_executable());
-  s += " encode";
-  for (const auto& a : args) {
-    s += ' ';
-    s += a;
-  }
-  return s;
-}
+// `centrist encode` with the given arguments.
+std::string encode_cmd(std::initializer_list<std::string> args) { return centrist::testing::centrist_command("encode", args); }
 
 std::string slurp(const fs::path& f) {
   std::ifstream in(f, std::ios::binary);

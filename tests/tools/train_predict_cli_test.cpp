@@ -26,23 +26,10 @@ namespace {
 namespace fs = std::filesystem;
 using testing::run_command;
 
-std::string quote(const fs::path& p) {
-  std::string s = "\"";
-  s += p.string();
-  s += '"';
-  return s;
-}
+using centrist::testing::quote;
 
-// `centrist <args...>` (built with += only: GCC 12 warns falsely on chains of
-// string literals and temporaries).
-std::string centrist_cmd(std::initializer_list<std::string> args) {
-  std::string s = quote(testing::centrist_executable());
-  for (const auto& a : args) {
-    s += ' ';
-    s += a;
-  }
-  return s;
-}
+// `centrist <args...>`.
+std::string centrist_cmd(std::initializer_list<std::string> args) { return centrist::testing::centrist_command("", args); }
 
 // The command with its stderr discarded (for machine-readable stdout).
 std::string stdout_only(const std::string& command) {

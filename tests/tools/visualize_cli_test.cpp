@@ -16,22 +16,10 @@ namespace {
 namespace fs = std::filesystem;
 using centrist::testing::run_command;
 
-std::string quote(const fs::path& p) {
-  std::string s = "\"";
-  s += p.string();
-  s += '"';
-  return s;
-}
+using centrist::testing::quote;
 
-std::string visualize_cmd(std::initializer_list<std::string> args) {
-  std::string s = quote(centrist::testing::centrist_executable());
-  s += " visualize";
-  for (const auto& a : args) {
-    s += ' ';
-    s += a;
-  }
-  return s;
-}
+// `centrist visualize` with the given arguments.
+std::string visualize_cmd(std::initializer_list<std::string> args) { return centrist::testing::centrist_command("visualize", args); }
 
 struct Fixture {
   explicit Fixture(const std::string& name) : dir(name) {

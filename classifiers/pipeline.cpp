@@ -103,6 +103,18 @@ LoadedImages load_images(const core::Dataset& data, const LoadOptions& options, 
       task.advance();
     });
   }
+  if (options.descriptors) {
+    // One allocation for the whole store: growing it image by image copied
+    // the ~660 MB of 15-scene several times over (a fifth of a BoW run's
+    // loading time went to memmove and page faults).
+    std::size_t patches = 0;
+    std::size_t entries = 0;
+    for (const auto& p : packed) {
+      patches += p.patch_count();
+      entries += p.entries().size();
+    }
+    loaded.descriptors.reserve(n, patches, entries);
+  }
   std::vector<std::size_t> usable_per_class(data.class_names.size(), 0);
   for (std::size_t i = 0; i < n; ++i) {
     if (!errors[i].empty()) {

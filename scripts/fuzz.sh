@@ -5,7 +5,8 @@
 # report, timeout or out-of-memory found, or when a target is missing.
 #
 # Usage: scripts/fuzz.sh [seconds-per-target (default 60)]
-#   CENTRIST_FUZZ_BUILD  build folder (default build-fuzz)
+#   CENTRIST_FUZZ_BUILD  build folder (default build-fuzz; one configured with
+#                        -DCENTRIST_FUZZ=ON already is reused as it is)
 #   CENTRIST_FUZZ_JOBS   parallel compile jobs (default: nproc)
 # Reproduce a crash: <build>/tests/fuzz/<target> <build>/artifacts/<target>/crash-*
 set -euo pipefail
@@ -18,8 +19,12 @@ launcher=()
 if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 
 build_start=$(date +%s)
-CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCENTRIST_FUZZ=ON -DCENTRIST_BUILD_TESTS=OFF -DCENTRIST_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+# A build folder already configured with CENTRIST_FUZZ=ON (CI's sanitizer
+# build, which also builds the tests) is used as it is.
+if ! grep -qs '^CENTRIST_FUZZ:BOOL=ON' "$build/CMakeCache.txt"; then
+  CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCENTRIST_FUZZ=ON -DCENTRIST_BUILD_TESTS=OFF -DCENTRIST_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+fi
 cmake --build "$build" -j "$jobs" --target "${targets[@]}" make_fuzz_seeds
 echo "fuzz build: $(( $(date +%s) - build_start )) s"
 

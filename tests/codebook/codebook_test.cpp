@@ -46,6 +46,7 @@ TEST(PatchPreprocessing, L1ScalesToIntegersWithHalvesRoundedUp) {
   std::uint8_t b[kPatchDims];
   std::uint16_t v[kPatchDims];
   PatchParams pp;
+  pp.normalization = PatchNormalization::l1;
   ASSERT_EQ(preprocess_patch(raw, -1.0f, pp, b, v), 3);
   EXPECT_EQ(b[0], 3);
   EXPECT_EQ(v[0], 1);
@@ -61,6 +62,7 @@ TEST(PatchPreprocessing, L1EqualsExactIntegerRounding) {
   std::uint16_t v[kPatchDims];
   for (int scale : {128, 100, 255, 4096}) {
     PatchParams pp;
+    pp.normalization = PatchNormalization::l1;
     pp.scale = scale;
     for (int trial = 0; trial < 300; ++trial) {
       std::uint16_t raw[kPatchDims] = {};

@@ -16,14 +16,6 @@
 #include "core/random.hpp"
 #include "support/test_support.hpp"
 
-#if defined(__SANITIZE_ADDRESS__)
-#define CENTRIST_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define CENTRIST_UNDER_ASAN 1
-#endif
-#endif
-
 namespace centrist::classifiers {
 namespace {
 
@@ -85,12 +77,8 @@ TEST(SvmMemoryLimit, RlimitAs) {
 #ifdef CENTRIST_UNDER_ASAN
   GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space: RLIMIT_AS cannot be tested under it";
 #else
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");
   std::string output;
-  const int code = testing::run_command(
-      "CENTRIST_MEMORY_CHILD=1 \"" + self.string() +
-          "\" --gtest_filter=SvmMemoryLimitChild.GramMatrixBeyondRlimitAsIsAResourceError",
-      &output);
+  const int code = testing::run_own_test_in_child("SvmMemoryLimitChild.GramMatrixBeyondRlimitAsIsAResourceError", "CENTRIST_MEMORY_CHILD=1", &output);
   EXPECT_EQ(code, 0) << output;
   EXPECT_NE(output.find("[  PASSED  ] 1 test"), std::string::npos) << output;
 #endif

@@ -106,6 +106,16 @@ ScratchDir::~ScratchDir() {
 
 fs::path centrist_executable() { return fs::path(CENTRIST_BINARY_DIR) / "tools" / "centrist"; }
 
+int run_own_test_in_child(const std::string& test_name, const std::string& env, std::string* output) {
+  // Built with += only (GCC 12 warns falsely on chains of + on strings).
+  std::string command = env;
+  command += ' ';
+  command += quote(fs::read_symlink("/proc/self/exe"));
+  command += " --gtest_filter=";
+  command += test_name;
+  return run_command(command, output);
+}
+
 std::string quote(const fs::path& path) {
   std::string s = "\"";
   s += path.string();

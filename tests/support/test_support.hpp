@@ -11,6 +11,16 @@
 
 #include <opencv2/core.hpp>
 
+// Defined when AddressSanitizer is on (GCC and clang spell it differently):
+// it reserves terabytes of address space, so RLIMIT_AS tests cannot run.
+#if defined(__SANITIZE_ADDRESS__)
+#define CENTRIST_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CENTRIST_UNDER_ASAN 1
+#endif
+#endif
+
 namespace centrist::testing {
 
 /// The 15-scene folder (CENTRIST_SCENE15 env var, else the CMake default),
@@ -53,6 +63,12 @@ class ScratchDir {
  private:
   std::filesystem::path path_;
 };
+
+/// Runs one test of the running test program (`Suite.Name`) in a child
+/// process with `env` ("NAME=value ...") set, so that the child can apply a
+/// resource limit (e.g. RLIMIT_AS) that must not touch this process. Returns
+/// the child's exit status and captures its output.
+int run_own_test_in_child(const std::string& test_name, const std::string& env, std::string* output);
 
 /// Path of the built `centrist` executable.
 std::filesystem::path centrist_executable();

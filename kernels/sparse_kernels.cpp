@@ -285,13 +285,12 @@ namespace {
 
 constexpr std::size_t kTile = 64;
 
-// K(i, j) = k(a_i, b_j) on the compact dense columns, in tiles that stay in
-// cache; only j >= i when `upper` (a Gram matrix, a == b).
-void dense_tiles(KernelKind kind, const RowMatrixXf& A, const RowMatrixXf& B, bool upper, RowMatrixXf& K) {
-  const auto m = static_cast<std::size_t>(A.rows());
-  const auto n = static_cast<std::size_t>(B.rows());
-  const auto D = static_cast<std::size_t>(A.cols());
-  const KernelParams params{kind, 1.0};
+// Calls row(i, j0, j1) for every row i of an m x n result, over the columns
+// [j0, j1) of kTile x kTile tiles that stay in cache, tiles in parallel; only
+// j >= i when `upper` (a Gram matrix, a == b). Each (i, column range) is
+// visited once, so the result does not depend on the thread count.
+template <class Row>
+void for_each_tile_row(std::size_t m, std::size_t n, bool upper, const Row& row) {
   const std::size_t ti = (m + kTile - 1) / kTile;
   const std::size_t tj = (n + kTile - 1) / kTile;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ti * tj, 1), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -300,34 +299,33 @@ void dense_tiles(KernelKind kind, const RowMatrixXf& A, const RowMatrixXf& B, bo
       const std::size_t bj = w % tj;
       if (upper && bj < bi) continue;
       for (std::size_t i = bi * kTile; i < std::min(m, (bi + 1) * kTile); ++i) {
-        float* Ki = K.row(static_cast<Eigen::Index>(i)).data();
         const std::size_t j0 = upper ? std::max(i, bj * kTile) : bj * kTile;
-        const std::size_t j1 = std::min(n, (bj + 1) * kTile);
-        if (D > 0) {
-          kernel_row_range(params, A.row(static_cast<Eigen::Index>(i)).data(), B, j0, j1, Ki);
-        } else {
-          std::fill(Ki + j0, Ki + j1, 0.0f);
-        }
+        row(i, j0, std::min(n, (bj + 1) * kTile));
       }
     }
   });
 }
 
+// K(i, j) = k(a_i, b_j) on the compact dense columns.
+void dense_tiles(KernelKind kind, const RowMatrixXf& A, const RowMatrixXf& B, bool upper, RowMatrixXf& K) {
+  const KernelParams params{kind, 1.0};
+  const bool empty = A.cols() == 0;
+  for_each_tile_row(static_cast<std::size_t>(A.rows()), static_cast<std::size_t>(B.rows()), upper,
+                    [&](std::size_t i, std::size_t j0, std::size_t j1) {
+                      float* Ki = K.row(static_cast<Eigen::Index>(i)).data();
+                      if (empty) {
+                        std::fill(Ki + j0, Ki + j1, 0.0f);
+                      } else {
+                        kernel_row_range(params, A.row(static_cast<Eigen::Index>(i)).data(), B, j0, j1, Ki);
+                      }
+                    });
+}
+
 // The same on 8-bit count rows (A8: m x D, B8: n x D).
 void dense_tiles_u8(const std::uint8_t* A8, std::size_t m, const std::uint8_t* B8, std::size_t n, std::size_t D,
                     bool upper, RowMatrixXf& K) {
-  const std::size_t ti = (m + kTile - 1) / kTile;
-  const std::size_t tj = (n + kTile - 1) / kTile;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ti * tj, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t w = r.begin(); w < r.end(); ++w) {
-      const std::size_t bi = w / tj;
-      const std::size_t bj = w % tj;
-      if (upper && bj < bi) continue;
-      for (std::size_t i = bi * kTile; i < std::min(m, (bi + 1) * kTile); ++i) {
-        const std::size_t j0 = upper ? std::max(i, bj * kTile) : bj * kTile;
-        u8_row_range(A8 + i * D, B8, D, j0, std::min(n, (bj + 1) * kTile), K.row(static_cast<Eigen::Index>(i)).data());
-      }
-    }
+  for_each_tile_row(m, n, upper, [&](std::size_t i, std::size_t j0, std::size_t j1) {
+    u8_row_range(A8 + i * D, B8, D, j0, j1, K.row(static_cast<Eigen::Index>(i)).data());
   });
 }
 

@@ -69,6 +69,13 @@ std::size_t LoadedImages::usable_count() const {
   return static_cast<std::size_t>(std::count(usable.begin(), usable.end(), true));
 }
 
+std::vector<std::size_t> LoadedImages::packed_rows(const std::vector<std::size_t>& images) const {
+  std::vector<std::size_t> rows;
+  rows.reserve(images.size());
+  for (std::size_t i : images) rows.push_back(packed_index.at(i));
+  return rows;
+}
+
 std::vector<std::size_t> LoadedImages::usable_only(const std::vector<std::size_t>& indices) const {
   std::vector<std::size_t> out;
   out.reserve(indices.size());
@@ -143,16 +150,19 @@ codebook::Codebook train_codebook_on(const LoadedImages& loaded, const std::vect
                                      const codebook::CodebookTrainingParams& params, Progress& progress) {
   params.validate();
   if (loaded.descriptors.empty()) throw std::invalid_argument("train_codebook_on: images were loaded without descriptors");
-  std::vector<std::size_t> packed;
-  packed.reserve(images.size());
-  for (std::size_t i : images) packed.push_back(loaded.packed_index.at(i));
-  codebook::KMeansResult result = codebook::train_codebook_packed(loaded.descriptors, packed, params, progress);
+  codebook::KMeansResult result =
+      codebook::train_codebook_packed(loaded.descriptors, loaded.packed_rows(images), params, progress);
   result.codebook.set_dense_params(params.sample.dense);
   return std::move(result.codebook);
 }
 
 RowMatrixXf bow_features(const codebook::BowEncoder& encoder, const LoadedImages& loaded, Progress& progress) {
   return encoder.encode_all(loaded.descriptors, progress);
+}
+
+RowMatrixXf bow_features(const codebook::BowEncoder& encoder, const LoadedImages& loaded,
+                         const std::vector<std::size_t>& images, Progress& progress) {
+  return encoder.encode_images(loaded.descriptors, loaded.packed_rows(images), progress);
 }
 
 core::SpatialPact train_pact_on(const LoadedImages& loaded, const std::vector<std::size_t>& candidates,
@@ -224,9 +234,7 @@ Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& tr
     provenance.stage_seconds["codebook"] = seconds_since(t);
     t = std::chrono::steady_clock::now();
     bow.emplace(words, params.bow, params.assign);
-    std::vector<std::size_t> rows;
-    for (std::size_t i : train) rows.push_back(loaded.packed_index[i]);
-    X = select_rows(bow_features(*bow, loaded, progress), rows);
+    X = bow_features(*bow, loaded, train, progress);
   } else {
     pact = train_pact_on(loaded, train, params.pact, progress);
     provenance.stage_seconds["pca"] = seconds_since(t);

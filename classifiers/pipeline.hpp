@@ -108,6 +108,8 @@ struct LoadedImages {
   std::size_t usable_count() const;
   /// The usable subset of `indices`.
   std::vector<std::size_t> usable_only(const std::vector<std::size_t>& indices) const;
+  /// packed_index of each of `images` (usable images only): their indices in `descriptors`.
+  std::vector<std::size_t> packed_rows(const std::vector<std::size_t>& images) const;
 };
 
 /// Loads and describes every image of `data` in parallel. Unreadable images
@@ -126,6 +128,11 @@ codebook::Codebook train_codebook_on(const LoadedImages& loaded, const std::vect
 /// Encodes the usable images (rows in loaded.packed order: row packed_index[i]).
 RowMatrixXf bow_features(const codebook::BowEncoder& encoder, const LoadedImages& loaded,
                          Progress& progress = no_progress());
+
+/// BoW features of `images` (indices into loaded.data.images, usable), one
+/// per row, encoding only those images.
+RowMatrixXf bow_features(const codebook::BowEncoder& encoder, const LoadedImages& loaded,
+                         const std::vector<std::size_t>& images, Progress& progress = no_progress());
 
 /// PCA basis on the first pact.pca_images_per_class of `candidates` per class.
 core::SpatialPact train_pact_on(const LoadedImages& loaded, const std::vector<std::size_t>& candidates,

@@ -53,18 +53,25 @@ std::vector<float> BowEncoder::encode_image(const cv::Mat1b& gray) const {
 }
 
 RowMatrixXf BowEncoder::encode_all(const PackedDescriptors& set, Progress& progress) const {
-  RowMatrixXf out(static_cast<Eigen::Index>(set.image_count()), static_cast<Eigen::Index>(dimension_));
+  std::vector<std::size_t> all(set.image_count());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  return encode_images(set, all, progress);
+}
+
+RowMatrixXf BowEncoder::encode_images(const PackedDescriptors& set, const std::vector<std::size_t>& images,
+                                      Progress& progress) const {
+  RowMatrixXf out(static_cast<Eigen::Index>(images.size()), static_cast<Eigen::Index>(dimension_));
   struct Scratch {
     core::DenseDescriptors descriptors;
     std::vector<int> words;
   };
   tbb::enumerable_thread_specific<Scratch> scratch;
-  ProgressTask task(progress, "encoding images", set.image_count());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, set.image_count()), [&](const tbb::blocked_range<std::size_t>& r) {
+  ProgressTask task(progress, "encoding images", images.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, images.size()), [&](const tbb::blocked_range<std::size_t>& r) {
     Scratch& s = scratch.local();
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      set.unpack(i, s.descriptors);
-      encode(s.descriptors, out.row(static_cast<Eigen::Index>(i)).data(), s.words);
+    for (std::size_t row = r.begin(); row != r.end(); ++row) {
+      set.unpack(images[row], s.descriptors);
+      encode(s.descriptors, out.row(static_cast<Eigen::Index>(row)).data(), s.words);
     }
     task.advance(r.size());
   });

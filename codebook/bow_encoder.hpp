@@ -68,6 +68,12 @@ class BowEncoder {
   /// Cancelled from `progress` propagates.
   RowMatrixXf encode_all(const PackedDescriptors& set, Progress& progress = no_progress()) const;
 
+  /// The images `images` of `set` (indices into it), in parallel: row r
+  /// encodes set image images[r]. Cancelled from `progress` propagates.
+  /// @throws std::out_of_range for an index past the set.
+  RowMatrixXf encode_images(const PackedDescriptors& set, const std::vector<std::size_t>& images,
+                            Progress& progress = no_progress()) const;
+
  private:
   Codebook codebook_;
   BowParams params_;

@@ -77,9 +77,7 @@ int run_train(const TrainOptions& o) {
     const std::vector<std::size_t> test = images.usable_only(held_out);
     RowMatrixXf X;
     if (model.encoder() == EncoderKind::bow) {
-      std::vector<std::size_t> rows;
-      for (std::size_t i : test) rows.push_back(images.packed_index[i]);
-      X = select_rows(bow_features(*model.bow(), images, progress), rows);
+      X = bow_features(*model.bow(), images, test, progress);
     } else {
       X = pact_features(*model.pact(), images, test, progress);
     }

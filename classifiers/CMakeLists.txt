@@ -13,6 +13,7 @@ add_library(centrist_classifiers
   linear_svm.cpp
   metrics.cpp
   multiclass.cpp
+  probability.cpp
   nearest_neighbor.cpp
   smo_solver.cpp
   synthetic_data.cpp

@@ -17,6 +17,11 @@ void KernelSvmParams::validate() const {
   if (!(std::isfinite(cache_mb) && cache_mb > 0.0)) throw std::invalid_argument("KernelSvmParams: cache_mb must be finite and > 0");
   solver.validate();
   multiclass.validate();
+  if (probability && multiclass.strategy != MulticlassStrategy::one_vs_one) {
+    throw std::invalid_argument(
+        "KernelSvmParams: probability output is implemented for the one-vs-one strategy only (LIBSVM's -b 1); "
+        "set multiclass.strategy to one-vs-one");
+  }
 }
 
 KernelSvm::KernelSvm(KernelSvmParams params) : params_(std::move(params)) { params_.validate(); }
@@ -56,13 +61,18 @@ void KernelSvm::do_train(const RowsRef& X_in, const std::vector<int>& labels, in
     const auto workers = static_cast<double>(std::max(1, tbb::info::default_concurrency()));
     source.emplace(n, std::move(row), std::move(diagonal), static_cast<std::size_t>(budget / workers));
   }
-  DualModel dual = train_dual(*source, labels, num_classes, params_.C, params_.solver, params_.multiclass, progress);
+  ProbabilityParams probability;
+  probability.enabled = params_.probability;
+  probability.seed = params_.probability_seed;
+  DualModel dual =
+      train_dual(*source, labels, num_classes, params_.C, params_.solver, params_.multiclass, progress, probability);
   tasks_ = std::move(dual.tasks);
   support_.resize(static_cast<Eigen::Index>(dual.support.size()), X.cols());
   for (std::size_t s = 0; s < dual.support.size(); ++s) support_.row(static_cast<Eigen::Index>(s)) = X.row(dual.support[s]);
   coef_ = std::move(dual.coef);
   bias_ = std::move(dual.bias);
   stats_ = std::move(dual.stats);
+  sigmoids_ = std::move(dual.sigmoids);
 }
 
 void KernelSvm::check_loaded() const {
@@ -74,6 +84,14 @@ void KernelSvm::check_loaded() const {
   if (static_cast<std::size_t>(bias_.size()) != tasks_.size()) bad("bias of the wrong size");
   if (params_.scaling == FeatureScaling::unit_range && scaler_.dimension() != static_cast<std::size_t>(dimension_)) {
     bad("scaler of another dimension");
+  }
+  if (params_.probability) {
+    if (sigmoids_.size() != tasks_.size()) bad("a sigmoid per task expected with probability output");
+    for (const Sigmoid& s : sigmoids_) {
+      if (!std::isfinite(s.A) || !std::isfinite(s.B)) bad("a sigmoid parameter is not finite");
+    }
+  } else if (!sigmoids_.empty()) {
+    bad("sigmoids without probability output");
   }
 }
 
@@ -101,9 +119,43 @@ void KernelSvm::decisions(const float* x, double* out) const {
   compute_decisions(x, out);
 }
 
+void KernelSvm::compute_probabilities(const double* decision, double* out) const {
+  const auto k = static_cast<std::size_t>(num_classes_);
+  const auto pairwise = [&](std::size_t t) {
+    return std::clamp(sigmoid_predict(decision[t], sigmoids_[t]), kMinPairwiseProbability, 1.0 - kMinPairwiseProbability);
+  };
+  if (k == 2) {
+    out[0] = pairwise(0);
+    out[1] = 1.0 - out[0];
+    return;
+  }
+  RowMatrixXd R = RowMatrixXd::Zero(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
+  for (std::size_t t = 0; t < tasks_.size(); ++t) {
+    const double r = pairwise(t);
+    R(tasks_[t].positive, tasks_[t].negative) = r;
+    R(tasks_[t].negative, tasks_[t].positive) = 1.0 - r;
+  }
+  const std::vector<double> p = couple_pairwise(R);
+  std::copy(p.begin(), p.end(), out);
+}
+
+void KernelSvm::probabilities(const float* x, double* out) const {
+  require_trained("KernelSvm::probabilities");
+  if (!params_.probability) throw std::logic_error("KernelSvm::probabilities: the model was trained without probability output");
+  std::vector<double> decision(tasks_.size());
+  compute_decisions(x, decision.data());
+  compute_probabilities(decision.data(), out);
+}
+
 void KernelSvm::do_scores(const float* x, float* out) const {
   std::vector<double> decision(tasks_.size());
   compute_decisions(x, decision.data());
+  if (params_.probability) {
+    std::vector<double> p(static_cast<std::size_t>(num_classes_));
+    compute_probabilities(decision.data(), p.data());
+    for (std::size_t c = 0; c < p.size(); ++c) out[c] = static_cast<float>(p[c]);
+    return;
+  }
   combine_decisions(tasks_, decision.data(), num_classes_, out);
 }
 

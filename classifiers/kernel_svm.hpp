@@ -14,10 +14,23 @@
 // O(n_sv (d + T)) per sample (kernel row of the sample against the support
 // vectors, then T dot products). Memory: the scaler (2 d floats) and the
 // support vectors (n_sv x d floats) with their coefficients.
-// Serialisable (BOOST_CLASS_VERSION 0): parameters, scaler, support vectors,
-// coefficients, solver statistics.
+// Probability output (KernelSvmParams::probability, LIBSVM's -b 1; one-vs-
+// one only): training also fits a Platt sigmoid per pairwise problem on the
+// held-out decision values of a 5-fold cross-validation on that pair's
+// samples (multiclass.hpp, probability.hpp), about 5 more solves on 4/5 of
+// each pair's samples, from sub-blocks of the same Gram matrix. Then the
+// scores are the class probabilities (sum 1): r_ij = sigmoid_ij(f_ij)
+// clipped to [1e-7, 1 - 1e-7], coupled by Wu, Lin & Weng's method 2; two
+// classes give (r_01, 1 - r_01) directly. predict() is their arg max (the
+// lowest class among ties of the float scores); decisions() stays the raw
+// decision values. Without probability output the scores are the votes
+// (one-vs-one) or decision values (one-vs-rest), multiclass.hpp.
+// Serialisable (BOOST_CLASS_VERSION 1; version-0 files load with probability
+// off): parameters, scaler, support vectors, coefficients, solver
+// statistics, and with probability output each task's sigmoid (A, B).
 #pragma once
 
+#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
@@ -30,6 +43,7 @@
 #include "classifiers/classifier.hpp"
 #include "classifiers/feature_scaler.hpp"
 #include "classifiers/multiclass.hpp"
+#include "classifiers/probability.hpp"
 #include "classifiers/smo_solver.hpp"
 #include "kernels/kernel_functions.hpp"
 
@@ -44,9 +58,14 @@ struct KernelSvmParams {
   SmoParams solver;             ///< LIBSVM defaults
   MulticlassParams multiclass;  ///< one-vs-rest
   double cache_mb = 1024.0;     ///< largest Gram matrix kept whole (our choice), else per-problem row cache
+  /// LIBSVM's -b 1: pairwise Platt sigmoids and coupled class probabilities
+  /// as the scores (see the file comment). One-vs-one only. Off by default.
+  bool probability = false;
+  std::uint64_t probability_seed = 0;  ///< of the internal cross-validation folds
 
-  /// @throws std::invalid_argument for C or cache_mb not finite and > 0, or
-  ///         invalid kernel / solver / multiclass parameters.
+  /// @throws std::invalid_argument for C or cache_mb not finite and > 0,
+  ///         invalid kernel / solver / multiclass parameters, or probability
+  ///         output with the one-vs-rest strategy.
   void validate() const;
   bool operator==(const KernelSvmParams&) const = default;
 };
@@ -62,7 +81,14 @@ class KernelSvm final : public Classifier {
   /// @throws std::logic_error when untrained.
   void decisions(const float* x, double* out) const;
 
+  /// Class probabilities (num_classes() doubles, sum 1) of a model trained
+  /// with probability output. @throws std::logic_error when untrained or
+  /// trained without probability output.
+  void probabilities(const float* x, double* out) const;
+
   const std::vector<BinaryTask>& tasks() const noexcept { return tasks_; }
+  /// Per task, P(positive | f) = 1 / (1 + exp(A f + B)); empty without probability output.
+  const std::vector<Sigmoid>& sigmoids() const noexcept { return sigmoids_; }
   /// Support vectors after scaling, n_sv x dimension().
   const RowMatrixXf& support_vectors() const noexcept { return support_; }
   const RowMatrixXd& coefficients() const noexcept { return coef_; }
@@ -71,13 +97,13 @@ class KernelSvm final : public Classifier {
   const std::vector<SmoStats>& solver_stats() const noexcept { return stats_; }
 
   template <class Archive>
-  void save(Archive& ar, const unsigned int /*version*/) const {
+  void save(Archive& ar, const unsigned int version) const {
     require_trained("saving KernelSvm");
-    archive_fields(ar, const_cast<KernelSvm&>(*this));
+    archive_fields(ar, const_cast<KernelSvm&>(*this), version);
   }
   template <class Archive>
-  void load(Archive& ar, const unsigned int /*version*/) {
-    archive_fields(ar, *this);
+  void load(Archive& ar, const unsigned int version) {
+    archive_fields(ar, *this, version);
     check_loaded();
   }
   BOOST_SERIALIZATION_SPLIT_MEMBER()
@@ -86,9 +112,10 @@ class KernelSvm final : public Classifier {
   void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
   void do_scores(const float* x, float* out) const override;
   void compute_decisions(const float* x, double* out) const;
+  void compute_probabilities(const double* decision, double* out) const;
   void check_loaded() const;
   template <class Archive>
-  static void archive_fields(Archive& ar, KernelSvm& s);
+  static void archive_fields(Archive& ar, KernelSvm& s, unsigned int version);
 
   KernelSvmParams params_;
   FeatureScaler scaler_;  // fitted only with FeatureScaling::unit_range
@@ -97,13 +124,14 @@ class KernelSvm final : public Classifier {
   RowMatrixXd coef_;
   Eigen::VectorXd bias_;
   std::vector<SmoStats> stats_;
+  std::vector<Sigmoid> sigmoids_;  // per task with probability output, else empty
 };
 
 }  // namespace centrist::classifiers
 
 namespace boost::serialization {
 template <class Archive>
-void serialize(Archive& ar, centrist::classifiers::KernelSvmParams& p, const unsigned int /*version*/) {
+void serialize(Archive& ar, centrist::classifiers::KernelSvmParams& p, const unsigned int version) {
   ar& make_nvp("kernel", p.kernel);
   ar& make_nvp("C", p.C);
   centrist::classifiers::detail::archive_enum(
@@ -112,11 +140,19 @@ void serialize(Archive& ar, centrist::classifiers::KernelSvmParams& p, const uns
   ar& make_nvp("solver", p.solver);
   ar& make_nvp("multiclass", p.multiclass);
   ar& make_nvp("cache_mb", p.cache_mb);
+  // Version 1: probability output (version 0 had none).
+  if (version >= 1) {
+    ar& make_nvp("probability", p.probability);
+    ar& make_nvp("probability_seed", p.probability_seed);
+  } else {
+    p.probability = false;
+    p.probability_seed = 0;
+  }
 }
 }  // namespace boost::serialization
 
 template <class Archive>
-void centrist::classifiers::KernelSvm::archive_fields(Archive& ar, KernelSvm& s) {
+void centrist::classifiers::KernelSvm::archive_fields(Archive& ar, KernelSvm& s, unsigned int version) {
   int num_classes = s.num_classes_;
   int dimension = s.dimension_;
   ar& boost::serialization::make_nvp("params", s.params_);
@@ -128,8 +164,25 @@ void centrist::classifiers::KernelSvm::archive_fields(Archive& ar, KernelSvm& s)
   ar& boost::serialization::make_nvp("coefficients", s.coef_);
   ar& boost::serialization::make_nvp("bias", s.bias_);
   ar& boost::serialization::make_nvp("solver_stats", s.stats_);
+  // Version 1: the sigmoids of a model with probability output, as A and B per task.
+  if (version >= 1 && s.params_.probability) {
+    std::vector<double> A, B;
+    for (const Sigmoid& sg : s.sigmoids_) {
+      A.push_back(sg.A);
+      B.push_back(sg.B);
+    }
+    ar& boost::serialization::make_nvp("sigmoid_A", A);
+    ar& boost::serialization::make_nvp("sigmoid_B", B);
+    if constexpr (Archive::is_loading::value) {
+      if (A.size() != B.size()) throw std::runtime_error("KernelSvm archive: sigmoid_A and sigmoid_B differ in size");
+      s.sigmoids_.clear();
+      for (std::size_t t = 0; t < A.size(); ++t) s.sigmoids_.push_back(Sigmoid{A[t], B[t]});
+    }
+  } else if constexpr (Archive::is_loading::value) {
+    s.sigmoids_.clear();
+  }
   if constexpr (Archive::is_loading::value) s.set_shape(num_classes, dimension);
 }
 
-BOOST_CLASS_VERSION(centrist::classifiers::KernelSvmParams, 0)
-BOOST_CLASS_VERSION(centrist::classifiers::KernelSvm, 0)
+BOOST_CLASS_VERSION(centrist::classifiers::KernelSvmParams, 1)
+BOOST_CLASS_VERSION(centrist::classifiers::KernelSvm, 1)

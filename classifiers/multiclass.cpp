@@ -7,6 +7,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/random.hpp"
+
 namespace centrist::classifiers {
 
 std::string to_string(MulticlassStrategy strategy) {
@@ -90,6 +92,19 @@ KernelSource::KernelSource(std::size_t n, RowFunction row, std::vector<float> di
   if (diagonal_.size() != n_) throw std::invalid_argument("KernelSource: diagonal size differs from n");
 }
 
+void ProbabilityParams::validate() const {
+  if (folds < 2) throw std::invalid_argument("ProbabilityParams: folds must be >= 2, got " + std::to_string(folds));
+}
+
+void KernelSource::values(std::size_t i, const std::vector<int>& subset, float* out) const {
+  if (gram_ != nullptr) {
+    const float* row = gram_->row(static_cast<Eigen::Index>(i)).data();
+    for (std::size_t t = 0; t < subset.size(); ++t) out[t] = row[subset[t]];
+    return;
+  }
+  row_(i, subset, out);
+}
+
 namespace {
 
 // A dense square matrix owned together with its rows view.
@@ -123,9 +138,68 @@ std::unique_ptr<KernelRows> KernelSource::rows_for(const std::vector<int>& subse
   return std::make_unique<CachedKernelRows>(m, std::move(compute), std::move(diag), cache_bytes_);
 }
 
+Sigmoid fit_task_sigmoid(const KernelSource& source, const std::vector<int>& subset, const std::vector<std::int8_t>& y,
+                         const std::vector<double>& C, const SmoParams& smo, int folds, std::uint64_t seed,
+                         const std::function<void()>& poll) {
+  const std::size_t m = subset.size();
+  if (y.size() != m || C.size() != m) throw std::invalid_argument("fit_task_sigmoid: subset, labels and C differ in size");
+  const std::vector<int> fold = probability_folds(m, folds, seed);
+  std::vector<double> decision(m, 0.0);
+  std::vector<int> train, train_pos, held, support;
+  std::vector<std::int8_t> ty;
+  std::vector<double> tC, coef;
+  std::vector<float> k;
+  for (int f = 0; f < folds; ++f) {
+    train.clear();
+    train_pos.clear();
+    held.clear();
+    ty.clear();
+    tC.clear();
+    for (std::size_t a = 0; a < m; ++a) {
+      if (fold[a] == f) {
+        held.push_back(static_cast<int>(a));
+      } else {
+        train.push_back(subset[a]);
+        train_pos.push_back(static_cast<int>(a));
+        ty.push_back(y[a]);
+        tC.push_back(C[a]);
+      }
+    }
+    if (held.empty()) continue;
+    const auto positives = static_cast<std::size_t>(std::count(ty.begin(), ty.end(), std::int8_t{1}));
+    if (positives == 0 || positives == ty.size()) {
+      // One label (or none) to train on: LIBSVM's constant decision values.
+      const double v = ty.empty() ? 0.0 : (positives > 0 ? 1.0 : -1.0);
+      for (int h : held) decision[static_cast<std::size_t>(h)] = v;
+      continue;
+    }
+    const std::unique_ptr<KernelRows> rows = source.rows_for(train);
+    const SmoResult r = solve_smo(*rows, ty, tC, smo, poll);
+    support.clear();
+    coef.clear();
+    for (std::size_t a = 0; a < train.size(); ++a) {
+      if (r.alpha[a] != 0.0) {
+        support.push_back(train[a]);
+        coef.push_back(r.alpha[a] * ty[a]);
+      }
+    }
+    k.resize(support.size());
+    for (int h : held) {
+      source.values(static_cast<std::size_t>(subset[static_cast<std::size_t>(h)]), support, k.data());
+      double v = 0.0;
+      for (std::size_t s = 0; s < support.size(); ++s) v += coef[s] * k[s];
+      decision[static_cast<std::size_t>(h)] = v + r.bias;
+    }
+  }
+  std::vector<int> labels(y.begin(), y.end());
+  return sigmoid_train(decision, labels);
+}
+
 DualModel train_dual(const KernelSource& source, const std::vector<int>& labels, int num_classes, double C,
-                     const SmoParams& smo, const MulticlassParams& multiclass, Progress& progress) {
+                     const SmoParams& smo, const MulticlassParams& multiclass, Progress& progress,
+                     const ProbabilityParams& probability) {
   smo.validate();
+  probability.validate();
   if (!(std::isfinite(C) && C > 0.0)) throw std::invalid_argument("train_dual: C must be finite and > 0, got " + std::to_string(C));
   if (labels.size() != source.size()) {
     throw std::invalid_argument("train_dual: " + std::to_string(labels.size()) + " labels for " +
@@ -146,6 +220,7 @@ DualModel train_dual(const KernelSource& source, const std::vector<int>& labels,
   const std::size_t T = dual.tasks.size();
   std::vector<std::vector<int>> subsets(T);
   std::vector<SmoResult> results(T);
+  if (probability.enabled) dual.sigmoids.resize(T);
   ProgressTask task(progress, "training " + std::to_string(T) + " binary SVMs", T);
   const auto poll = [&progress] { progress.advance(0); };
   std::function<void()> poll_fn = poll;
@@ -167,6 +242,10 @@ DualModel train_dual(const KernelSource& source, const std::vector<int>& labels,
       results[t] = solve_smo(*rows, y, Ci, smo, poll_fn);
       // Store y_i alpha_i in place of alpha_i.
       for (std::size_t a = 0; a < y.size(); ++a) results[t].alpha[a] *= y[a];
+      if (probability.enabled) {
+        dual.sigmoids[t] = fit_task_sigmoid(source, subset, y, Ci, smo, probability.folds,
+                                            core::derive_seed(probability.seed, t), poll_fn);
+      }
       task.advance();
     }
   });

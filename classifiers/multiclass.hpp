@@ -14,12 +14,22 @@
 // Scores: one-vs-rest, the decision value of each class's problem; one-vs-
 // one, the number of pairwise votes (LIBSVM's rule: f > 0 votes for the
 // first class of the pair); two classes, one problem and scores (f, -f).
+// Probability output (ProbabilityParams, LIBSVM's -b 1): for every task, a
+// 5-fold cross-validation on that task's samples gives held-out decision
+// values and Platt's sigmoid is fitted to them (probability.hpp), as
+// LIBSVM's svm_binary_svc_probability; the task's final machine is still
+// trained on all its samples. The folds of task t come from
+// core::Rng(derive_seed(seed, t)), so they do not depend on the threads.
 // Cost: one-vs-rest C solves on n samples; one-vs-one C^2 / 2 solves on
-// about 2 n / C samples each. Memory: the kernel source (n x n floats when
+// about 2 n / C samples each; with probability output, folds more solves
+// per task on (folds - 1) / folds of its samples plus the held-out decision
+// values (kernel values of each held-out sample against the fold's support
+// vectors). Memory: the kernel source (n x n floats when
 // precomputed, or a row cache per problem) and O(n) per running problem.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -29,6 +39,7 @@
 #include <Eigen/Core>
 
 #include "classifiers/kernel_rows.hpp"
+#include "classifiers/probability.hpp"
 #include "classifiers/smo_solver.hpp"
 #include "core/progress.hpp"
 #include "kernels/matrix.hpp"
@@ -90,6 +101,8 @@ class KernelSource {
 
   std::size_t size() const noexcept { return n_; }
   bool precomputed() const noexcept { return gram_ != nullptr; }
+  /// out[t] = k(x_i, x_subset[t]) for t < subset.size() (any order). Thread-safe.
+  void values(std::size_t i, const std::vector<int>& subset, float* out) const;
   /// Rows of the problem on `subset` (ascending sample indices).
   std::unique_ptr<KernelRows> rows_for(const std::vector<int>& subset) const;
 
@@ -101,6 +114,17 @@ class KernelSource {
   std::size_t cache_bytes_ = 0;
 };
 
+/// Platt sigmoids of the tasks' decision values (LIBSVM's -b 1).
+struct ProbabilityParams {
+  bool enabled = false;    ///< off: no sigmoids, no extra solves
+  int folds = 5;           ///< LIBSVM's internal cross-validation (fixed at 5 there)
+  std::uint64_t seed = 0;  ///< of the folds (task t: derive_seed(seed, t))
+
+  /// @throws std::invalid_argument for folds < 2.
+  void validate() const;
+  bool operator==(const ProbabilityParams&) const = default;
+};
+
 /// All binary machines of a multi-class SVM, over the union of their support vectors.
 struct DualModel {
   std::vector<BinaryTask> tasks;
@@ -108,13 +132,28 @@ struct DualModel {
   kernels::RowMatrixXd coef;     ///< support.size() x tasks.size(): y_i alpha_i of each task
   Eigen::VectorXd bias;          ///< per task
   std::vector<SmoStats> stats;   ///< per task
+  /// Per task: P(positive | f) = 1 / (1 + exp(A f + B)); empty without probability output.
+  std::vector<Sigmoid> sigmoids;
 };
 
-/// Trains every task of `multiclass.strategy` (in parallel over tasks).
+/// Trains every task of `multiclass.strategy` (in parallel over tasks), and
+/// with `probability.enabled` fits each task's sigmoid (see the file comment).
 /// Labels are 0..num_classes-1 and every class must occur.
 /// Progress: one step per finished task; Cancelled propagates.
 /// @throws std::invalid_argument for bad labels or parameters.
 DualModel train_dual(const KernelSource& source, const std::vector<int>& labels, int num_classes, double C,
-                     const SmoParams& smo, const MulticlassParams& multiclass, Progress& progress = no_progress());
+                     const SmoParams& smo, const MulticlassParams& multiclass, Progress& progress = no_progress(),
+                     const ProbabilityParams& probability = {});
+
+/// The sigmoid of one binary problem as LIBSVM's svm_binary_svc_probability:
+/// held-out decision values of a `probability.folds`-fold cross-validation
+/// on the samples `subset` (indices into `source`, labels `y` +1 / -1,
+/// bounds `C`), folds from probability_folds(subset.size(), folds, seed);
+/// a fold whose training part holds one label only gives its held-out
+/// samples the value +1 or -1 (0 if empty), as LIBSVM. Then sigmoid_train.
+/// @throws std::invalid_argument for sizes that differ; as solve_smo.
+Sigmoid fit_task_sigmoid(const KernelSource& source, const std::vector<int>& subset, const std::vector<std::int8_t>& y,
+                         const std::vector<double>& C, const SmoParams& smo, int folds, std::uint64_t seed,
+                         const std::function<void()>& poll = {});
 
 }  // namespace centrist::classifiers

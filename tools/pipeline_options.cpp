@@ -31,6 +31,9 @@ void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
   c.add_option("--assign", o.assign, "nearest-codeword search: exact or flann (approximate, for large K)")
       ->check(CLI::IsMember({"exact", "flann"}))->capture_default_str();
   c.add_flag("--sobel", o.sobel, "pact: also describe the Sobel magnitude image (paper: +1.9 points)");
+  c.add_flag("--mirror,!--no-mirror", o.mirror,
+             "also train the classifier on the left-right mirror image of every training image (default on; "
+             "15-scene: +1.5 points for PACT, +0.7 for bag of words)");
   c.add_option("--components", o.components, "pact: PCA components per block")->check(CLI::Range(1, 253))->capture_default_str();
   c.add_option("--classifier", o.classifier,
                "hik-svm, kernel-svm (RBF), linear-svm or 1nn (default: hik-svm for bow, kernel-svm for pact)")
@@ -41,13 +44,41 @@ void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
       ->check(c_value_validator());
   c.add_option("--cv-folds", o.cv_folds, "folds of the cross-validation of --C auto")->check(CLI::Range(2, 100))->capture_default_str();
   c.add_option("--gamma", o.gamma, "RBF gamma (default 2^-7 * 1302 / feature length, on [-1, 1]-scaled features)")->check(CLI::Range(1e-12, 1e6));
+  add_svm_probability_option(c, o.svm_probability);
   c.add_option("--seed", o.seed, "random seed (splits, patch sample, k-means)")->capture_default_str();
+}
+
+void add_svm_probability_option(CLI::App& c, std::string& value) {
+  c.add_option("--svm-probability", value,
+               "kernel (RBF) SVM probability output as LIBSVM -b 1: on or off (default off). On: pairwise Platt "
+               "sigmoids from an internal 5-fold cross-validation, the class of highest coupled probability "
+               "(about 6x the SVM training time; one-vs-one only)")
+      ->check(CLI::IsMember({"on", "off"}));
+}
+
+void apply_svm_probability(TrainParams& params, const std::string& value, bool require_kernel_svm) {
+  if (value.empty()) return;
+  if (value != "on" && value != "off") {
+    throw std::invalid_argument("--svm-probability: expected on or off, got '" + value + "'");
+  }
+  classifiers::ClassifierParams cp = params.classifier_params();
+  auto* svm = std::get_if<classifiers::KernelSvmParams>(&cp);
+  if (svm == nullptr) {
+    if (require_kernel_svm && value == "on") {
+      throw std::invalid_argument("--svm-probability on: the classifier is " + to_string(classifiers::kind_of(cp)) +
+                                  "; probability output is for the kernel SVM (kernel-svm, the pact default)");
+    }
+    return;
+  }
+  svm->probability = value == "on";
+  params.classifier = cp;
 }
 
 TrainParams to_train_params(const PipelineOptions& o) {
   TrainParams p;
   p.encoder = encoder_kind_from_string(o.encoder);
   p.seed = o.seed;
+  p.mirror_training = o.mirror;
   auto& sample = p.codebook.sample;
   sample.dense.patch_size = o.patch;
   sample.dense.step = o.step;
@@ -92,6 +123,7 @@ TrainParams to_train_params(const PipelineOptions& o) {
       },
       cp);
   p.classifier = cp;
+  apply_svm_probability(p, o.svm_probability, true);
   p.validate();
   return p;
 }

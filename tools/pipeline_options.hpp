@@ -28,11 +28,13 @@ struct PipelineOptions {
   std::string level_weights;
   std::string assign = "exact";
   bool sobel = false;
+  bool mirror = true;       // --mirror / --no-mirror (TrainParams::mirror_training)
   int components = 40;
   std::string classifier;   // empty: the encoder's default
   std::string C;            // empty: the classifier's default; a number; or "auto" (cross-validation)
   int cv_folds = 5;         // folds of --C auto
   double gamma = 0;         // 0: the default (RBF only)
+  std::string svm_probability;  // empty: the classifier's default; "on" or "off"
   std::uint64_t seed = 0;
 };
 
@@ -41,6 +43,17 @@ void add_pipeline_options(CLI::App& command, PipelineOptions& options);
 
 /// TrainParams from the flags. @throws std::invalid_argument for bad values.
 TrainParams to_train_params(const PipelineOptions& options);
+
+/// Adds `--svm-probability on|off` (LIBSVM's -b 1 on the kernel SVM), bound
+/// to `value` (left empty when not given). add_pipeline_options adds it.
+void add_svm_probability_option(CLI::App& command, std::string& value);
+/// Applies a `--svm-probability` value to `params`: "on" / "off" set
+/// KernelSvmParams::probability when the classifier (the given one or the
+/// encoder's default) is a kernel SVM; empty changes nothing. With
+/// `require_kernel_svm`, "on" for another classifier throws; without, such
+/// configurations are left alone (experiment: the flag reaches the RBF ones).
+/// @throws std::invalid_argument for another value, or as described.
+void apply_svm_probability(TrainParams& params, const std::string& value, bool require_kernel_svm);
 
 /// Validator of a `--C` value: a number in [1e-9, 1e9] or `auto`.
 CLI::Validator c_value_validator();

@@ -14,6 +14,7 @@ centrist_add_test_suite(centrist_classifiers_tests
   metrics_test.cpp
   multiclass_test.cpp
   nearest_neighbor_test.cpp
+  probability_test.cpp
   serialization_test.cpp
   smo_solver_test.cpp
   LIBS centrist::classifiers)

@@ -1,9 +1,15 @@
 // Our SMO solver against LIBSVM (libsvm-dev) on the same precomputed kernel
-// and C: decision values and predictions agree within the tolerance.
+// and C: decision values and predictions agree within the tolerance; so do
+// the probability output (-b 1: LIBSVM's coupling given our sigmoids) and
+// the held-out decision values its sigmoids are fitted to (on our folds).
+#include <cstdlib>
+
 #include <gtest/gtest.h>
 
 #include "classifier_test_data.hpp"
 #include "classifiers/hik_svm.hpp"
+#include "classifiers/kernel_svm.hpp"
+#include "classifiers/probability.hpp"
 #include "classifiers/smo_solver.hpp"
 #include "kernels/kernel_matrix.hpp"
 
@@ -128,6 +134,83 @@ TEST(LibsvmAgreement, OneVsOneHikPredictionsAgree) {
   }
   EXPECT_EQ(agree, T.rows());
   svm_free_and_destroy_model(&model);
+}
+
+TEST(LibsvmAgreement, ProbabilityOutputAgrees) {
+  svm_set_print_string_function(&quiet);
+  SyntheticData train, test;
+  test::small_blobs(train, test, 1.0);
+  const kernels::KernelParams rbf{kernels::KernelKind::rbf, 0.05};
+  KernelSvmParams p;
+  p.kernel = rbf;
+  p.scaling = FeatureScaling::none;
+  p.C = 1.0;
+  p.solver.tolerance = 1e-6;
+  p.multiclass.strategy = MulticlassStrategy::one_vs_one;
+  p.probability = true;
+  KernelSvm ours(p);
+  ours.train(train.X, train.labels, 4);
+
+  const kernels::RowMatrixXf K = kernels::gram_matrix(rbf, train.X);
+  const kernels::RowMatrixXf T = kernels::kernel_matrix(rbf, test.X, train.X);
+  PrecomputedProblem prob(K, std::vector<double>(train.labels.begin(), train.labels.end()));
+  const svm_parameter param = precomputed_params(p.C, 1e-6);
+  svm_model* model = svm_train(&prob.problem, &param);
+  for (int c = 0; c < 4; ++c) ASSERT_EQ(model->label[c], c) << "LIBSVM's pair order is ours";
+  // LIBSVM's prediction with our sigmoids (its model frees probA / probB).
+  model->param.probability = 1;
+  model->probA = static_cast<double*>(std::malloc(6 * sizeof(double)));
+  model->probB = static_cast<double*>(std::malloc(6 * sizeof(double)));
+  for (std::size_t t = 0; t < 6; ++t) {
+    model->probA[t] = ours.sigmoids()[t].A;
+    model->probB[t] = ours.sigmoids()[t].B;
+  }
+  for (Eigen::Index t = 0; t < T.rows(); ++t) {
+    auto nodes = PrecomputedProblem::kernel_nodes(T.row(t).data(), static_cast<int>(T.cols()), 0);
+    std::vector<double> theirs(4), mine(4);
+    const double label = svm_predict_probability(model, nodes.data(), theirs.data());
+    ours.probabilities(test.X.row(t).data(), mine.data());
+    for (std::size_t c = 0; c < 4; ++c) EXPECT_NEAR(mine[c], theirs[c], 1e-5) << "test sample " << t;
+    EXPECT_EQ(static_cast<int>(label), ours.predict(test.X.row(t).data())) << "test sample " << t;
+  }
+  svm_free_and_destroy_model(&model);
+
+  // The sigmoid of pair (0, 1) from held-out decision values: ours, and
+  // LIBSVM's sub-models trained on the same folds (as
+  // svm_binary_svc_probability does with its own folds).
+  std::vector<int> subset;
+  std::vector<std::int8_t> y;
+  for (std::size_t i = 0; i < train.labels.size(); ++i) {
+    if (train.labels[i] > 1) continue;
+    subset.push_back(static_cast<int>(i));
+    y.push_back(train.labels[i] == 0 ? 1 : -1);
+  }
+  const std::vector<double> C(subset.size(), p.C);
+  const Sigmoid mine = fit_task_sigmoid(KernelSource(K), subset, y, C, p.solver, 5, 42);
+  const std::vector<int> fold = probability_folds(subset.size(), 5, 42);
+  std::vector<double> decision(subset.size());
+  for (int f = 0; f < 5; ++f) {
+    std::vector<svm_node*> x;
+    std::vector<double> yd;
+    for (std::size_t a = 0; a < subset.size(); ++a) {
+      if (fold[a] == f) continue;
+      x.push_back(prob.x[static_cast<std::size_t>(subset[a])]);
+      yd.push_back(y[a]);
+    }
+    svm_problem sub{static_cast<int>(x.size()), yd.data(), x.data()};
+    const svm_parameter sp = precomputed_params(p.C, 1e-6);
+    svm_model* m = svm_train(&sub, &sp);
+    for (std::size_t a = 0; a < subset.size(); ++a) {
+      if (fold[a] != f) continue;
+      double d = 0;
+      svm_predict_values(m, prob.x[static_cast<std::size_t>(subset[a])], &d);
+      decision[a] = d * m->label[0];
+    }
+    svm_free_and_destroy_model(&m);
+  }
+  const Sigmoid theirs = sigmoid_train(decision, std::vector<int>(y.begin(), y.end()));
+  EXPECT_NEAR(mine.A, theirs.A, 1e-4 * (1 + std::abs(theirs.A)));
+  EXPECT_NEAR(mine.B, theirs.B, 1e-4 * (1 + std::abs(theirs.B)));
 }
 
 #else

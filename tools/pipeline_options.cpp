@@ -70,6 +70,14 @@ void apply_svm_probability(TrainParams& params, const std::string& value, bool r
     }
     return;
   }
+  if (value == "on" && svm->multiclass.strategy != classifiers::MulticlassStrategy::one_vs_one) {
+    if (require_kernel_svm) {
+      throw std::invalid_argument(
+          "--svm-probability on: probability output needs the one-vs-one kernel SVM (the pact default, without "
+          "--classifier); --classifier kernel-svm is one-vs-rest");
+    }
+    return;
+  }
   svm->probability = value == "on";
   params.classifier = cp;
 }

@@ -60,6 +60,12 @@ TEST(ClassifierSerialization, EveryClassifierRoundTripsToIdenticalBytesAndScores
   KernelSvm linear_kernel(lin);
   linear_kernel.train(d.blob_train.X, d.blob_train.labels, 4);
   expect_round_trip(linear_kernel, d.blob_test.X, "KernelSvm linear, one-vs-one, unscaled");
+  KernelSvmParams prob;
+  prob.multiclass.strategy = MulticlassStrategy::one_vs_one;
+  prob.probability = true;
+  KernelSvm probability(prob);
+  probability.train(d.blob_train.X, d.blob_train.labels, 4);
+  expect_round_trip(probability, d.blob_test.X, "KernelSvm rbf, one-vs-one, probability output");
 
   LinearSvm linear;
   linear.train(d.blob_train.X, d.blob_train.labels, 4);

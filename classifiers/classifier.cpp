@@ -93,10 +93,18 @@ RowMatrixXf Classifier::score_all(const RowsRef& X) const {
                                 std::to_string(dimension_));
   }
   RowMatrixXf S(X.rows(), num_classes_);
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, X.rows(), 1), [&](const tbb::blocked_range<Eigen::Index>& r) {
-    for (Eigen::Index i = r.begin(); i < r.end(); ++i) do_scores(X.row(i).data(), S.row(i).data());
+  const Eigen::Index blocks = (X.rows() + kScoreBlock - 1) / kScoreBlock;
+  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, blocks, 1), [&](const tbb::blocked_range<Eigen::Index>& r) {
+    for (Eigen::Index b = r.begin(); b < r.end(); ++b) {
+      const Eigen::Index begin = b * kScoreBlock;
+      do_scores_block(X, begin, std::min(X.rows(), begin + kScoreBlock), S.row(begin).data());
+    }
   });
   return S;
+}
+
+void Classifier::do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index end, float* out) const {
+  for (Eigen::Index i = begin; i < end; ++i) do_scores(X.row(i).data(), out + (i - begin) * num_classes_);
 }
 
 std::vector<int> Classifier::predict_all(const RowsRef& X) const {

@@ -1,7 +1,8 @@
 // The interface every classifier implements: trained on one sample per row
 // of a row-major float matrix with labels 0..C-1, it gives C scores per
 // sample (larger means more likely; predict() is their arg max, ties to the
-// lower class) and predicts batches in parallel over samples with TBB.
+// lower class) and predicts batches in parallel over blocks of samples with
+// TBB (score_all gives exactly the values of scores() row by row).
 //
 //   HikSvm svm(HikSvmParams{});                  // or KernelSvm, LinearSvm, NearestNeighbor
 //   svm.train(X, labels, 15, progress);
@@ -62,7 +63,11 @@ class Classifier {
   /// arg max of the scores (the lowest class among ties).
   int predict(const float* x) const;
 
-  /// Scores of every row, parallel over rows: X.rows() x num_classes().
+  /// Rows per do_scores_block call in score_all (64 rows share one pass over
+  /// the stored samples: a 64-sample tile of 1302 floats stays in L2).
+  static constexpr Eigen::Index kScoreBlock = 64;
+
+  /// Scores of every row, parallel over blocks of kScoreBlock rows: X.rows() x num_classes().
   /// @throws std::logic_error when not trained, std::invalid_argument when
   ///         X.cols() != dimension().
   RowMatrixXf score_all(const RowsRef& X) const;
@@ -80,6 +85,12 @@ class Classifier {
   virtual void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) = 0;
   /// Trained, x has dimension() floats, out num_classes().
   virtual void do_scores(const float* x, float* out) const = 0;
+  /// Scores of the rows [begin, end) of X (at most kScoreBlock of them) into
+  /// the rows of `out` (num_classes() floats each, contiguous). The default
+  /// calls do_scores per row. Classifiers that read every stored sample for
+  /// each query (kernel SVM, 1-NN) override it to read each sample once per
+  /// block instead of once per row; they must give exactly do_scores' values.
+  virtual void do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index end, float* out) const;
 
   /// For load(): restores the shape. @throws std::runtime_error for values < 1.
   void set_shape(int num_classes, int dimension);

@@ -90,6 +90,7 @@ std::string encoder_key(const TrainParams& p) {
     key << '/' << p.pact.levels << '/' << p.pact.components << '/' << p.pact.sobel << '/' << p.pact.block_stats << '/'
         << p.pact.pca_images_per_class;
   }
+  key << "/mirror" << p.mirror_training;
   return key.str();
 }
 
@@ -97,6 +98,10 @@ std::string encoder_key(const TrainParams& p) {
 struct SplitFeatures {
   RowMatrixXf X;
   std::vector<std::size_t> row_of;  // image index -> row (valid for usable images)
+  // With mirror_training: the mirror images of the split's training images,
+  // in the order of `train` (mirrored_row_of: image index -> row).
+  RowMatrixXf X_mirrored;
+  std::vector<std::size_t> mirrored_row_of;
   std::map<std::string, double> seconds;
 };
 
@@ -117,6 +122,7 @@ SplitFeatures compute_features(const LoadedImages& images, const std::vector<std
     f.X = bow_features(encoder, images, progress);
     for (std::size_t i = 0; i < images.usable.size(); ++i)
       if (images.usable[i]) f.row_of[i] = images.packed_index[i];
+    if (params.mirror_training) f.X_mirrored = mirrored_bow_features(encoder, images, train, progress);
     f.seconds["encode"] = seconds_since(t);
   } else {
     const core::SpatialPact pact = train_pact_on(images, train, params.pact, progress);
@@ -129,7 +135,12 @@ SplitFeatures compute_features(const LoadedImages& images, const std::vector<std
       all.push_back(i);
     }
     f.X = pact_features(pact, images, all, progress);
+    if (params.mirror_training) f.X_mirrored = mirrored_pact_features(pact, images, train, progress);
     f.seconds["encode"] = seconds_since(t);
+  }
+  if (params.mirror_training) {
+    f.mirrored_row_of.assign(images.data.images.size(), 0);
+    for (std::size_t r = 0; r < train.size(); ++r) f.mirrored_row_of[train[r]] = r;
   }
   return f;
 }
@@ -254,11 +265,12 @@ ExperimentResult run_experiment(const LoadedImages& images, const std::vector<Ex
       }
       auto label_of = [&](std::size_t i) { return train_label_of[static_cast<std::size_t>(data.images[i].label)]; };
       auto scored_label = [&](int label) { return config.indoor_outdoor ? group_of[static_cast<std::size_t>(label)] : label; };
-      std::vector<std::size_t> train_rows, test_rows;
+      std::vector<std::size_t> train_rows, mirrored_rows, test_rows;
       std::vector<int> train_labels, test_labels;
       for (std::size_t i : train) {
         if (label_of(i) < 0) continue;
         train_rows.push_back(shared->row_of[i]);
+        if (config.params.mirror_training) mirrored_rows.push_back(shared->mirrored_row_of[i]);
         train_labels.push_back(label_of(i));
       }
       for (std::size_t i : test) {
@@ -285,8 +297,13 @@ ExperimentResult run_experiment(const LoadedImages& images, const std::vector<Ex
         progress.note(line);
         sr.cv = std::move(cv);
       }
+      // Cross-validation (above) saw the originals only, so that no image
+      // and its mirror fall on both sides of a fold.
       const classifiers::AnyClassifier classifier =
-          classifiers::AnyClassifier::train(cp, X_train, train_labels, num_classes, progress);
+          config.params.mirror_training
+              ? classifiers::AnyClassifier::train(cp, stack_rows(X_train, select_rows(shared->X_mirrored, mirrored_rows)),
+                                                  twice(train_labels), num_classes, progress)
+              : classifiers::AnyClassifier::train(cp, X_train, train_labels, num_classes, progress);
       sr.stage_seconds["classifier"] = seconds_since(t);
       t = std::chrono::steady_clock::now();
       std::vector<int> predicted = classifier.get().predict_all(select_rows(shared->X, test_rows));

@@ -1,5 +1,6 @@
 #include "classifiers/nearest_neighbor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -40,21 +41,22 @@ void NearestNeighbor::check_loaded() const {
   }
 }
 
-void NearestNeighbor::similarities(const float* x, std::vector<float>& out) const {
+float NearestNeighbor::similarity(const float* q, const float* sample) const noexcept {
   const auto d = static_cast<std::size_t>(dimension_);
+  return params_.metric == NeighborMetric::hik ? kernels::hik(q, sample, d)
+                                               : -std::sqrt(kernels::squared_distance(q, sample, d));
+}
+
+void NearestNeighbor::similarities(const float* x, std::vector<float>& out) const {
   std::vector<float> xs;
   const float* q = x;
   if (params_.scaling == FeatureScaling::unit_range) {
-    xs.resize(d);
+    xs.resize(static_cast<std::size_t>(dimension_));
     scaler_.transform(x, xs.data());
     q = xs.data();
   }
   out.resize(static_cast<std::size_t>(samples_.rows()));
-  for (Eigen::Index i = 0; i < samples_.rows(); ++i) {
-    const float* s = samples_.row(i).data();
-    out[static_cast<std::size_t>(i)] =
-        params_.metric == NeighborMetric::hik ? kernels::hik(q, s, d) : -std::sqrt(kernels::squared_distance(q, s, d));
-  }
+  for (Eigen::Index i = 0; i < samples_.rows(); ++i) out[static_cast<std::size_t>(i)] = similarity(q, samples_.row(i).data());
 }
 
 int NearestNeighbor::nearest(const float* x) const {
@@ -68,14 +70,35 @@ int NearestNeighbor::nearest(const float* x) const {
   return static_cast<int>(best);
 }
 
-void NearestNeighbor::do_scores(const float* x, float* out) const {
-  std::vector<float> sim;
-  similarities(x, sim);
+void NearestNeighbor::scores_from_similarities(const float* sim, float* out) const noexcept {
   std::fill(out, out + num_classes_, -std::numeric_limits<float>::infinity());
-  for (std::size_t i = 0; i < sim.size(); ++i) {
+  for (std::size_t i = 0; i < labels_.size(); ++i) {
     float& o = out[labels_[i]];
     if (sim[i] > o) o = sim[i];
   }
+}
+
+void NearestNeighbor::do_scores(const float* x, float* out) const {
+  std::vector<float> sim;
+  similarities(x, sim);
+  scores_from_similarities(sim.data(), out);
+}
+
+void NearestNeighbor::do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index end, float* out) const {
+  const Eigen::Index rows = end - begin;
+  const RowMatrixXf Q = params_.scaling == FeatureScaling::unit_range ? scaler_.transform(X.middleRows(begin, rows))
+                                                                      : RowMatrixXf(X.middleRows(begin, rows));
+  // Tiles of kTile samples, each used by every row of the block while it is
+  // in cache; every entry is the same similarity() as do_scores computes.
+  constexpr Eigen::Index kTile = 64;
+  const Eigen::Index n = samples_.rows();
+  RowMatrixXf sim(rows, n);
+  for (Eigen::Index j0 = 0; j0 < n; j0 += kTile) {
+    const Eigen::Index j1 = std::min(n, j0 + kTile);
+    for (Eigen::Index r = 0; r < rows; ++r)
+      for (Eigen::Index j = j0; j < j1; ++j) sim(r, j) = similarity(Q.row(r).data(), samples_.row(j).data());
+  }
+  for (Eigen::Index r = 0; r < rows; ++r) scores_from_similarities(sim.row(r).data(), out + r * num_classes_);
 }
 
 }  // namespace centrist::classifiers

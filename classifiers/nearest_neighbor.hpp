@@ -70,8 +70,13 @@ class NearestNeighbor final : public Classifier {
  private:
   void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
   void do_scores(const float* x, float* out) const override;
-  /// Similarity of x to every sample (larger = nearer).
+  void do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index end, float* out) const override;
+  /// Similarity of a (scaled) query to one sample (larger = nearer).
+  float similarity(const float* q, const float* sample) const noexcept;
+  /// Similarity of x to every sample.
   void similarities(const float* x, std::vector<float>& out) const;
+  /// Per class, the largest of the similarities to its samples.
+  void scores_from_similarities(const float* sim, float* out) const noexcept;
   void check_loaded() const;
   template <class Archive>
   static void archive_fields(Archive& ar, NearestNeighbor& s);

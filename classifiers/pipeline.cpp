@@ -7,6 +7,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include <opencv2/core.hpp>
 #include <tbb/parallel_for.h>
 
 #include "classifiers/kernel_svm.hpp"
@@ -65,6 +66,15 @@ classifiers::ClassifierParams TrainParams::classifier_params(std::size_t dimensi
   return p;
 }
 
+LoadOptions load_options_for(const TrainParams& params) {
+  LoadOptions load;
+  load.descriptors = params.encoder == EncoderKind::bow;
+  load.mirrored = load.descriptors && params.mirror_training;
+  load.gray = params.encoder == EncoderKind::pact;
+  load.min_side = load.gray ? core::pact_min_image_side(params.pact.levels) : 18;
+  return load;
+}
+
 std::size_t LoadedImages::usable_count() const {
   return static_cast<std::size_t>(std::count(usable.begin(), usable.end(), true));
 }
@@ -94,7 +104,9 @@ LoadedImages load_images(const core::Dataset& data, const LoadOptions& options, 
   loaded.usable.assign(n, false);
   loaded.packed_index.assign(n, 0);
   if (options.gray) loaded.gray.resize(n);
+  const bool mirrored = options.descriptors && options.mirrored;
   std::vector<codebook::PackedDescriptors> packed(options.descriptors ? n : 0);
+  std::vector<codebook::PackedDescriptors> mirrored_packed(mirrored ? n : 0);
   std::vector<std::string> errors(n);
   const int min_side = std::max(options.min_side, dense.patch_size + 2);
   {
@@ -103,6 +115,11 @@ LoadedImages load_images(const core::Dataset& data, const LoadOptions& options, 
       try {
         cv::Mat1b gray = core::load_gray(data.images[i].path, min_side);
         if (options.descriptors) packed[i].append(core::dense_centrist(gray, dense));
+        if (mirrored) {
+          cv::Mat1b mirror;
+          cv::flip(gray, mirror, 1);
+          mirrored_packed[i].append(core::dense_centrist(mirror, dense));
+        }
         if (options.gray) loaded.gray[i] = std::move(gray);
       } catch (const InputError& e) {
         errors[i] = e.what();
@@ -110,18 +127,20 @@ LoadedImages load_images(const core::Dataset& data, const LoadOptions& options, 
       task.advance();
     });
   }
-  if (options.descriptors) {
-    // One allocation for the whole store: growing it image by image copied
-    // the ~660 MB of 15-scene several times over (a fifth of a BoW run's
-    // loading time went to memmove and page faults).
+  // One allocation for the whole store: growing it image by image copied
+  // the ~660 MB of 15-scene several times over (a fifth of a BoW run's
+  // loading time went to memmove and page faults).
+  const auto reserve_for = [n](codebook::PackedDescriptors& store, const std::vector<codebook::PackedDescriptors>& parts) {
     std::size_t patches = 0;
     std::size_t entries = 0;
-    for (const auto& p : packed) {
+    for (const auto& p : parts) {
       patches += p.patch_count();
       entries += p.entries().size();
     }
-    loaded.descriptors.reserve(n, patches, entries);
-  }
+    store.reserve(n, patches, entries);
+  };
+  if (options.descriptors) reserve_for(loaded.descriptors, packed);
+  if (mirrored) reserve_for(loaded.mirrored_descriptors, mirrored_packed);
   std::vector<std::size_t> usable_per_class(data.class_names.size(), 0);
   for (std::size_t i = 0; i < n; ++i) {
     if (!errors[i].empty()) {
@@ -134,6 +153,10 @@ LoadedImages load_images(const core::Dataset& data, const LoadOptions& options, 
       loaded.packed_index[i] = loaded.descriptors.image_count();
       loaded.descriptors.append(packed[i]);
       packed[i] = codebook::PackedDescriptors();
+    }
+    if (mirrored) {
+      loaded.mirrored_descriptors.append(mirrored_packed[i]);
+      mirrored_packed[i] = codebook::PackedDescriptors();
     }
   }
   for (std::size_t c = 0; c < usable_per_class.size(); ++c) {
@@ -165,6 +188,14 @@ RowMatrixXf bow_features(const codebook::BowEncoder& encoder, const LoadedImages
   return encoder.encode_images(loaded.descriptors, loaded.packed_rows(images), progress);
 }
 
+RowMatrixXf mirrored_bow_features(const codebook::BowEncoder& encoder, const LoadedImages& loaded,
+                                  const std::vector<std::size_t>& images, Progress& progress) {
+  if (loaded.mirrored_descriptors.image_count() != loaded.descriptors.image_count()) {
+    throw std::invalid_argument("mirrored_bow_features: images were loaded without mirror images (LoadOptions::mirrored)");
+  }
+  return encoder.encode_images(loaded.mirrored_descriptors, loaded.packed_rows(images), progress);
+}
+
 core::SpatialPact train_pact_on(const LoadedImages& loaded, const std::vector<std::size_t>& candidates,
                                 const core::PactParams& params, Progress& progress) {
   if (loaded.gray.empty()) throw std::invalid_argument("train_pact_on: images were loaded without gray images");
@@ -184,6 +215,21 @@ RowMatrixXf pact_features(const core::SpatialPact& pact, const LoadedImages& loa
   return pact.describe_all(gray, progress);
 }
 
+RowMatrixXf mirrored_pact_features(const core::SpatialPact& pact, const LoadedImages& loaded,
+                                   const std::vector<std::size_t>& images, Progress& progress) {
+  std::vector<cv::Mat1b> gray(images.size());
+  tbb::parallel_for(std::size_t{0}, images.size(), [&](std::size_t k) { cv::flip(loaded.gray.at(images[k]), gray[k], 1); });
+  return pact.describe_all(gray, progress);
+}
+
+RowMatrixXf stack_rows(const RowMatrixXf& top, const RowMatrixXf& bottom) {
+  if (top.cols() != bottom.cols()) throw std::invalid_argument("stack_rows: widths differ");
+  RowMatrixXf out(top.rows() + bottom.rows(), top.cols());
+  out.topRows(top.rows()) = top;
+  out.bottomRows(bottom.rows()) = bottom;
+  return out;
+}
+
 RowMatrixXf select_rows(const RowMatrixXf& X, const std::vector<std::size_t>& rows) {
   RowMatrixXf out(static_cast<Eigen::Index>(rows.size()), X.cols());
   for (std::size_t r = 0; r < rows.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = X.row(static_cast<Eigen::Index>(rows[r]));
@@ -197,6 +243,12 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 }
 
 }  // namespace
+
+std::vector<int> twice(const std::vector<int>& labels) {
+  std::vector<int> out(labels);
+  out.insert(out.end(), labels.begin(), labels.end());
+  return out;
+}
 
 std::string utc_timestamp() {
   const std::time_t now = std::time(nullptr);
@@ -223,6 +275,7 @@ Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& tr
 
   auto t = std::chrono::steady_clock::now();
   RowMatrixXf X;
+  RowMatrixXf X_mirrored;  // rows in the order of X (with mirror_training)
   std::optional<codebook::BowEncoder> bow;
   core::SpatialPact pact;
   if (params.encoder == EncoderKind::bow) {
@@ -235,21 +288,28 @@ Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& tr
     t = std::chrono::steady_clock::now();
     bow.emplace(words, params.bow, params.assign);
     X = bow_features(*bow, loaded, train, progress);
+    if (params.mirror_training) X_mirrored = mirrored_bow_features(*bow, loaded, train, progress);
   } else {
     pact = train_pact_on(loaded, train, params.pact, progress);
     provenance.stage_seconds["pca"] = seconds_since(t);
     t = std::chrono::steady_clock::now();
     X = pact_features(pact, loaded, train, progress);
+    if (params.mirror_training) X_mirrored = mirrored_pact_features(pact, loaded, train, progress);
   }
   provenance.stage_seconds["encode"] = seconds_since(t);
   t = std::chrono::steady_clock::now();
 
+  // Cross-validation on the originals: with the mirror images in the folds,
+  // an image's mirror would sit on the other side of the split.
   const classifiers::ClassifierParams cp = resolve_classifier_params(params, X, labels, classes, params.seed, cv, progress);
   if (params.auto_C) {
     provenance.stage_seconds["cross-validation"] = seconds_since(t);
     t = std::chrono::steady_clock::now();
   }
-  classifiers::AnyClassifier classifier = classifiers::AnyClassifier::train(cp, X, labels, classes, progress);
+  classifiers::AnyClassifier classifier =
+      params.mirror_training
+          ? classifiers::AnyClassifier::train(cp, stack_rows(X, X_mirrored), twice(labels), classes, progress)
+          : classifiers::AnyClassifier::train(cp, X, labels, classes, progress);
   provenance.stage_seconds["classifier"] = seconds_since(t);
   const std::vector<int> predicted = classifier.get().predict_all(X);
   provenance.training_accuracy = classifiers::ConfusionMatrix(labels, predicted, classes).mean_per_class_accuracy();

@@ -51,6 +51,16 @@ struct TrainParams {
   /// (8, 2^-7, one-vs-one as LIBSVM, the paper's tool) for PACT.
   std::optional<classifiers::ClassifierParams> classifier;
   std::uint64_t seed = 0;
+  /// Train the classifier on every training image and on its left-right
+  /// mirror image (scene categories do not change under a horizontal flip,
+  /// so this doubles the training set for free). The encoder (codebook
+  /// sample, PCA images) still sees the originals only, and cross-validation
+  /// (auto_C) runs on the originals so that an image and its mirror are
+  /// never on both sides of a fold. Measured on 15-scene, 5 splits
+  /// (docs/experiments.md): spatial PACT L = 2 82.75 -> 84.29, with Sobel
+  /// 84.47 -> 86.08, L = 0 72.51 -> 73.38; bag of words +0.7. Not in the
+  /// paper. Bag of words needs LoadOptions::mirrored.
+  bool mirror_training = true;
   /// RBF only: scale gamma with the feature length, gamma = 2^-7 * 1302 / d.
   /// The paper's 2^-7 was chosen for the 1302-dimensional L = 2 PACT vector;
   /// on [-1, 1]-scaled features ||x - y||^2 grows with d, so the same gamma
@@ -87,9 +97,19 @@ classifiers::ClassifierParams default_classifier(EncoderKind encoder);
 struct LoadOptions {
   bool descriptors = true;  ///< dense CENTRIST (bag of words)
   bool gray = false;        ///< the gray images (spatial PACT)
+  /// Also describe every image's left-right mirror image
+  /// (LoadedImages::mirrored_descriptors; with `descriptors` only), for
+  /// TrainParams::mirror_training with bag of words. Doubles the
+  /// descriptors' memory and describe time. On by default, as
+  /// mirror_training is.
+  bool mirrored = true;
   /// Images smaller than this are unusable (reported, left out).
   int min_side = 18;
 };
+
+/// What `train` / `experiment` must load for `params` (one encoder), with
+/// the smallest usable image side of that encoder.
+LoadOptions load_options_for(const TrainParams& params);
 
 /// The images of a dataset, decoded and described once.
 struct LoadedImages {
@@ -103,6 +123,9 @@ struct LoadedImages {
   /// in `descriptors` (only valid when usable[i]).
   codebook::PackedDescriptors descriptors;
   std::vector<std::size_t> packed_index;
+  /// Descriptors of the mirror images (same packing as `descriptors`), when
+  /// loaded with LoadOptions::mirrored; empty otherwise.
+  codebook::PackedDescriptors mirrored_descriptors;
   /// Gray images (empty Mat for unusable ones), when asked for.
   std::vector<cv::Mat1b> gray;
   std::size_t usable_count() const;
@@ -134,6 +157,11 @@ RowMatrixXf bow_features(const codebook::BowEncoder& encoder, const LoadedImages
 RowMatrixXf bow_features(const codebook::BowEncoder& encoder, const LoadedImages& loaded,
                          const std::vector<std::size_t>& images, Progress& progress = no_progress());
 
+/// BoW features of the mirror images of `images` (loaded with LoadOptions::mirrored).
+/// @throws std::invalid_argument when the mirror images were not described.
+RowMatrixXf mirrored_bow_features(const codebook::BowEncoder& encoder, const LoadedImages& loaded,
+                                  const std::vector<std::size_t>& images, Progress& progress = no_progress());
+
 /// PCA basis on the first pact.pca_images_per_class of `candidates` per class.
 core::SpatialPact train_pact_on(const LoadedImages& loaded, const std::vector<std::size_t>& candidates,
                                 const core::PactParams& params, Progress& progress = no_progress());
@@ -141,6 +169,16 @@ core::SpatialPact train_pact_on(const LoadedImages& loaded, const std::vector<st
 /// PACT features of `images` (indices into loaded.data.images), one per row.
 RowMatrixXf pact_features(const core::SpatialPact& pact, const LoadedImages& loaded,
                           const std::vector<std::size_t>& images, Progress& progress = no_progress());
+
+/// PACT features of the mirror images of `images` (flipped on the fly).
+RowMatrixXf mirrored_pact_features(const core::SpatialPact& pact, const LoadedImages& loaded,
+                                   const std::vector<std::size_t>& images, Progress& progress = no_progress());
+
+/// [top; bottom]: the rows of `top`, then those of `bottom` (same width).
+RowMatrixXf stack_rows(const RowMatrixXf& top, const RowMatrixXf& bottom);
+
+/// `labels` followed by `labels` again: the labels of stack_rows(X, X_mirrored).
+std::vector<int> twice(const std::vector<int>& labels);
 
 /// Rows `rows` of X, in that order.
 RowMatrixXf select_rows(const RowMatrixXf& X, const std::vector<std::size_t>& rows);
@@ -151,7 +189,8 @@ RowMatrixXf select_rows(const RowMatrixXf& X, const std::vector<std::size_t>& ro
 /// params.auto_C, C is chosen by cross-validation first (stage
 /// "cross-validation" in the provenance's stage_seconds; the chosen value is
 /// in the model's classifier parameters) and `cv`, when not null, receives
-/// the table.
+/// the table. With params.mirror_training the classifier is also trained on
+/// the mirror images (bag of words: loaded with LoadOptions::mirrored).
 Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& train, const TrainParams& params,
                   ModelProvenance provenance, Progress& progress = no_progress(), classifiers::CvResult* cv = nullptr);
 

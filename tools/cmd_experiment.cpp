@@ -39,10 +39,12 @@ struct ExperimentOptions {
   double bow_C = 0;
   std::string C;  // every SVM's C: a number or auto (cross-validation)
   int cv_folds = 5;
+  std::string svm_probability;  // --svm-probability on|off: the kernel SVM configurations
   CommonOptions common;
 };
 
 void apply_overrides(const ExperimentOptions& o, std::vector<ExperimentConfig>& configs) {
+  for (auto& c : configs) apply_svm_probability(c.params, o.svm_probability, false);
   for (auto& c : configs) {
     if (c.params.encoder != EncoderKind::bow) continue;
     auto& p = c.params;
@@ -230,6 +232,9 @@ int run_experiment_command(ExperimentOptions o) {
 
   LoadOptions load;
   load.descriptors = std::any_of(configs.begin(), configs.end(), [](auto& c) { return c.params.encoder == EncoderKind::bow; });
+  load.mirrored = std::any_of(configs.begin(), configs.end(), [](auto& c) {
+    return c.params.encoder == EncoderKind::bow && c.params.mirror_training;
+  });
   load.gray = std::any_of(configs.begin(), configs.end(), [](auto& c) { return c.params.encoder == EncoderKind::pact; });
   load.min_side = load.gray ? core::pact_min_image_side(2) : 18;
   const LoadedImages images = load_images(data, load, core::DenseParams{}, progress);
@@ -298,6 +303,7 @@ void add_experiment_command(CLI::App& app) {
                   "training set; RBF: also gamma)")
       ->check(c_value_validator());
   cmd->add_option("--cv-folds", o->cv_folds, "folds of the cross-validation of --C auto")->check(CLI::Range(2, 100))->capture_default_str();
+  add_svm_probability_option(*cmd, o->svm_probability);
   add_common_options(*cmd, o->common);
   cmd->callback([o] {
     const int code = run_experiment_command(*o);

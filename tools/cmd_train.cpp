@@ -47,11 +47,7 @@ int run_train(const TrainOptions& o) {
   } else {
     for (std::size_t i = 0; i < data.images.size(); ++i) train.push_back(i);
   }
-  LoadOptions load;
-  load.descriptors = params.encoder == EncoderKind::bow;
-  load.gray = params.encoder == EncoderKind::pact;
-  load.min_side = params.encoder == EncoderKind::pact ? core::pact_min_image_side(params.pact.levels) : 18;
-  const LoadedImages images = load_images(data, load, params.codebook.sample.dense, progress);
+  const LoadedImages images = load_images(data, load_options_for(params), params.codebook.sample.dense, progress);
   // Skipped images are warnings: printed even with --quiet, and exit code 3.
   for (const auto& failure : images.failures) std::fprintf(stderr, "centrist: skipped %s\n", failure.c_str());
 

@@ -51,5 +51,26 @@ TEST(NearestNeighbor, ClassifiesBlobsWithAndWithoutScaling) {
   EXPECT_THROW(neighbor_metric_from_string("cosine"), std::invalid_argument);
 }
 
+// score_all scores blocks of Classifier::kScoreBlock rows over tiles of the
+// training samples; it must give exactly what scores() gives row by row.
+TEST(NearestNeighbor, BatchScoresEqualRowScores) {
+  SyntheticData train, test;
+  test::small_blobs(train, test);
+  RowMatrixXf queries(3 * test.X.rows(), test.X.cols());
+  queries << test.X, 0.5f * test.X, train.X.topRows(test.X.rows());
+  ASSERT_GT(queries.rows(), 2 * Classifier::kScoreBlock);  // several blocks, the last one partial
+  ASSERT_NE(queries.rows() % Classifier::kScoreBlock, 0);
+  for (NeighborMetric m : {NeighborMetric::euclidean, NeighborMetric::hik}) {
+    for (FeatureScaling s : {FeatureScaling::none, FeatureScaling::unit_range}) {
+      NearestNeighbor nn(NearestNeighborParams{m, s});
+      nn.train(train.X, train.labels, 4);
+      const RowMatrixXf all = nn.score_all(queries);
+      for (Eigen::Index i = 0; i < queries.rows(); ++i) {
+        ASSERT_EQ(Eigen::VectorXf(all.row(i).transpose()), nn.scores(queries.row(i).data())) << "row " << i;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace centrist::classifiers

@@ -6,9 +6,11 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 #include <tbb/global_control.h>
 
 #include "classifiers/metrics.hpp"
+#include "classifiers/nearest_neighbor.hpp"
 #include "classifiers/pipeline.hpp"
 #include "core/dataset.hpp"
 #include "core/errors.hpp"
@@ -220,6 +222,57 @@ TEST_F(TrainModel, HeldOutImagesAreClassifiedWellAboveChance) {
       for (std::size_t d = 0; d < f.size(); ++d) EXPECT_EQ(X(0, static_cast<Eigen::Index>(d)), f[d]);
     }
   }
+}
+
+// With mirror_training the classifier's training set is the training images
+// followed by their mirror images. A 1-NN classifier keeps its training set,
+// so it can be compared with the features the model gives flipped images.
+TEST_F(TrainModel, MirrorImagesJoinTheTrainingSet) {
+  const auto train = core::random_split(*data_, 4, 3).train;
+  const auto n = static_cast<Eigen::Index>(train.size());
+  for (TrainParams params : {bow_params(3), pact_params(3)}) {
+    params.classifier = classifiers::NearestNeighborParams{};
+    for (bool mirror : {false, true}) {
+      params.mirror_training = mirror;
+      const Model m = train_model(*loaded_, train, params, {});
+      const auto* nn = dynamic_cast<const classifiers::NearestNeighbor*>(&m.classifier().get());
+      ASSERT_NE(nn, nullptr);
+      ASSERT_EQ(nn->samples().rows(), mirror ? 2 * n : n) << to_string(params.encoder);
+      EXPECT_EQ(m.provenance().training_images, train.size());
+      Eigen::Index differing = 0;
+      for (Eigen::Index k = 0; k < n; ++k) {
+        const cv::Mat1b gray = core::load_gray(data_->images[train[static_cast<std::size_t>(k)]].path);
+        cv::Mat1b flipped;
+        cv::flip(gray, flipped, 1);
+        const std::vector<float> original = m.features(gray);
+        ASSERT_EQ(Eigen::VectorXf(nn->samples().row(k).transpose()),
+                  Eigen::Map<const Eigen::VectorXf>(original.data(), static_cast<Eigen::Index>(original.size())));
+        if (!mirror) continue;
+        const std::vector<float> mirrored = m.features(flipped);
+        ASSERT_EQ(Eigen::VectorXf(nn->samples().row(n + k).transpose()),
+                  Eigen::Map<const Eigen::VectorXf>(mirrored.data(), static_cast<Eigen::Index>(mirrored.size())))
+            << to_string(params.encoder) << ", mirror image of training image " << k;
+        if (mirrored != original) ++differing;
+      }
+      // Synthetic stripes and blobs can be left-right symmetric; most images are not.
+      if (mirror) EXPECT_GT(differing, n / 2) << to_string(params.encoder);
+    }
+  }
+}
+
+TEST_F(TrainModel, MirrorTrainingWithoutMirrorDescriptorsIsAnInvalidArgument) {
+  LoadOptions o = both();
+  o.mirrored = false;
+  const LoadedImages loaded = load_images(*data_, o, core::DenseParams{});
+  EXPECT_TRUE(loaded.mirrored_descriptors.empty());
+  const auto train = core::random_split(*data_, 4, 3).train;
+  EXPECT_THROW(train_model(loaded, train, bow_params(3), {}), std::invalid_argument);
+  TrainParams p = bow_params(3);
+  p.mirror_training = false;
+  EXPECT_NO_THROW(train_model(loaded, train, p, {}));
+  EXPECT_FALSE(load_options_for(p).mirrored);
+  EXPECT_TRUE(load_options_for(bow_params(3)).mirrored);
+  EXPECT_FALSE(load_options_for(pact_params(3)).descriptors);
 }
 
 TEST_F(TrainModel, TooFewPatchesForTheCodebookIsAnInvalidArgument) {

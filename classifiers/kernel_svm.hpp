@@ -18,7 +18,9 @@
 // one only): training also fits a Platt sigmoid per pairwise problem on the
 // held-out decision values of a 5-fold cross-validation on that pair's
 // samples (multiclass.hpp, probability.hpp), about 5 more solves on 4/5 of
-// each pair's samples, from sub-blocks of the same Gram matrix. Then the
+// each pair's samples, from sub-blocks of the same Gram matrix (15-scene
+// PACT, 3000 samples: the solves 0.1 s -> 0.36 s, the whole training
+// 0.67 s -> 0.96 s; prediction cost unchanged). Then the
 // scores are the class probabilities (sum 1): r_ij = sigmoid_ij(f_ij)
 // clipped to [1e-7, 1 - 1e-7], coupled by Wu, Lin & Weng's method 2; two
 // classes give (r_01, 1 - r_01) directly. predict() is their arg max (the

@@ -66,22 +66,32 @@ void PackedDescriptors::append(const core::DenseDescriptors& d) {
   const std::size_t old_entries = entries_.size();
   try {
     const auto pixels = static_cast<unsigned>(d.patch_size * d.patch_size);
+    // Branch-free: the pattern of empty bins is too irregular for the branch
+    // predictor, and exact reservations keep the store from growing by
+    // copies (packing was a fifth of `centrist train`'s CPU time before).
+    std::size_t total_nnz = 0;
+    for (std::size_t p = 0; p < n * core::kCentristBins; ++p) total_nnz += d.histograms[p] != 0;
+    entries_.reserve(old_entries + total_nnz);
+    nnz_minus_one_.reserve(old_patches + n);
+    std::uint16_t packed[core::kCentristBins];
     for (std::size_t p = 0; p < n; ++p) {
       const std::uint16_t* row = d.row(p);
       unsigned nnz = 0;
       unsigned total = 0;
+      unsigned largest = 0;
       for (int b = 0; b < core::kCentristBins; ++b) {
         const unsigned v = row[b];
-        if (v == 0) continue;
-        if (v > 256) throw std::invalid_argument("PackedDescriptors::append: count above 256 in a patch");
-        entries_.push_back(static_cast<std::uint16_t>(static_cast<unsigned>(b) | ((v - 1) << 8)));
-        ++nnz;
+        packed[nnz] = static_cast<std::uint16_t>(static_cast<unsigned>(b) | ((v - 1) << 8));
+        nnz += v != 0;
         total += v;
+        largest = std::max(largest, v);
       }
+      if (largest > 256) throw std::invalid_argument("PackedDescriptors::append: count above 256 in a patch");
       if (total != pixels) {
         throw std::invalid_argument("PackedDescriptors::append: patch " + std::to_string(p) + " holds " +
                                     std::to_string(total) + " counts, expected " + std::to_string(pixels));
       }
+      entries_.insert(entries_.end(), packed, packed + nnz);
       nnz_minus_one_.push_back(static_cast<std::uint8_t>(nnz - 1));
     }
     variances_.insert(variances_.end(), d.variances.begin(), d.variances.end());

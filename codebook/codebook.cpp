@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <numeric>
 #include <stdexcept>
 
 #include <boost/serialization/string.hpp>
@@ -373,8 +374,12 @@ void Codebook::assign_histograms(const std::uint16_t* rows, std::size_t n, std::
   const auto& e = engine();
   words.resize(n);
   const PatchParams& pp = patch_params_;
+  // Every patch of one size sums to its pixel count: the first one's sum.
+  std::uint32_t first_sum = 0;
+  if (n > 0) first_sum = std::accumulate(rows, rows + kPatchDims, std::uint32_t{0});
+  const PatchValueTable table(pp, first_sum);
   auto patch = [&](std::size_t i, std::uint8_t* b, std::uint16_t* v) {
-    return preprocess_patch(rows + i * kPatchDims, variances ? variances[i] : -1.0f, pp, b, v);
+    return preprocess_patch(rows + i * kPatchDims, variances ? variances[i] : -1.0f, pp, b, v, table);
   };
   for_blocks(n, [&](std::size_t begin, std::size_t end) { assign_block(e, options, begin, end, patch, words.data()); });
 }

@@ -28,23 +28,12 @@ void PatchParams::validate() const {
     throw std::invalid_argument("PatchParams: min_variance must be >= 0, got " + std::to_string(min_variance));
 }
 
-int preprocess_patch(const std::uint16_t* raw, float variance, const PatchParams& params, std::uint8_t* bins,
-                     std::uint16_t* values) {
-  if (variance >= 0.0f && variance < params.min_variance) return -1;
-  std::uint32_t sum = 0;
-  for (int d = 0; d < kPatchDims; ++d) sum += raw[d];
-  if (sum == 0) return -1;
-  // The non-zero bins, compacted without branches (the pattern of zeros is
-  // too irregular for the branch predictor).
-  int m = 0;
-  for (int d = 0; d < kPatchDims; ++d) {
-    bins[m] = static_cast<std::uint8_t>(d);
-    values[m] = raw[d];
-    m += raw[d] != 0;
-  }
+namespace {
+
+// The normalised value of a count h > 0 in a patch whose counts sum to `sum`.
+std::uint16_t normalised_value(std::uint32_t h, std::uint32_t sum, const PatchParams& params) {
   switch (params.normalization) {
-    case PatchNormalization::none:
-      return m;
+    case PatchNormalization::none: return static_cast<std::uint16_t>(h);
     case PatchNormalization::l1: {
       // round(scale * h / sum), halves up: floor((2 scale h + sum) / (2 sum)).
       // In double with a reciprocal: the quotient q <= 4096.5 comes out with
@@ -52,22 +41,37 @@ int preprocess_patch(const std::uint16_t* raw, float variance, const PatchParams
       // just below itself, and cannot reach the next integer from a
       // non-integer q, which is at least 1 / (2 sum) >= 2^-25 away from it:
       // the floor is exact.
-      const double twice_scale = 2.0 * params.scale;
       const double s = static_cast<double>(sum);
-      const double inv = 1.0 / (2.0 * s);
-      for (int t = 0; t < m; ++t)
-        values[t] = static_cast<std::uint16_t>((twice_scale * values[t] + s) * inv + 0x1.0p-30);
-      break;
+      return static_cast<std::uint16_t>((2.0 * params.scale * h + s) * (1.0 / (2.0 * s)) + 0x1.0p-30);
     }
-    case PatchNormalization::sqrt: {
+    case PatchNormalization::sqrt:
       // IEEE sqrt and division are correctly rounded: the same values on every machine.
-      const double inv = 1.0 / static_cast<double>(sum);
-      for (int t = 0; t < m; ++t)
-        values[t] = static_cast<std::uint16_t>(std::floor(params.scale * std::sqrt(values[t] * inv) + 0.5));
-      break;
-    }
+      return static_cast<std::uint16_t>(
+          std::floor(params.scale * std::sqrt(h * (1.0 / static_cast<double>(sum))) + 0.5));
   }
-  // Drop the bins that rounded to zero.
+  return 0;
+}
+
+// The non-zero bins of raw, compacted without branches (the pattern of
+// zeros is too irregular for the branch predictor); their count, or -1 for
+// a patch left out. `sum` receives the counts' total.
+int nonzero_bins(const std::uint16_t* raw, float variance, const PatchParams& params, std::uint8_t* bins,
+                 std::uint16_t* values, std::uint32_t& sum) {
+  if (variance >= 0.0f && variance < params.min_variance) return -1;
+  sum = 0;
+  for (int d = 0; d < kPatchDims; ++d) sum += raw[d];
+  if (sum == 0) return -1;
+  int m = 0;
+  for (int d = 0; d < kPatchDims; ++d) {
+    bins[m] = static_cast<std::uint8_t>(d);
+    values[m] = raw[d];
+    m += raw[d] != 0;
+  }
+  return m;
+}
+
+// Drops the bins whose value rounded to zero.
+int drop_zero_values(std::uint8_t* bins, std::uint16_t* values, int m) {
   int n = 0;
   for (int t = 0; t < m; ++t) {
     bins[n] = bins[t];
@@ -75,6 +79,36 @@ int preprocess_patch(const std::uint16_t* raw, float variance, const PatchParams
     n += values[t] != 0;
   }
   return n > 0 ? n : -1;
+}
+
+}  // namespace
+
+int preprocess_patch(const std::uint16_t* raw, float variance, const PatchParams& params, std::uint8_t* bins,
+                     std::uint16_t* values) {
+  std::uint32_t sum = 0;
+  const int m = nonzero_bins(raw, variance, params, bins, values, sum);
+  if (m < 0 || params.normalization == PatchNormalization::none) return m;
+  for (int t = 0; t < m; ++t) values[t] = normalised_value(values[t], sum, params);
+  return drop_zero_values(bins, values, m);
+}
+
+PatchValueTable::PatchValueTable(const PatchParams& params, std::uint32_t sum) : sum_(sum) {
+  value_[0] = 0;
+  for (std::uint32_t h = 1; h <= 256; ++h) value_[h] = sum > 0 ? normalised_value(h, sum, params) : 0;
+}
+
+int preprocess_patch(const std::uint16_t* raw, float variance, const PatchParams& params, std::uint8_t* bins,
+                     std::uint16_t* values, const PatchValueTable& table) {
+  std::uint32_t sum = 0;
+  const int m = nonzero_bins(raw, variance, params, bins, values, sum);
+  if (m < 0 || params.normalization == PatchNormalization::none) return m;
+  if (sum != table.sum()) {
+    for (int t = 0; t < m; ++t) values[t] = normalised_value(values[t], sum, params);
+  } else {
+    // Counts are at most 256 (a patch has at most 256 pixels).
+    for (int t = 0; t < m; ++t) values[t] = values[t] <= 256 ? table[values[t]] : normalised_value(values[t], sum, params);
+  }
+  return drop_zero_values(bins, values, m);
 }
 
 std::uint32_t PatchSet::row_sum(std::size_t i) const noexcept {

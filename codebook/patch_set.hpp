@@ -63,6 +63,27 @@ inline constexpr int kPatchDims = core::kCentristBins;  // 256
 int preprocess_patch(const std::uint16_t* raw, float variance, const PatchParams& params, std::uint8_t* bins,
                      std::uint16_t* values);
 
+/// The normalised value of every count 0..256 for patches whose counts sum
+/// to `sum` (the value of a bin depends only on its count and the sum, and
+/// every patch of one size has the same sum: its pixel count). Built once
+/// per batch of patches, it turns preprocess_patch's square root (or
+/// division) per bin into a lookup; the values are the same numbers.
+class PatchValueTable {
+ public:
+  PatchValueTable(const PatchParams& params, std::uint32_t sum);
+  std::uint32_t sum() const noexcept { return sum_; }
+  std::uint16_t operator[](std::uint16_t count) const noexcept { return value_[count]; }
+
+ private:
+  std::uint32_t sum_;
+  std::uint16_t value_[257];
+};
+
+/// preprocess_patch, with the values of patches that sum to table.sum() looked
+/// up in `table` (made with the same params); others are computed.
+int preprocess_patch(const std::uint16_t* raw, float variance, const PatchParams& params, std::uint8_t* bins,
+                     std::uint16_t* values, const PatchValueTable& table);
+
 /// Sparse store of preprocessed patches (see the file comment).
 class PatchSet {
  public:

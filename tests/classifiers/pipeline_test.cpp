@@ -255,7 +255,9 @@ TEST_F(TrainModel, MirrorImagesJoinTheTrainingSet) {
         if (mirrored != original) ++differing;
       }
       // Synthetic stripes and blobs can be left-right symmetric; most images are not.
-      if (mirror) EXPECT_GT(differing, n / 2) << to_string(params.encoder);
+      if (mirror) {
+        EXPECT_GT(differing, n / 2) << to_string(params.encoder);
+      }
     }
   }
 }

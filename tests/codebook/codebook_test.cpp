@@ -102,6 +102,36 @@ TEST(PatchPreprocessing, SqrtAndNone) {
   EXPECT_EQ(v[1], 192);
 }
 
+// The lookup table must give preprocess_patch's values exactly, for patches
+// with the table's sum (looked up) and with other sums (computed).
+TEST(PatchPreprocessing, ValueTableGivesTheComputedValues) {
+  core::Rng rng(7);
+  for (PatchNormalization norm : {PatchNormalization::none, PatchNormalization::l1, PatchNormalization::sqrt}) {
+    for (int scale : {128, 37, 4096}) {
+      PatchParams pp;
+      pp.normalization = norm;
+      pp.scale = scale;
+      const PatchValueTable table(pp, 256);
+      EXPECT_EQ(table.sum(), 256u);
+      for (int trial = 0; trial < 400; ++trial) {
+        std::uint16_t raw[kPatchDims] = {};
+        // Half the patches sum to 256 (a 16x16 patch), the others to 196 or 100.
+        const int total = trial % 2 ? 256 : (trial % 4 ? 196 : 100);
+        for (int t = 0; t < total; ++t) ++raw[rng.below(trial % 3 ? 12 : kPatchDims)];
+        std::uint8_t b1[kPatchDims], b2[kPatchDims];
+        std::uint16_t v1[kPatchDims], v2[kPatchDims];
+        const int z1 = preprocess_patch(raw, -1.0f, pp, b1, v1);
+        const int z2 = preprocess_patch(raw, -1.0f, pp, b2, v2, table);
+        ASSERT_EQ(z1, z2) << to_string(norm) << " scale " << scale << " trial " << trial;
+        for (int t = 0; t < z1; ++t) {
+          ASSERT_EQ(b1[t], b2[t]);
+          ASSERT_EQ(v1[t], v2[t]) << to_string(norm) << " scale " << scale << " count " << raw[b1[t]];
+        }
+      }
+    }
+  }
+}
+
 TEST(PatchPreprocessing, LowVarianceAndEmptyPatchesAreLeftOut) {
   std::uint16_t raw[kPatchDims] = {};
   std::uint8_t b[kPatchDims];

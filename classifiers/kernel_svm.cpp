@@ -104,14 +104,22 @@ void KernelSvm::compute_decisions(const float* x, double* out) const {
     scaler_.transform(x, xs.data());
     q = xs.data();
   }
-  const std::size_t T = tasks_.size();
   std::vector<float> k(static_cast<std::size_t>(support_.rows()));
   if (!k.empty()) kernels::kernel_row(params_.kernel, q, support_, k.data());
-  for (std::size_t t = 0; t < T; ++t) {
-    double f = 0.0;
-    for (std::size_t s = 0; s < k.size(); ++s) f += coef_(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(t)) * k[s];
-    out[t] = f + bias_(static_cast<Eigen::Index>(t));
+  decisions_from_kernel_row(k.data(), out);
+}
+
+void KernelSvm::decisions_from_kernel_row(const float* k, double* out) const {
+  // Support vectors outer, tasks inner: the coefficient rows are contiguous
+  // and each task's sum still adds its terms in support-vector order.
+  const std::size_t T = tasks_.size();
+  std::fill(out, out + T, 0.0);
+  for (Eigen::Index s = 0; s < support_.rows(); ++s) {
+    const double* c = coef_.row(s).data();
+    const double ks = k[s];
+    for (std::size_t t = 0; t < T; ++t) out[t] += c[t] * ks;
   }
+  for (std::size_t t = 0; t < T; ++t) out[t] += bias_(static_cast<Eigen::Index>(t));
 }
 
 void KernelSvm::decisions(const float* x, double* out) const {
@@ -150,13 +158,41 @@ void KernelSvm::probabilities(const float* x, double* out) const {
 void KernelSvm::do_scores(const float* x, float* out) const {
   std::vector<double> decision(tasks_.size());
   compute_decisions(x, decision.data());
+  scores_from_decisions(decision.data(), out);
+}
+
+void KernelSvm::scores_from_decisions(const double* decision, float* out) const {
   if (params_.probability) {
     std::vector<double> p(static_cast<std::size_t>(num_classes_));
-    compute_probabilities(decision.data(), p.data());
+    compute_probabilities(decision, p.data());
     for (std::size_t c = 0; c < p.size(); ++c) out[c] = static_cast<float>(p[c]);
     return;
   }
-  combine_decisions(tasks_, decision.data(), num_classes_, out);
+  combine_decisions(tasks_, decision, num_classes_, out);
+}
+
+void KernelSvm::do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index end, float* out) const {
+  const Eigen::Index rows = end - begin;
+  const RowMatrixXf Q = params_.scaling == FeatureScaling::unit_range ? scaler_.transform(X.middleRows(begin, rows))
+                                                                      : RowMatrixXf(X.middleRows(begin, rows));
+  // Tiles of kTile support vectors, each used by every row of the block
+  // while it is in cache (per row, kernel_row streamed all of them: the
+  // prediction was bound by memory bandwidth). Same kernel values.
+  constexpr Eigen::Index kTile = 64;
+  const Eigen::Index n = support_.rows();
+  RowMatrixXf K(rows, n);
+  for (Eigen::Index j0 = 0; j0 < n; j0 += kTile) {
+    const auto j1 = static_cast<std::size_t>(std::min(n, j0 + kTile));
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      kernels::kernel_row_range(params_.kernel, Q.row(r).data(), support_, static_cast<std::size_t>(j0), j1,
+                                K.row(r).data());
+    }
+  }
+  std::vector<double> decision(tasks_.size());
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    decisions_from_kernel_row(K.row(r).data(), decision.data());
+    scores_from_decisions(decision.data(), out + r * num_classes_);
+  }
 }
 
 }  // namespace centrist::classifiers

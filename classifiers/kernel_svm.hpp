@@ -113,7 +113,12 @@ class KernelSvm final : public Classifier {
  private:
   void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
   void do_scores(const float* x, float* out) const override;
+  void do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index end, float* out) const override;
   void compute_decisions(const float* x, double* out) const;
+  /// The decision values from the kernel values k[s] = k(x, support vector s).
+  void decisions_from_kernel_row(const float* k, double* out) const;
+  /// Probabilities (with probability output) or votes / decisions.
+  void scores_from_decisions(const double* decision, float* out) const;
   void compute_probabilities(const double* decision, double* out) const;
   void check_loaded() const;
   template <class Archive>

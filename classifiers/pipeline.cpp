@@ -26,8 +26,13 @@ classifiers::ClassifierParams default_classifier(EncoderKind encoder) {
   // one-vs-one (Wu & Rehg's (C, gamma) = (8, 2^-7) were chosen with it).
   // Measured on 15-scene (docs/pact-accuracy.md), one-vs-one gains 0.5 point
   // at L = 2, 0.6 with Sobel and 1 to 6 points at L = 0 over one-vs-rest.
+  // With probability output, as the paper recommends its (C, gamma) "for RBF
+  // kernels with probability output" (LIBSVM -b 1): 5 splits, mirrored
+  // training images, pact-rbf 84.29 -> 84.46, Sobel 86.08 -> 86.31, L = 0
+  // 73.38 -> 74.03, for +45% classifier training time.
   classifiers::KernelSvmParams svm;
   svm.multiclass.strategy = classifiers::MulticlassStrategy::one_vs_one;
+  svm.probability = true;
   return svm;
 }
 

@@ -50,7 +50,7 @@ void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
 
 void add_svm_probability_option(CLI::App& c, std::string& value) {
   c.add_option("--svm-probability", value,
-               "kernel (RBF) SVM probability output as LIBSVM -b 1: on or off (default off). On: pairwise Platt "
+               "kernel (RBF) SVM probability output as LIBSVM -b 1: on or off (default on for pact's SVM). On: pairwise Platt "
                "sigmoids from an internal 5-fold cross-validation, the class of highest coupled probability "
                "(one-vs-one only; about 3.7x the pairwise SVM solves, +45% classifier training time on 15-scene)")
       ->check(CLI::IsMember({"on", "off"}));

@@ -80,6 +80,35 @@ TEST(KernelSvm, ResultsDoNotDependOnTheNumberOfThreads) {
   EXPECT_EQ(run(1), run(2));
 }
 
+// score_all scores blocks of rows over tiles of support vectors; it must
+// give exactly what scores() gives row by row (votes, one-vs-rest decisions
+// and probabilities; scaled and unscaled features).
+TEST(KernelSvm, BatchScoresEqualRowScores) {
+  SyntheticData train, test;
+  // Overlapping blobs, 160 training samples: over 64 support vectors (several tiles).
+  split_per_class(synthetic_blobs(4, 60, 12, 0.5, 5), 4, 40, train, test);
+  RowMatrixXf queries(3 * test.X.rows(), test.X.cols());
+  queries << test.X, 0.5f * test.X, train.X.topRows(test.X.rows());
+  ASSERT_GT(queries.rows(), 2 * Classifier::kScoreBlock);
+  for (int variant = 0; variant < 4; ++variant) {
+    KernelSvmParams p;
+    p.multiclass.strategy = variant == 0 ? MulticlassStrategy::one_vs_rest : MulticlassStrategy::one_vs_one;
+    p.probability = variant == 2;
+    if (variant == 3) {
+      p.scaling = FeatureScaling::none;
+      p.kernel = {kernels::KernelKind::hik};
+    }
+    KernelSvm svm(p);
+    svm.train(train.X, train.labels, 4);
+    ASSERT_GT(svm.support_vectors().rows(), 64);  // more than one tile of support vectors
+    const RowMatrixXf all = svm.score_all(queries);
+    for (Eigen::Index i = 0; i < queries.rows(); ++i) {
+      ASSERT_EQ(Eigen::VectorXf(all.row(i).transpose()), svm.scores(queries.row(i).data()))
+          << "variant " << variant << ", row " << i;
+    }
+  }
+}
+
 TEST(KernelSvm, RejectsBadParameters) {
   KernelSvmParams p;
   p.kernel.gamma = 0;

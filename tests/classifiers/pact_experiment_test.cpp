@@ -24,6 +24,7 @@ TEST(PactClassifier, DefaultIsTheOneVsOneRbfSvmOfThePaper) {
   EXPECT_DOUBLE_EQ(svm.C, 8.0);
   EXPECT_EQ(svm.scaling, classifiers::FeatureScaling::unit_range);
   EXPECT_EQ(svm.multiclass.strategy, MulticlassStrategy::one_vs_one);
+  EXPECT_TRUE(svm.probability);  // LIBSVM -b 1, as the paper
   // Bag of words keeps its HIK SVM.
   EXPECT_EQ(classifiers::kind_of(default_classifier(EncoderKind::bow)), classifiers::ClassifierKind::hik_svm);
 

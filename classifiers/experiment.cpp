@@ -105,8 +105,27 @@ struct SplitFeatures {
   std::map<std::string, double> seconds;
 };
 
-SplitFeatures compute_features(const LoadedImages& images, const std::vector<std::size_t>& train,
-                               const TrainParams& params, std::uint64_t split_seed, Progress& progress) {
+// The PACT block caches of `configs`, one per pyramid depth (with the Sobel
+// channel and the mirror images when any configuration of that depth needs them).
+std::map<int, PactBlockCache> pact_block_caches(const LoadedImages& images, const std::vector<ExperimentConfig>& configs,
+                                                Progress& progress) {
+  std::map<int, std::pair<bool, bool>> needs;  // levels -> (sobel, mirrored)
+  for (const auto& c : configs) {
+    if (c.params.encoder != EncoderKind::pact) continue;
+    auto& [sobel, mirrored] = needs[c.params.pact.levels];
+    sobel = sobel || c.params.pact.sobel;
+    mirrored = mirrored || c.params.mirror_training;
+  }
+  std::map<int, PactBlockCache> caches;
+  for (const auto& [levels, need] : needs) {
+    caches.emplace(levels, pact_block_cache(images, levels, need.first, need.second, progress));
+  }
+  return caches;
+}
+
+SplitFeatures compute_features(const LoadedImages& images, const std::map<int, PactBlockCache>& pact_caches,
+                               const std::vector<std::size_t>& train, const TrainParams& params,
+                               std::uint64_t split_seed, Progress& progress) {
   SplitFeatures f;
   f.row_of.assign(images.data.images.size(), 0);
   auto t = std::chrono::steady_clock::now();
@@ -125,7 +144,8 @@ SplitFeatures compute_features(const LoadedImages& images, const std::vector<std
     if (params.mirror_training) f.X_mirrored = mirrored_bow_features(encoder, images, train, progress);
     f.seconds["encode"] = seconds_since(t);
   } else {
-    const core::SpatialPact pact = train_pact_on(images, train, params.pact, progress);
+    const PactBlockCache& cache = pact_caches.at(params.pact.levels);
+    const core::SpatialPact pact = train_pact_on(cache, images, train, params.pact, progress);
     f.seconds["pca"] = seconds_since(t);
     t = std::chrono::steady_clock::now();
     std::vector<std::size_t> all;
@@ -134,8 +154,8 @@ SplitFeatures compute_features(const LoadedImages& images, const std::vector<std
       f.row_of[i] = all.size();
       all.push_back(i);
     }
-    f.X = pact_features(pact, images, all, progress);
-    if (params.mirror_training) f.X_mirrored = mirrored_pact_features(pact, images, train, progress);
+    f.X = pact_features(pact, cache, all, false, progress);
+    if (params.mirror_training) f.X_mirrored = pact_features(pact, cache, train, true, progress);
     f.seconds["encode"] = seconds_since(t);
   }
   if (params.mirror_training) {
@@ -232,6 +252,9 @@ ExperimentResult run_experiment(const LoadedImages& images, const std::vector<Ex
     }
     result.configs.push_back(std::move(r));
   }
+  const auto t_blocks = std::chrono::steady_clock::now();
+  const std::map<int, PactBlockCache> pact_caches = pact_block_caches(images, configs, progress);
+  if (!pact_caches.empty()) result.stage_seconds["pact blocks"] = seconds_since(t_blocks);
   for (int s = 0; s < params.splits; ++s) {
     const std::uint64_t seed = core::derive_seed(params.seed, static_cast<std::uint64_t>(s));
     result.split_seeds.push_back(seed);
@@ -247,7 +270,8 @@ ExperimentResult run_experiment(const LoadedImages& images, const std::vector<Ex
       const std::string key = encoder_key(config.params);
       auto& shared = features[key];
       if (!shared) {
-        shared = std::make_shared<const SplitFeatures>(compute_features(images, train, config.params, seed, progress));
+        shared = std::make_shared<const SplitFeatures>(
+            compute_features(images, pact_caches, train, config.params, seed, progress));
         sr.stage_seconds = shared->seconds;
       }
       // Labels of this configuration. Indoor/outdoor leaves `industrial` out,

@@ -68,80 +68,143 @@ int SpatialPact::dimension_for(const PactParams& params) {
 
 int SpatialPact::block_count() const { return pyramid_block_count(params_.levels); }
 
-SpatialPact SpatialPact::train(const std::vector<cv::Mat1b>& images, const PactParams& params, Progress& progress) {
-  params.validate();
-  if (images.empty()) throw std::invalid_argument("SpatialPact::train: no training images");
-  for (std::size_t i = 0; i < images.size(); ++i) check_image(images[i], params.levels, "SpatialPact::train", i);
+namespace {
 
+// Sums the blocks' second moments over `count` images, blocks_of(i, scratch)
+// giving image i's blocks (computed into scratch, or cached), with a fixed
+// reduction tree.
+template <class BlocksOf>
+Moments sum_moments(std::size_t count, bool sobel, BlocksOf blocks_of, Progress& progress) {
   const Eigen::Index d = kPactBins;
   Moments identity;
   identity.gray = Eigen::MatrixXd::Zero(d, d);
-  if (params.sobel) identity.sobel = Eigen::MatrixXd::Zero(d, d);
+  if (sobel) identity.sobel = Eigen::MatrixXd::Zero(d, d);
+  ProgressTask task(progress, "PACT: PCA moments", count);
+  return tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<std::size_t>(0, count, kMomentGrain), identity,
+      [&](const tbb::blocked_range<std::size_t>& r, Moments acc) {
+        PactImageBlocks scratch;
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          const PactImageBlocks& blocks = blocks_of(i, scratch);
+          add_moments(blocks.gray, acc.gray);
+          if (sobel) add_moments(blocks.sobel, acc.sobel);
+          task.advance();
+        }
+        return acc;
+      },
+      [](Moments a, const Moments& b) {
+        a.gray += b.gray;
+        if (b.sobel.size() != 0) a.sobel += b.sobel;
+        return a;
+      });
+}
 
-  Moments total;
-  {
-    ProgressTask task(progress, "PACT: PCA moments", images.size());
-    total = tbb::parallel_deterministic_reduce(
-        tbb::blocked_range<std::size_t>(0, images.size(), kMomentGrain), identity,
-        [&](const tbb::blocked_range<std::size_t>& r, Moments acc) {
-          PactBlocks blocks;
-          for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            pact_blocks(images[i], params.levels, blocks);
-            add_moments(blocks, acc.gray);
-            if (params.sobel) {
-              pact_blocks(sobel_magnitude(images[i]), params.levels, blocks);
-              add_moments(blocks, acc.sobel);
-            }
-            task.advance();
-          }
-          return acc;
-        },
-        [](Moments a, const Moments& b) {
-          a.gray += b.gray;
-          if (b.sobel.size() != 0) a.sobel += b.sobel;
-          return a;
-        });
-  }
+}  // namespace
 
+PactImageBlocks pact_image_blocks(const cv::Mat1b& gray, int levels, bool sobel) {
+  PactImageBlocks blocks;
+  pact_blocks(gray, levels, blocks.gray);
+  if (sobel) pact_blocks(sobel_magnitude(gray), levels, blocks.sobel);
+  return blocks;
+}
+
+SpatialPact SpatialPact::fit(const Eigen::MatrixXd& gray_moments, const Eigen::MatrixXd& sobel_moments,
+                             const PactParams& params, Progress& progress) {
   SpatialPact pact;
   pact.params_ = params;
-  pact.basis_ = PcaBasis::fit(total.gray, params.components);
+  pact.basis_ = PcaBasis::fit(gray_moments, params.components);
   std::string summary = "PACT basis: " + std::to_string(params.components) + " components keep " +
                         percent(pact.basis_.eigenvalues().sum(), pact.basis_.total_energy()) +
                         " of the block energy";
   if (params.sobel) {
-    pact.sobel_basis_ = PcaBasis::fit(total.sobel, params.components);
+    pact.sobel_basis_ = PcaBasis::fit(sobel_moments, params.components);
     summary += " (Sobel: " + percent(pact.sobel_basis_.eigenvalues().sum(), pact.sobel_basis_.total_energy()) + ")";
   }
   progress.note(summary);
   return pact;
 }
 
-void SpatialPact::describe_channel(const cv::Mat1b& image, const PcaBasis& basis, float* out,
-                                   PactBlocks& scratch) const {
-  pact_blocks(image, params_.levels, scratch);
+SpatialPact SpatialPact::train(const std::vector<cv::Mat1b>& images, const PactParams& params, Progress& progress) {
+  params.validate();
+  if (images.empty()) throw std::invalid_argument("SpatialPact::train: no training images");
+  for (std::size_t i = 0; i < images.size(); ++i) check_image(images[i], params.levels, "SpatialPact::train", i);
+  const auto blocks_of = [&](std::size_t i, PactImageBlocks& scratch) -> const PactImageBlocks& {
+    pact_blocks(images[i], params.levels, scratch.gray);
+    if (params.sobel) pact_blocks(sobel_magnitude(images[i]), params.levels, scratch.sobel);
+    return scratch;
+  };
+  const Moments total = sum_moments(images.size(), params.sobel, blocks_of, progress);
+  return fit(total.gray, total.sobel, params, progress);
+}
+
+SpatialPact SpatialPact::train_from_blocks(const std::vector<const PactImageBlocks*>& blocks, const PactParams& params,
+                                           Progress& progress) {
+  params.validate();
+  if (blocks.empty()) throw std::invalid_argument("SpatialPact::train_from_blocks: no training images");
+  SpatialPact shape;
+  shape.params_ = params;
+  for (const PactImageBlocks* b : blocks) shape.check_blocks(*b, "SpatialPact::train_from_blocks");
+  const auto blocks_of = [&](std::size_t i, PactImageBlocks&) -> const PactImageBlocks& { return *blocks[i]; };
+  const Moments total = sum_moments(blocks.size(), params.sobel, blocks_of, progress);
+  return fit(total.gray, total.sobel, params, progress);
+}
+
+void SpatialPact::check_blocks(const PactImageBlocks& blocks, const char* where) const {
+  const int count = pyramid_block_count(params_.levels);
+  const auto fits = [count](const PactBlocks& b) {
+    return b.count == count && b.centrist.size() == static_cast<std::size_t>(count) * kPactBins &&
+           b.mean.size() == static_cast<std::size_t>(count) && b.stddev.size() == static_cast<std::size_t>(count);
+  };
+  if (!fits(blocks.gray) || (params_.sobel && !fits(blocks.sobel))) {
+    throw std::invalid_argument(std::string(where) + ": blocks of another pyramid (" + std::to_string(blocks.gray.count) +
+                                " blocks" + (params_.sobel && blocks.sobel.count == 0 ? ", no Sobel channel" : "") +
+                                ") for L = " + std::to_string(params_.levels) + " (" + std::to_string(count) +
+                                " blocks)" + (params_.sobel ? " with Sobel" : ""));
+  }
+}
+
+void SpatialPact::project_channel(const PactBlocks& blocks, const PcaBasis& basis, float* out) const {
   const int c = params_.components;
   const int stride = block_dimension();
-  const Eigen::Map<const RowMatrixF> x(scratch.centrist.data(), scratch.count, kPactBins);
-  Eigen::Map<RowMatrixF, 0, Eigen::OuterStride<>> coords(out, scratch.count, c, Eigen::OuterStride<>(stride));
+  const Eigen::Map<const RowMatrixF> x(blocks.centrist.data(), blocks.count, kPactBins);
+  Eigen::Map<RowMatrixF, 0, Eigen::OuterStride<>> coords(out, blocks.count, c, Eigen::OuterStride<>(stride));
   coords.noalias() = x * basis.basis().transpose();
   if (params_.block_stats) {
-    for (int b = 0; b < scratch.count; ++b) {
-      out[static_cast<std::size_t>(b) * stride + c] = scratch.mean[static_cast<std::size_t>(b)];
-      out[static_cast<std::size_t>(b) * stride + c + 1] = scratch.stddev[static_cast<std::size_t>(b)];
+    for (int b = 0; b < blocks.count; ++b) {
+      out[static_cast<std::size_t>(b) * stride + c] = blocks.mean[static_cast<std::size_t>(b)];
+      out[static_cast<std::size_t>(b) * stride + c + 1] = blocks.stddev[static_cast<std::size_t>(b)];
     }
   }
+}
+
+void SpatialPact::describe(const PactImageBlocks& blocks, float* out) const {
+  if (!trained()) throw std::invalid_argument("SpatialPact::describe: the encoder is not trained");
+  check_blocks(blocks, "SpatialPact::describe");
+  project_channel(blocks.gray, basis_, out);
+  if (params_.sobel) {
+    const std::size_t half = static_cast<std::size_t>(block_count()) * block_dimension();
+    project_channel(blocks.sobel, sobel_basis_, out + half);
+  }
+}
+
+RowMatrixF SpatialPact::describe_all_blocks(const std::vector<const PactImageBlocks*>& blocks, Progress& progress) const {
+  if (!trained()) throw std::invalid_argument("SpatialPact::describe_all_blocks: the encoder is not trained");
+  for (const PactImageBlocks* b : blocks) check_blocks(*b, "SpatialPact::describe_all_blocks");
+  RowMatrixF features(static_cast<Eigen::Index>(blocks.size()), dimension());
+  ProgressTask task(progress, "PACT: projecting blocks", blocks.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      describe(*blocks[i], features.row(static_cast<Eigen::Index>(i)).data());
+      task.advance();
+    }
+  });
+  return features;
 }
 
 void SpatialPact::describe(const cv::Mat1b& gray, float* out) const {
   if (!trained()) throw std::invalid_argument("SpatialPact::describe: the encoder is not trained");
   if (gray.empty()) throw std::invalid_argument("SpatialPact::describe: empty image");
-  PactBlocks scratch;
-  describe_channel(gray, basis_, out, scratch);
-  if (params_.sobel) {
-    const std::size_t half = static_cast<std::size_t>(block_count()) * block_dimension();
-    describe_channel(sobel_magnitude(gray), sobel_basis_, out + half, scratch);
-  }
+  describe(pact_image_blocks(gray, params_.levels, params_.sobel), out);
 }
 
 std::vector<float> SpatialPact::describe(const cv::Mat1b& gray) const {

@@ -88,6 +88,20 @@ struct PactParams {
   }
 };
 
+/// Everything describe() computes from the pixels before the PCA
+/// projection, for every channel: the blocks of the image and, with the
+/// Sobel variant, of its Sobel image. An experiment computes them once per
+/// image and refits the PCA on each split's training images without going
+/// back to the pixels (about 32 KB per channel per image for L = 2).
+struct PactImageBlocks {
+  PactBlocks gray;
+  PactBlocks sobel;  ///< count 0 when made without the Sobel channel
+};
+
+/// @throws std::invalid_argument for an empty image or one smaller than
+///         pact_min_image_side(levels).
+PactImageBlocks pact_image_blocks(const cv::Mat1b& gray, int levels, bool sobel);
+
 class SpatialPact {
  public:
   /// An untrained encoder (what load fills); describe and save throw on it.
@@ -99,6 +113,13 @@ class SpatialPact {
   ///         Cancelled from `progress` propagates.
   static SpatialPact train(const std::vector<cv::Mat1b>& images, const PactParams& params,
                            Progress& progress = no_progress());
+
+  /// The same from precomputed blocks (pact_image_blocks with params.levels,
+  /// and the Sobel channel when params.sobel): the same basis as train() on
+  /// the images they came from.
+  /// @throws std::invalid_argument for no blocks or blocks of another shape.
+  static SpatialPact train_from_blocks(const std::vector<const PactImageBlocks*>& blocks, const PactParams& params,
+                                       Progress& progress = no_progress());
 
   /// Feature length for `params` (1302 for the defaults).
   static int dimension_for(const PactParams& params);
@@ -126,6 +147,13 @@ class SpatialPact {
   /// @throws std::invalid_argument as describe, naming the image index.
   RowMatrixF describe_all(const std::vector<cv::Mat1b>& images, Progress& progress = no_progress()) const;
 
+  /// describe() from precomputed blocks (see train): the same features.
+  /// @throws std::invalid_argument for blocks of another shape.
+  void describe(const PactImageBlocks& blocks, float* out) const;
+  /// One row per entry of `blocks`, in parallel.
+  RowMatrixF describe_all_blocks(const std::vector<const PactImageBlocks*>& blocks,
+                                 Progress& progress = no_progress()) const;
+
   /// save_object under kPactKind (atomic write).
   /// @throws std::invalid_argument when untrained; InputError when the file cannot be written.
   void save(const std::filesystem::path& file, ArchiveFormat archive = ArchiveFormat::binary) const;
@@ -137,7 +165,11 @@ class SpatialPact {
 
  private:
   void check_loaded() const;
-  void describe_channel(const cv::Mat1b& image, const PcaBasis& basis, float* out, PactBlocks& scratch) const;
+  /// The bases from the summed second moments of the blocks (sobel: 0 x 0 without Sobel).
+  static SpatialPact fit(const Eigen::MatrixXd& gray_moments, const Eigen::MatrixXd& sobel_moments,
+                         const PactParams& params, Progress& progress);
+  void project_channel(const PactBlocks& blocks, const PcaBasis& basis, float* out) const;
+  void check_blocks(const PactImageBlocks& blocks, const char* where) const;
 
   PactParams params_;
   PcaBasis basis_;

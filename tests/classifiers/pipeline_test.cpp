@@ -277,6 +277,26 @@ TEST_F(TrainModel, MirrorTrainingWithoutMirrorDescriptorsIsAnInvalidArgument) {
   EXPECT_FALSE(load_options_for(pact_params(3)).descriptors);
 }
 
+// The experiment's block cache gives the features computed from the pixels.
+TEST_F(TrainModel, PactBlockCacheGivesThePixelFeatures) {
+  const auto train = core::random_split(*data_, 4, 3).train;
+  const PactBlockCache cache = pact_block_cache(*loaded_, 2, true, true);
+  for (const bool sobel : {false, true}) {
+    core::PactParams p;
+    p.sobel = sobel;
+    const core::SpatialPact pact = train_pact_on(*loaded_, train, p);
+    EXPECT_EQ(core::serialize_to_string(train_pact_on(cache, *loaded_, train, p)), core::serialize_to_string(pact));
+    EXPECT_EQ(pact_features(pact, cache, train, false), pact_features(pact, *loaded_, train));
+    EXPECT_EQ(pact_features(pact, cache, train, true), mirrored_pact_features(pact, *loaded_, train));
+  }
+  const PactBlockCache plain = pact_block_cache(*loaded_, 2, false, false);
+  core::PactParams with_sobel;
+  with_sobel.sobel = true;
+  EXPECT_THROW(train_pact_on(plain, *loaded_, train, with_sobel), std::invalid_argument);
+  const core::SpatialPact pact = train_pact_on(plain, *loaded_, train, core::PactParams{});
+  EXPECT_THROW(pact_features(pact, plain, train, true), std::invalid_argument);
+}
+
 TEST_F(TrainModel, TooFewPatchesForTheCodebookIsAnInvalidArgument) {
   codebook::CodebookTrainingParams p;
   p.kmeans.k = 100000;

@@ -174,6 +174,42 @@ TEST(SpatialPact, SaveLoadRoundTripIsByteAndBitIdentical) {
   EXPECT_THROW(SpatialPact::load(dir / "missing"), ModelFileError);
 }
 
+// Blocks computed once (as an experiment caches them over splits) give the
+// same basis and the same features as training and describing from pixels.
+TEST(SpatialPact, PrecomputedBlocksGiveTheSameBasisAndFeatures) {
+  const std::vector<cv::Mat1b> images = synthetic_images(5, 110, 125, 4);
+  for (const bool sobel : {false, true}) {
+    for (const int levels : {0, 2}) {
+      PactParams p;
+      p.sobel = sobel;
+      p.levels = levels;
+      std::vector<PactImageBlocks> blocks;
+      for (const cv::Mat1b& image : training_images()) blocks.push_back(pact_image_blocks(image, levels, sobel));
+      std::vector<const PactImageBlocks*> pointers;
+      for (const auto& b : blocks) pointers.push_back(&b);
+      const SpatialPact from_pixels = SpatialPact::train(training_images(), p);
+      const SpatialPact from_blocks = SpatialPact::train_from_blocks(pointers, p);
+      EXPECT_EQ(serialize_to_string(from_blocks), serialize_to_string(from_pixels)) << "sobel " << sobel << " L " << levels;
+      std::vector<PactImageBlocks> test_blocks;
+      for (const cv::Mat1b& image : images) test_blocks.push_back(pact_image_blocks(image, levels, sobel));
+      std::vector<const PactImageBlocks*> test_pointers;
+      for (const auto& b : test_blocks) test_pointers.push_back(&b);
+      EXPECT_EQ(from_pixels.describe_all_blocks(test_pointers), from_pixels.describe_all(images));
+    }
+  }
+  // Blocks of another depth, or without the Sobel channel the encoder needs.
+  PactParams with_sobel;
+  with_sobel.sobel = true;
+  const SpatialPact pact = SpatialPact::train(training_images(), with_sobel);
+  const PactImageBlocks plain = pact_image_blocks(images[0], 2, false);
+  const PactImageBlocks shallow = pact_image_blocks(images[0], 1, true);
+  std::vector<float> out(static_cast<std::size_t>(pact.dimension()));
+  EXPECT_THROW(pact.describe(plain, out.data()), std::invalid_argument);
+  EXPECT_THROW(pact.describe(shallow, out.data()), std::invalid_argument);
+  EXPECT_THROW(SpatialPact::train_from_blocks({&plain}, with_sobel), std::invalid_argument);
+  EXPECT_THROW(SpatialPact::train_from_blocks({}, with_sobel), std::invalid_argument);
+}
+
 TEST(SpatialPact, UntrainedEncoderCannotBeSavedOrUsed) {
   testing::ScratchDir dir("spatial-pact-untrained");
   const SpatialPact empty;

@@ -29,14 +29,18 @@ void BowEncoder::encode_words(const std::vector<int>& words, const std::vector<c
   normalize_pyramid(out, codebook_.size(), params_);
 }
 
-void BowEncoder::encode(const core::DenseDescriptors& d, float* out, std::vector<int>& words) const {
-  if (d.count() == 0) throw std::invalid_argument("BowEncoder::encode: descriptors without patches");
-  if (d.patch_size != codebook_.dense_params().patch_size) {
-    throw std::invalid_argument("BowEncoder::encode: descriptors of " + std::to_string(d.patch_size) + "x" +
-                                std::to_string(d.patch_size) + " patches, but the codebook was trained on " +
+void BowEncoder::check_patch_size(int patch_size) const {
+  if (patch_size != codebook_.dense_params().patch_size) {
+    throw std::invalid_argument("BowEncoder::encode: descriptors of " + std::to_string(patch_size) + "x" +
+                                std::to_string(patch_size) + " patches, but the codebook was trained on " +
                                 std::to_string(codebook_.dense_params().patch_size) + "x" +
                                 std::to_string(codebook_.dense_params().patch_size) + " patches");
   }
+}
+
+void BowEncoder::encode(const core::DenseDescriptors& d, float* out, std::vector<int>& words) const {
+  if (d.count() == 0) throw std::invalid_argument("BowEncoder::encode: descriptors without patches");
+  check_patch_size(d.patch_size);
   codebook_.assign(d, words, assign_);
   encode_words(words, d.centres, d.image_width, d.image_height, out);
 }
@@ -70,8 +74,12 @@ RowMatrixXf BowEncoder::encode_images(const PackedDescriptors& set, const std::v
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, images.size()), [&](const tbb::blocked_range<std::size_t>& r) {
     Scratch& s = scratch.local();
     for (std::size_t row = r.begin(); row != r.end(); ++row) {
-      set.unpack(images[row], s.descriptors);
-      encode(s.descriptors, out.row(static_cast<Eigen::Index>(row)).data(), s.words);
+      // Words straight from the sparse entries; the geometry for the pyramid.
+      set.unpack_geometry(images[row], s.descriptors);
+      check_patch_size(s.descriptors.patch_size);
+      codebook_.assign_packed(set, images[row], s.words, assign_);
+      encode_words(s.words, s.descriptors.centres, s.descriptors.image_width, s.descriptors.image_height,
+                   out.row(static_cast<Eigen::Index>(row)).data());
     }
     task.advance(r.size());
   });

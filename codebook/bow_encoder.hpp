@@ -75,6 +75,8 @@ class BowEncoder {
                             Progress& progress = no_progress()) const;
 
  private:
+  /// @throws std::invalid_argument unless patch_size is the codebook's.
+  void check_patch_size(int patch_size) const;
   Codebook codebook_;
   BowParams params_;
   AssignOptions assign_;

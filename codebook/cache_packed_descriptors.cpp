@@ -133,7 +133,7 @@ const PackedImageInfo& PackedDescriptors::image(std::size_t i) const {
   return images_[i];
 }
 
-void PackedDescriptors::unpack(std::size_t image_index, core::DenseDescriptors& out) const {
+void PackedDescriptors::unpack_geometry(std::size_t image_index, core::DenseDescriptors& out) const {
   const PackedImageInfo& info = image(image_index);
   out.image_width = info.image_width;
   out.image_height = info.image_height;
@@ -141,7 +141,7 @@ void PackedDescriptors::unpack(std::size_t image_index, core::DenseDescriptors& 
   out.grid_rows = info.grid_rows;
   out.patch_size = info.patch_size;
   const std::size_t n = info.patch_count;
-  out.histograms.assign(n * core::kCentristBins, 0);
+  out.histograms.clear();
   out.centres.resize(n);
   for (int r = 0; r < info.grid_rows; ++r)
     for (int c = 0; c < info.grid_cols; ++c)
@@ -149,6 +149,13 @@ void PackedDescriptors::unpack(std::size_t image_index, core::DenseDescriptors& 
           grid_centre(info, r, c);
   const auto v_begin = variances_.begin() + static_cast<std::ptrdiff_t>(info.first_patch);
   out.variances.assign(v_begin, v_begin + static_cast<std::ptrdiff_t>(n));
+}
+
+void PackedDescriptors::unpack(std::size_t image_index, core::DenseDescriptors& out) const {
+  unpack_geometry(image_index, out);
+  const PackedImageInfo& info = image(image_index);
+  const std::size_t n = info.patch_count;
+  out.histograms.assign(n * core::kCentristBins, 0);
   const std::uint16_t* e = entries_.data() + info.first_entry;
   const std::uint8_t* nnz = nnz_minus_one_.data() + info.first_patch;
   std::uint16_t* row = out.histograms.data();

@@ -73,6 +73,9 @@ class PackedDescriptors {
   /// @throws std::out_of_range
   void unpack(std::size_t image, core::DenseDescriptors& out) const;
   core::DenseDescriptors unpack(std::size_t image) const;
+  /// unpack without the histograms (left empty): sizes, centres, variances.
+  /// @throws std::out_of_range
+  void unpack_geometry(std::size_t image, core::DenseDescriptors& out) const;
 
   /// Bytes held by the buffers (capacity, not size).
   std::size_t memory_bytes() const noexcept;

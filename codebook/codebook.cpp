@@ -384,6 +384,32 @@ void Codebook::assign_histograms(const std::uint16_t* rows, std::size_t n, std::
   for_blocks(n, [&](std::size_t begin, std::size_t end) { assign_block(e, options, begin, end, patch, words.data()); });
 }
 
+void Codebook::assign_packed(const PackedDescriptors& set, std::size_t image, std::vector<int>& words,
+                             const AssignOptions& options) const {
+  options.validate();
+  const auto& e = engine();
+  const PackedImageInfo& info = set.image(image);
+  const std::size_t n = info.patch_count;
+  words.resize(n);
+  const std::uint8_t* nnz = set.nnz_minus_one().data() + info.first_patch;
+  const float* variances = set.variances().data() + info.first_patch;
+  std::vector<std::size_t> first(n + 1, info.first_entry);
+  for (std::size_t p = 0; p < n; ++p) first[p + 1] = first[p] + nnz[p] + 1u;
+  const std::uint16_t* entries = set.entries().data();
+  const PatchParams& pp = patch_params_;
+  const PatchValueTable table(pp, static_cast<std::uint32_t>(info.patch_size * info.patch_size));
+  auto patch = [&](std::size_t i, std::uint8_t* b, std::uint16_t* v) {
+    const auto z = static_cast<int>(first[i + 1] - first[i]);
+    const std::uint16_t* entry = entries + first[i];
+    for (int t = 0; t < z; ++t) {
+      b[t] = static_cast<std::uint8_t>(entry[t] & 0xFFu);
+      v[t] = static_cast<std::uint16_t>((entry[t] >> 8) + 1u);
+    }
+    return preprocess_sparse_patch(b, v, z, variances[i], pp, table);
+  };
+  for_blocks(n, [&](std::size_t begin, std::size_t end) { assign_block(e, options, begin, end, patch, words.data()); });
+}
+
 void Codebook::assign(const PatchSet& patches, std::vector<int>& words, const AssignOptions& options) const {
   options.validate();
   const auto& e = engine();

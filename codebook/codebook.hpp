@@ -46,6 +46,7 @@
 
 #include <boost/serialization/version.hpp>
 
+#include "codebook/cache_packed_descriptors.hpp"
 #include "codebook/patch_set.hpp"
 #include "core/dense_grid.hpp"
 #include "core/model_file.hpp"
@@ -151,6 +152,13 @@ class Codebook {
   /// null: then only all-zero rows are left out.
   void assign_histograms(const std::uint16_t* rows, std::size_t n, std::vector<int>& words,
                          const float* variances = nullptr, const AssignOptions& options = {}) const;
+
+  /// Same for the patches of image `image` of a packed set, read from its
+  /// sparse entries (no dense 256-bin detour): the words of
+  /// assign(set.unpack(image)).
+  /// @throws std::out_of_range for a bad image index.
+  void assign_packed(const PackedDescriptors& set, std::size_t image, std::vector<int>& words,
+                     const AssignOptions& options = {}) const;
 
   /// Same for already preprocessed patches (no patch is left out).
   void assign(const PatchSet& patches, std::vector<int>& words, const AssignOptions& options = {}) const;

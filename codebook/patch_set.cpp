@@ -97,11 +97,12 @@ PatchValueTable::PatchValueTable(const PatchParams& params, std::uint32_t sum) :
   for (std::uint32_t h = 1; h <= 256; ++h) value_[h] = sum > 0 ? normalised_value(h, sum, params) : 0;
 }
 
-int preprocess_patch(const std::uint16_t* raw, float variance, const PatchParams& params, std::uint8_t* bins,
-                     std::uint16_t* values, const PatchValueTable& table) {
-  std::uint32_t sum = 0;
-  const int m = nonzero_bins(raw, variance, params, bins, values, sum);
-  if (m < 0 || params.normalization == PatchNormalization::none) return m;
+namespace {
+
+// The normalisation of m non-zero counts summing to `sum`, in place.
+int normalise_counts(std::uint8_t* bins, std::uint16_t* values, int m, std::uint32_t sum, const PatchParams& params,
+                     const PatchValueTable& table) {
+  if (params.normalization == PatchNormalization::none) return m;
   if (sum != table.sum()) {
     for (int t = 0; t < m; ++t) values[t] = normalised_value(values[t], sum, params);
   } else {
@@ -109,6 +110,25 @@ int preprocess_patch(const std::uint16_t* raw, float variance, const PatchParams
     for (int t = 0; t < m; ++t) values[t] = values[t] <= 256 ? table[values[t]] : normalised_value(values[t], sum, params);
   }
   return drop_zero_values(bins, values, m);
+}
+
+}  // namespace
+
+int preprocess_patch(const std::uint16_t* raw, float variance, const PatchParams& params, std::uint8_t* bins,
+                     std::uint16_t* values, const PatchValueTable& table) {
+  std::uint32_t sum = 0;
+  const int m = nonzero_bins(raw, variance, params, bins, values, sum);
+  if (m < 0) return m;
+  return normalise_counts(bins, values, m, sum, params, table);
+}
+
+int preprocess_sparse_patch(std::uint8_t* bins, std::uint16_t* values, int nnz, float variance,
+                            const PatchParams& params, const PatchValueTable& table) {
+  if (variance >= 0.0f && variance < params.min_variance) return -1;
+  std::uint32_t sum = 0;
+  for (int t = 0; t < nnz; ++t) sum += values[t];
+  if (sum == 0) return -1;
+  return normalise_counts(bins, values, nnz, sum, params, table);
 }
 
 std::uint32_t PatchSet::row_sum(std::size_t i) const noexcept {

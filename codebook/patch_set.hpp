@@ -79,6 +79,12 @@ class PatchValueTable {
   std::uint16_t value_[257];
 };
 
+/// preprocess_patch of a patch given by its non-zero counts (bins ascending,
+/// nnz of them), in place: the same bins and values as preprocess_patch of
+/// the dense histogram, without scanning its 256 bins.
+int preprocess_sparse_patch(std::uint8_t* bins, std::uint16_t* values, int nnz, float variance,
+                            const PatchParams& params, const PatchValueTable& table);
+
 /// preprocess_patch, with the values of patches that sum to table.sum() looked
 /// up in `table` (made with the same params); others are computed.
 int preprocess_patch(const std::uint16_t* raw, float variance, const PatchParams& params, std::uint8_t* bins,

@@ -1,4 +1,6 @@
 // The `centrist` command-line program.
+#include <malloc.h>
+
 #include <cstdio>
 #include <exception>
 
@@ -11,6 +13,13 @@
 
 int main(int argc, char** argv) {
   using namespace centrist::tools;
+  // Keep freed large blocks in the heap for reuse. By default glibc returns
+  // every block above a few MB to the kernel (mmap / munmap), so each
+  // split's Gram, kernel and feature matrices were page-faulted in afresh:
+  // a quarter of a PACT experiment's time was the kernel zeroing pages
+  // (perf). The resident peak does not grow: the blocks are reused.
+  mallopt(M_MMAP_THRESHOLD, 512 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1024 << 20);
   CLI::App app{"centrist: scene classification with the CENTRIST descriptor (Wu & Rehg)", "centrist"};
   app.set_version_flag("--version", std::string("centrist ") + CENTRIST_VERSION_STRING);
   app.require_subcommand(1);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "codebook/cache_packed_descriptors.hpp"
 #include "codebook/kmeans.hpp"
 #include "codebook_test_data.hpp"
 #include "core/dense_grid.hpp"
@@ -196,6 +197,17 @@ TEST_P(CodebookBothKernels, AssignsDescriptorsAndLeavesOutFlatPatches) {
   EXPECT_EQ(again, words);
   cb.assign_histograms(d.histograms.data(), d.count(), again);
   for (int w : again) EXPECT_GE(w, 0);
+  // From a packed set's sparse entries: the same words, image by image.
+  PackedDescriptors set;
+  set.append(core::dense_centrist(centrist::testing::synthetic_scene(1, 70, 90, 8)));
+  set.append(d);
+  cb.assign_packed(set, 1, again);
+  EXPECT_EQ(again, words);
+  std::vector<int> first;
+  cb.assign(set.unpack(0), first);
+  cb.assign_packed(set, 0, again);
+  EXPECT_EQ(again, first);
+  EXPECT_THROW(cb.assign_packed(set, 2, again), std::out_of_range);
 }
 
 TEST_P(CodebookBothKernels, EuclideanDistancesMatchExplicitCentres) {

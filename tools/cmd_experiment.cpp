@@ -40,15 +40,19 @@ struct ExperimentOptions {
   std::string C;  // every SVM's C: a number or auto (cross-validation)
   int cv_folds = 5;
   std::string svm_probability;  // --svm-probability on|off: the kernel SVM configurations
+  double kmeans_tolerance = -1;  // < 0: the library default
+  bool mirror = true;            // --no-mirror: train on the originals only
   CommonOptions common;
 };
 
 void apply_overrides(const ExperimentOptions& o, std::vector<ExperimentConfig>& configs) {
   for (auto& c : configs) apply_svm_probability(c.params, o.svm_probability, false);
+  for (auto& c : configs) c.params.mirror_training = o.mirror;
   for (auto& c : configs) {
     if (c.params.encoder != EncoderKind::bow) continue;
     auto& p = c.params;
     if (o.words > 0) p.codebook.kmeans.k = o.words;
+    if (o.kmeans_tolerance >= 0) p.codebook.kmeans.tolerance = o.kmeans_tolerance;
     if (o.sample > 0) p.codebook.sample.fraction = o.sample;
     if (!o.patch_norm.empty()) p.codebook.sample.patch.normalization = codebook::patch_normalization_from_string(o.patch_norm);
     if (o.patch_scale > 0) p.codebook.sample.patch.scale = o.patch_scale;
@@ -134,14 +138,20 @@ nlohmann::json report_json(const ExperimentResult& r, const ExperimentOptions& o
       cj["settings"]["pyramid_levels"] = p.bow.levels;
       cj["settings"]["pyramid_normalization"] = to_string(p.bow.normalization);
       cj["settings"]["level_weighting"] = to_string(p.bow.weighting);
+      cj["settings"]["kmeans_tolerance"] = p.codebook.kmeans.tolerance;
     } else {
       cj["settings"]["levels"] = p.pact.levels;
       cj["settings"]["components"] = p.pact.components;
       cj["settings"]["sobel"] = p.pact.sobel;
       cj["settings"]["block_stats"] = p.pact.block_stats;
     }
+    cj["settings"]["mirror_training"] = p.mirror_training;
     const classifiers::ClassifierParams classifier = p.classifier_params();
     cj["settings"]["classifier"] = to_string(classifiers::kind_of(classifier));
+    if (const auto* svm = std::get_if<classifiers::KernelSvmParams>(&classifier)) {
+      cj["settings"]["multiclass"] = to_string(svm->multiclass.strategy);
+      cj["settings"]["probability_output"] = svm->probability;
+    }
     if (p.auto_C) {
       cj["settings"]["C"] = "auto";
       cj["settings"]["cv_folds"] = p.cv.folds;
@@ -304,6 +314,11 @@ void add_experiment_command(CLI::App& app) {
       ->check(c_value_validator());
   cmd->add_option("--cv-folds", o->cv_folds, "folds of the cross-validation of --C auto")->check(CLI::Range(2, 100))->capture_default_str();
   add_svm_probability_option(*cmd, o->svm_probability);
+  cmd->add_option("--kmeans-tolerance", o->kmeans_tolerance,
+                  "override: stop k-means when the objective decreases by less than this fraction (bow)")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_flag("--mirror,!--no-mirror", o->mirror,
+                "also train every classifier on the left-right mirror images of the training images (default on)");
   add_common_options(*cmd, o->common);
   cmd->callback([o] {
     const int code = run_experiment_command(*o);

@@ -11,6 +11,9 @@ void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
   c.add_option("--encoder", o.encoder, "bow (bag of visual words) or pact (spatial PACT)")
       ->check(CLI::IsMember({"bow", "pact"}))->capture_default_str();
   c.add_option("--words,-k", o.words, "codebook size K (bow)")->check(CLI::Range(2, 100000))->capture_default_str();
+  c.add_option("--kmeans-tolerance", o.kmeans_tolerance,
+               "bow: stop k-means when the objective decreases by less than this fraction (default 1e-3)")
+      ->check(CLI::Range(0.0, 1.0));
   c.add_option("--kernel", o.kernel, "codebook k-means space: euclidean (the paper) or hik (Wu, Tan & Rehg 2009)")
       ->check(CLI::IsMember({"euclidean", "hik"}))->capture_default_str();
   c.add_option("--sample", o.sample, "fraction of each training image's patches clustered (bow)")
@@ -95,6 +98,7 @@ TrainParams to_train_params(const PipelineOptions& o) {
   if (o.patch_scale > 0) sample.patch.scale = o.patch_scale;
   if (o.min_variance >= 0) sample.patch.min_variance = static_cast<float>(o.min_variance);
   p.codebook.kmeans.k = o.words;
+  if (o.kmeans_tolerance >= 0) p.codebook.kmeans.tolerance = o.kmeans_tolerance;
   p.codebook.kmeans.kernel = codebook::codebook_kernel_from_string(o.kernel);
   p.bow.levels = o.levels;
   if (!o.bow_norm.empty()) p.bow.normalization = codebook::bow_normalization_from_string(o.bow_norm);

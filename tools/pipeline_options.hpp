@@ -16,6 +16,7 @@ namespace centrist::tools {
 struct PipelineOptions {
   std::string encoder = "bow";
   int words = 200;
+  double kmeans_tolerance = -1;  // < 0: the library default
   std::string kernel = "hik";
   double sample = 0.25;
   int patch = 16;

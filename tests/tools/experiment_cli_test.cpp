@@ -75,7 +75,11 @@ TEST_F(ExperimentCli, SyntheticRunWritesEveryReport) {
   EXPECT_EQ(report["configurations"][0]["settings"]["words"], 16);
   EXPECT_EQ(report["configurations"][0]["settings"]["encoder"], "bow");
   EXPECT_EQ(report["configurations"][1]["settings"]["encoder"], "pact");
+  EXPECT_EQ(report["configurations"][0]["settings"]["kmeans_tolerance"], 1e-3);
+  EXPECT_EQ(report["configurations"][1]["settings"]["multiclass"], "one-vs-one");
+  EXPECT_EQ(report["configurations"][1]["settings"]["probability_output"], true);
   for (const auto& c : report["configurations"]) {
+    EXPECT_EQ(c["settings"]["mirror_training"], true) << c["name"];
     ASSERT_EQ(c["splits"].size(), 2u) << c.dump();
     double sum = 0;
     for (std::size_t s = 0; s < 2; ++s) {
@@ -108,6 +112,22 @@ TEST_F(ExperimentCli, SyntheticRunWritesEveryReport) {
   for (const char* name : {"class0", "class4"}) EXPECT_NE(rows[0].find(name), std::string::npos) << rows[0];
   for (const auto& e : fs::directory_iterator(out))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+// --no-mirror, --svm-probability off and --kmeans-tolerance reach every
+// configuration they apply to and are recorded (their effect on training is
+// tested in the pipeline's tests; the synthetic classes are 100% either way).
+TEST_F(ExperimentCli, OverridesAreAppliedAndRecorded) {
+  std::string output;
+  ASSERT_EQ(run(*dir_ / "defaults", "--seed 4", &output), 0) << output;
+  ASSERT_EQ(run(*dir_ / "overrides", "--seed 4 --no-mirror --svm-probability off --kmeans-tolerance 0.01", &output), 0)
+      << output;
+  const nlohmann::json defaults = read_json(*dir_ / "defaults" / "report.json");
+  const nlohmann::json overrides = read_json(*dir_ / "overrides" / "report.json");
+  for (const auto& c : overrides["configurations"]) EXPECT_EQ(c["settings"]["mirror_training"], false) << c["name"];
+  EXPECT_EQ(overrides["configurations"][0]["settings"]["kmeans_tolerance"], 0.01);
+  EXPECT_EQ(overrides["configurations"][1]["settings"]["probability_output"], false);
+  EXPECT_EQ(defaults["configurations"][1]["settings"]["probability_output"], true);
 }
 
 TEST_F(ExperimentCli, SameSeedSameAccuraciesWhateverTheThreads) {

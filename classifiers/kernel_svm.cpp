@@ -6,6 +6,7 @@
 
 #include <tbb/info.h>
 
+#include "classifiers/block_scoring.hpp"
 #include "core/memory.hpp"
 #include "kernels/kernel_matrix.hpp"
 
@@ -173,21 +174,13 @@ void KernelSvm::scores_from_decisions(const double* decision, float* out) const 
 
 void KernelSvm::do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index end, float* out) const {
   const Eigen::Index rows = end - begin;
-  const RowMatrixXf Q = params_.scaling == FeatureScaling::unit_range ? scaler_.transform(X.middleRows(begin, rows))
-                                                                      : RowMatrixXf(X.middleRows(begin, rows));
-  // Tiles of kTile support vectors, each used by every row of the block
-  // while it is in cache (per row, kernel_row streamed all of them: the
-  // prediction was bound by memory bandwidth). Same kernel values.
-  constexpr Eigen::Index kTile = 64;
-  const Eigen::Index n = support_.rows();
-  RowMatrixXf K(rows, n);
-  for (Eigen::Index j0 = 0; j0 < n; j0 += kTile) {
-    const auto j1 = static_cast<std::size_t>(std::min(n, j0 + kTile));
-    for (Eigen::Index r = 0; r < rows; ++r) {
-      kernels::kernel_row_range(params_.kernel, Q.row(r).data(), support_, static_cast<std::size_t>(j0), j1,
-                                K.row(r).data());
-    }
-  }
+  const RowMatrixXf Q = detail::scaled_rows(X, begin, end, params_.scaling, scaler_);
+  // Per row, kernel_row streamed every support vector: the prediction was
+  // bound by memory bandwidth. Same kernel values, tile by tile.
+  const RowMatrixXf K = detail::tiled_matrix(rows, support_.rows(), [&](Eigen::Index r, Eigen::Index j0, Eigen::Index j1, float* row) {
+    kernels::kernel_row_range(params_.kernel, Q.row(r).data(), support_, static_cast<std::size_t>(j0),
+                              static_cast<std::size_t>(j1), row);
+  });
   std::vector<double> decision(tasks_.size());
   for (Eigen::Index r = 0; r < rows; ++r) {
     decisions_from_kernel_row(K.row(r).data(), decision.data());

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "classifiers/block_scoring.hpp"
 #include "kernels/kernel_functions.hpp"
 
 namespace centrist::classifiers {
@@ -86,18 +87,11 @@ void NearestNeighbor::do_scores(const float* x, float* out) const {
 
 void NearestNeighbor::do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index end, float* out) const {
   const Eigen::Index rows = end - begin;
-  const RowMatrixXf Q = params_.scaling == FeatureScaling::unit_range ? scaler_.transform(X.middleRows(begin, rows))
-                                                                      : RowMatrixXf(X.middleRows(begin, rows));
-  // Tiles of kTile samples, each used by every row of the block while it is
-  // in cache; every entry is the same similarity() as do_scores computes.
-  constexpr Eigen::Index kTile = 64;
-  const Eigen::Index n = samples_.rows();
-  RowMatrixXf sim(rows, n);
-  for (Eigen::Index j0 = 0; j0 < n; j0 += kTile) {
-    const Eigen::Index j1 = std::min(n, j0 + kTile);
-    for (Eigen::Index r = 0; r < rows; ++r)
-      for (Eigen::Index j = j0; j < j1; ++j) sim(r, j) = similarity(Q.row(r).data(), samples_.row(j).data());
-  }
+  const RowMatrixXf Q = detail::scaled_rows(X, begin, end, params_.scaling, scaler_);
+  // Every entry is the same similarity() as do_scores computes.
+  const RowMatrixXf sim = detail::tiled_matrix(rows, samples_.rows(), [&](Eigen::Index r, Eigen::Index j0, Eigen::Index j1, float* row) {
+    for (Eigen::Index j = j0; j < j1; ++j) row[j] = similarity(Q.row(r).data(), samples_.row(j).data());
+  });
   for (Eigen::Index r = 0; r < rows; ++r) scores_from_similarities(sim.row(r).data(), out + r * num_classes_);
 }
 

@@ -47,6 +47,10 @@ TrainParams params_for(const ModelConfig& c) {
   p.classifier = classifiers::default_params(c.classifier);
   if (c.classifier == classifiers::ClassifierKind::nearest_neighbor) p.pact.block_stats = false;
   p.seed = 3;
+  // The round trips do not depend on how the classifier was trained; without
+  // the mirror images the models are half the size (and the suite, under
+  // the sanitizers, half as long). Mirror training: pipeline_test.cpp.
+  p.mirror_training = false;
   return p;
 }
 

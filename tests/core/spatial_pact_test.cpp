@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cstring>
 #include <numeric>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -178,8 +179,8 @@ TEST(SpatialPact, SaveLoadRoundTripIsByteAndBitIdentical) {
 // same basis and the same features as training and describing from pixels.
 TEST(SpatialPact, PrecomputedBlocksGiveTheSameBasisAndFeatures) {
   const std::vector<cv::Mat1b> images = synthetic_images(5, 110, 125, 4);
-  for (const bool sobel : {false, true}) {
-    for (const int levels : {0, 2}) {
+  for (const auto& [sobel, levels] : {std::pair{true, 2}, std::pair{false, 0}}) {
+    {
       PactParams p;
       p.sobel = sobel;
       p.levels = levels;

@@ -71,6 +71,17 @@ classifiers::ClassifierParams TrainParams::classifier_params(std::size_t dimensi
   return p;
 }
 
+namespace {
+
+// The left-right mirror image (what mirror_training adds to the training set).
+cv::Mat1b mirror_image(const cv::Mat1b& gray) {
+  cv::Mat1b mirror;
+  cv::flip(gray, mirror, 1);
+  return mirror;
+}
+
+}  // namespace
+
 LoadOptions load_options_for(const TrainParams& params) {
   LoadOptions load;
   load.descriptors = params.encoder == EncoderKind::bow;
@@ -120,11 +131,7 @@ LoadedImages load_images(const core::Dataset& data, const LoadOptions& options, 
       try {
         cv::Mat1b gray = core::load_gray(data.images[i].path, min_side);
         if (options.descriptors) packed[i].append(core::dense_centrist(gray, dense));
-        if (mirrored) {
-          cv::Mat1b mirror;
-          cv::flip(gray, mirror, 1);
-          mirrored_packed[i].append(core::dense_centrist(mirror, dense));
-        }
+        if (mirrored) mirrored_packed[i].append(core::dense_centrist(mirror_image(gray), dense));
         if (options.gray) loaded.gray[i] = std::move(gray);
       } catch (const InputError& e) {
         errors[i] = e.what();
@@ -223,7 +230,7 @@ RowMatrixXf pact_features(const core::SpatialPact& pact, const LoadedImages& loa
 RowMatrixXf mirrored_pact_features(const core::SpatialPact& pact, const LoadedImages& loaded,
                                    const std::vector<std::size_t>& images, Progress& progress) {
   std::vector<cv::Mat1b> gray(images.size());
-  tbb::parallel_for(std::size_t{0}, images.size(), [&](std::size_t k) { cv::flip(loaded.gray.at(images[k]), gray[k], 1); });
+  tbb::parallel_for(std::size_t{0}, images.size(), [&](std::size_t k) { gray[k] = mirror_image(loaded.gray.at(images[k])); });
   return pact.describe_all(gray, progress);
 }
 
@@ -239,11 +246,7 @@ PactBlockCache pact_block_cache(const LoadedImages& loaded, int levels, bool sob
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
     if (loaded.usable[i]) {
       cache.original[i] = core::pact_image_blocks(loaded.gray[i], levels, sobel);
-      if (mirrored) {
-        cv::Mat1b mirror;
-        cv::flip(loaded.gray[i], mirror, 1);
-        cache.mirrored[i] = core::pact_image_blocks(mirror, levels, sobel);
-      }
+      if (mirrored) cache.mirrored[i] = core::pact_image_blocks(mirror_image(loaded.gray[i]), levels, sobel);
     }
     task.advance();
   });

@@ -240,13 +240,17 @@ int run_experiment_command(ExperimentOptions o) {
   fs::create_directories(o.out, ec);
   if (ec) throw InputError(o.out, "cannot create output folder (" + ec.message() + ")");
 
+  // What every configuration needs, together (load_options_for each one).
   LoadOptions load;
-  load.descriptors = std::any_of(configs.begin(), configs.end(), [](auto& c) { return c.params.encoder == EncoderKind::bow; });
-  load.mirrored = std::any_of(configs.begin(), configs.end(), [](auto& c) {
-    return c.params.encoder == EncoderKind::bow && c.params.mirror_training;
-  });
-  load.gray = std::any_of(configs.begin(), configs.end(), [](auto& c) { return c.params.encoder == EncoderKind::pact; });
-  load.min_side = load.gray ? core::pact_min_image_side(2) : 18;
+  load.descriptors = load.mirrored = load.gray = false;
+  load.min_side = 0;
+  for (const auto& c : configs) {
+    const LoadOptions one = load_options_for(c.params);
+    load.descriptors = load.descriptors || one.descriptors;
+    load.mirrored = load.mirrored || (one.descriptors && one.mirrored);
+    load.gray = load.gray || one.gray;
+    load.min_side = std::max(load.min_side, one.min_side);
+  }
   const LoadedImages images = load_images(data, load, core::DenseParams{}, progress);
   // Skipped images are warnings: printed even with --quiet, and exit code 3.
   for (const auto& f : images.failures) std::fprintf(stderr, "centrist: skipped %s\n", f.c_str());

@@ -2,15 +2,16 @@
 # codebooks and nearest-codeword assignment; encoders (helper C) append
 # their sources below.
 add_library(centrist_codebook
-  assign_kernels.cpp
+  assign_engine.cpp
   codebook.cpp
   kmeans.cpp
+  kmeans_lloyd.cpp
   kmeans_spaces.cpp
   patch_set.cpp
   train_codebook.cpp
 )
 add_library(centrist::codebook ALIAS centrist_codebook)
-target_link_libraries(centrist_codebook PUBLIC centrist::core PRIVATE Flann::Flann)
+target_link_libraries(centrist_codebook PUBLIC centrist::core centrist::kernels PRIVATE Flann::Flann)
 centrist_target_defaults(centrist_codebook)
 
 # Bag-of-words encoding, descriptor cache, codeword maps, feature files (helper C).

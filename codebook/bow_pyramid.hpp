@@ -93,8 +93,8 @@ class PyramidAccumulator {
   int width() const noexcept { return width_; }
   int height() const noexcept { return height_; }
 
-  /// Blocks containing `p` (ascending), the same as
-  /// core::PyramidIndex::blocks_containing; empty outside the image.
+  /// Blocks containing `p` (ascending): the blocks of core::pyramid_blocks
+  /// whose rectangle contains it; empty outside the image.
   std::vector<int> blocks_containing(cv::Point p) const;
 
   /// For every i with words[i] >= 0: counts[b * K + words[i]] += 1 for every

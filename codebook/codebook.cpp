@@ -3,17 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <mutex>
 #include <numeric>
 #include <stdexcept>
 
 #include <boost/serialization/string.hpp>
 #include <boost/serialization/vector.hpp>
-#include <flann/flann.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
-#include "codebook/assign_kernels.hpp"
+#include "codebook/assign_engine.hpp"
+#include "codebook/parallel_blocks.hpp"
 
 namespace centrist::codebook {
 
@@ -38,181 +35,34 @@ void AssignOptions::validate() const {
     throw std::invalid_argument("AssignOptions: need checks >= 1, branching >= 2, candidates >= 1");
 }
 
-namespace detail {
-
-// Search structures derived from a codebook's stored state (never archived).
-struct AssignEngine {
-  CodebookKernel kernel = CodebookKernel::euclidean;
-  int k = 0;
-  int kpad = 0;
-  // euclidean: quantised centres, transposed (256 x kpad, exact integers as
-  // floats) and row-major (K x 256), and their squared norms.
-  std::vector<float> qt;
-  std::vector<std::int32_t> q;
-  std::vector<double> qq;
-  int frac_bits = 0;
-  double two_f = 2.0;   // 2^(F+1)
-  double four_f = 1.0;  // 4^F
-  double q_max = 0;
-  // hik: tables 256 x stride_v x kpad, c_j = b_j / n_j, inv_n_j = 1 / n_j.
-  int stride_v = 0;
-  std::vector<std::uint32_t> table;
-  std::vector<double> c, inv_n;
-  double n_max = 0;
-  // flann over the explicit centres, built on first use.
-  std::vector<float> centres;
-  mutable std::once_flag flann_once;
-  mutable std::unique_ptr<flann::Index<flann::L2<float>>> flann;
-  mutable int flann_branching = 0;
-
-  // Exact distance of one sparse patch to codeword j (as assignment computes it).
-  double distance2(const std::uint8_t* b, const std::uint16_t* v, int z, int j) const {
-    if (kernel == CodebookKernel::euclidean) {
-      double dot = 0, xx = 0;
-      const std::int32_t* row = q.data() + static_cast<std::ptrdiff_t>(j) * kPatchDims;
-      for (int t = 0; t < z; ++t) {
-        dot += static_cast<double>(v[t]) * row[b[t]];
-        xx += static_cast<double>(v[t]) * v[t];
-      }
-      return euclid_distance2_scaled(xx * four_f, dot, qq[static_cast<std::size_t>(j)], two_f) / four_f;
-    }
-    std::uint64_t a = 0, kxx = 0;
-    for (int t = 0; t < z; ++t) {
-      const int val = std::min<int>(v[t], stride_v - 1);
-      a += table[(static_cast<std::size_t>(b[t]) * stride_v + val) * kpad + j];
-      kxx += v[t];
-    }
-    return hik_distance2(static_cast<double>(kxx), static_cast<double>(a), c[static_cast<std::size_t>(j)],
-                         inv_n[static_cast<std::size_t>(j)]);
-  }
-
-  // Scores for the arg-min over all codewords (monotone in the distance:
-  // euclidean drops 4^F ||x||^2, hik drops k(x,x)); `dist` gets K values.
-  // Scratch: facc (kpad floats), uacc (kpad uint32).
-  void scores(const std::uint8_t* b, const std::uint16_t* v, int z, double* dist, float* facc,
-              std::uint32_t* uacc) const {
-    std::uint64_t sum = 0;
-    for (int t = 0; t < z; ++t) sum += v[t];
-    if (kernel == CodebookKernel::euclidean) {
-      if (static_cast<double>(sum) * q_max < 16777216.0) {
-        dot_float(b, v, z, qt.data(), kpad, facc);
-        for (int j = 0; j < k; ++j) dist[j] = euclid_distance2_scaled(0.0, facc[j], qq[static_cast<std::size_t>(j)], two_f);
-      } else {  // too large for exact float sums: exact in double, slowly
-        for (int j = 0; j < k; ++j) {
-          double dot = 0;
-          const std::int32_t* row = q.data() + static_cast<std::ptrdiff_t>(j) * kPatchDims;
-          for (int t = 0; t < z; ++t) dot += static_cast<double>(v[t]) * row[b[t]];
-          dist[j] = euclid_distance2_scaled(0.0, dot, qq[static_cast<std::size_t>(j)], two_f);
-        }
-      }
-      return;
-    }
-    bool clamp = false;
-    for (int t = 0; t < z; ++t) clamp |= v[t] >= stride_v;
-    if (!clamp && static_cast<double>(sum) * n_max < 4294967295.0) {
-      table_sum_u32(b, v, z, table.data(), stride_v, kpad, uacc);
-      for (int j = 0; j < k; ++j)
-        dist[j] = hik_distance2(0.0, static_cast<double>(uacc[j]), c[static_cast<std::size_t>(j)], inv_n[static_cast<std::size_t>(j)]);
-    } else {
-      for (int j = 0; j < k; ++j) dist[j] = distance2(b, v, z, j) - static_cast<double>(sum);
-    }
-  }
-
-  const flann::Index<flann::L2<float>>& flann_index(int branching) const {
-    std::call_once(flann_once, [&] {
-      // FLANN's k-means++ seeding draws from std::rand: seed it, under a lock,
-      // so that the tree (and every approximate assignment) is reproducible.
-      static std::mutex rand_mutex;
-      std::lock_guard<std::mutex> lock(rand_mutex);
-      flann::seed_random(20090929u);
-      flann::Matrix<float> data(const_cast<float*>(centres.data()), static_cast<std::size_t>(k), kPatchDims);
-      flann = std::make_unique<flann::Index<flann::L2<float>>>(
-          data, flann::KMeansIndexParams(branching, 11, flann::FLANN_CENTERS_KMEANSPP, 0.2f));
-      flann->buildIndex();
-      flann_branching = branching;
-    });
-    if (flann_branching != branching)
-      throw std::invalid_argument("Codebook::assign: the FLANN index of this codebook was built with branching " +
-                                  std::to_string(flann_branching));
-    return *flann;
-  }
-};
-
-}  // namespace detail
-
 namespace {
 
-constexpr std::size_t kBlock = 256;  // patches per parallel task
+// Patches per parallel task, scored as one batch (a larger batch reuses more
+// of the HIK tables it brings into cache; an image of ~900 patches is one).
+constexpr std::size_t kBlock = 512;
 
-// Runs body(begin, end) over [0, n) in parallel blocks (serially when small).
-template <typename Body>
-void for_blocks(std::size_t n, const Body& body) {
-  if (n <= 2 * kBlock) {
-    body(std::size_t{0}, n);
-    return;
-  }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kBlock),
-                    [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
-}
-
-// Assigns a block of patches produced by `patch(i, bins, values)` (returns
-// nnz or -1 when left out) to words[i].
+// Assigns the patches [begin, end) produced by `patch(i, bins, values)`
+// (returns nnz, or -1 for a patch left out) to words[i], as one batch.
 template <typename PatchFn>
 void assign_block(const detail::AssignEngine& e, const AssignOptions& options, std::size_t begin, std::size_t end,
                   const PatchFn& patch, int* words) {
-  std::vector<float> facc(static_cast<std::size_t>(e.kpad));
-  std::vector<std::uint32_t> uacc(static_cast<std::size_t>(e.kpad));
-  std::vector<double> dist(static_cast<std::size_t>(e.k));
+  detail::PatchBatch batch;
+  batch.bins.reserve((end - begin) * 96);
+  batch.values.reserve((end - begin) * 96);
   std::uint8_t b[kPatchDims];
   std::uint16_t v[kPatchDims];
+  for (std::size_t i = begin; i < end; ++i) {
+    const int z = patch(i, b, v);
+    if (z < 0) {
+      words[i] = -1;
+    } else {
+      batch.add(b, v, z, i);
+    }
+  }
   if (options.method == AssignMethod::exact || options.candidates >= e.k) {
-    for (std::size_t i = begin; i < end; ++i) {
-      const int z = patch(i, b, v);
-      if (z < 0) {
-        words[i] = -1;
-        continue;
-      }
-      e.scores(b, v, z, dist.data(), facc.data(), uacc.data());
-      words[i] = detail::argmin(dist.data(), e.k);
-    }
-    return;
-  }
-  const auto& index = e.flann_index(options.branching);
-  const std::size_t n = end - begin;
-  const auto nn = static_cast<std::size_t>(options.candidates);
-  std::vector<float> query(n * kPatchDims, 0.0f);
-  std::vector<int> z(n);
-  std::vector<std::uint8_t> bins(n * kPatchDims);
-  std::vector<std::uint16_t> vals(n * kPatchDims);
-  for (std::size_t i = 0; i < n; ++i) {
-    z[i] = patch(begin + i, bins.data() + i * kPatchDims, vals.data() + i * kPatchDims);
-    for (int t = 0; t < z[i]; ++t) query[i * kPatchDims + bins[i * kPatchDims + t]] = vals[i * kPatchDims + t];
-  }
-  std::vector<int> idx(n * nn);
-  std::vector<float> d2(n * nn);
-  flann::Matrix<float> q(query.data(), n, kPatchDims);
-  flann::Matrix<int> mi(idx.data(), n, nn);
-  flann::Matrix<float> md(d2.data(), n, nn);
-  flann::SearchParams sp(options.checks);
-  sp.cores = 1;
-  index.knnSearch(q, mi, md, nn, sp);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (z[i] < 0) {
-      words[begin + i] = -1;
-      continue;
-    }
-    int best = -1;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (std::size_t c = 0; c < nn; ++c) {
-      const int j = idx[i * nn + c];
-      if (j < 0 || j >= e.k) continue;
-      const double dj = e.distance2(bins.data() + i * kPatchDims, vals.data() + i * kPatchDims, z[i], j);
-      if (dj < best_d || (dj == best_d && j < best)) {
-        best_d = dj;
-        best = j;
-      }
-    }
-    words[begin + i] = best >= 0 ? best : 0;
+    e.nearest(batch, words);
+  } else {
+    e.nearest_flann(batch, options, words);
   }
 }
 
@@ -296,66 +146,27 @@ void Codebook::finish() {
   const auto K = static_cast<std::size_t>(k_);
   if (k_ < 1) throw std::runtime_error("codebook with no codewords");
   if (centres_.size() != K * kPatchDims) throw std::runtime_error("codebook centres do not match K");
-  auto e = std::make_shared<detail::AssignEngine>();
-  e->kernel = kernel_;
-  e->k = k_;
-  e->kpad = detail::padded(k_);
-  e->centres = centres_;  // the engine owns copies: copies of a Codebook share it
-  const auto kpad = static_cast<std::size_t>(e->kpad);
   if (kernel_ == CodebookKernel::euclidean) {
     if (quantised_.size() != K * kPatchDims || frac_bits_ < 0 || frac_bits_ > 16)
       throw std::runtime_error("euclidean codebook with inconsistent quantised centres");
-    e->frac_bits = frac_bits_;
-    e->two_f = std::ldexp(1.0, frac_bits_ + 1);
-    e->four_f = std::ldexp(1.0, 2 * frac_bits_);
-    e->q = quantised_;
-    e->qt.assign(kPatchDims * kpad, 0.0f);
-    e->qq.assign(K, 0.0);
-    for (std::size_t j = 0; j < K; ++j) {
-      for (std::size_t d = 0; d < kPatchDims; ++d) {
-        const std::int32_t v = quantised_[j * kPatchDims + d];
-        if (v < 0 || v > (1 << 24)) throw std::runtime_error("euclidean codebook value out of range");
-        e->qt[d * kpad + j] = static_cast<float>(v);
-        e->qq[j] += static_cast<double>(v) * v;
-        e->q_max = std::max(e->q_max, static_cast<double>(v));
-      }
-    }
-  } else {
-    if (cluster_sizes_.size() != K || hik_offsets_.size() != K + 1 || hik_offsets_.front() != 0 ||
-        hik_offsets_.back() != hik_bins_.size() || hik_values_.size() != hik_bins_.size() ||
-        hik_counts_.size() != hik_bins_.size())
-      throw std::runtime_error("hik codebook with inconsistent cluster tables");
-    int vmax = 0;
-    for (std::size_t j = 0; j < K; ++j) {
-      if (hik_offsets_[j] > hik_offsets_[j + 1]) throw std::runtime_error("hik codebook offsets decrease");
-      std::uint64_t members = 0;
-      for (std::uint64_t t = hik_offsets_[j]; t < hik_offsets_[j + 1]; ++t) {
-        if (hik_values_[t] == 0 || hik_counts_[t] == 0) throw std::runtime_error("hik codebook with a zero entry");
-        vmax = std::max<int>(vmax, hik_values_[t]);
-        members += hik_counts_[t];
-      }
-      if (cluster_sizes_[j] == 0 || members > static_cast<std::uint64_t>(cluster_sizes_[j]) * kPatchDims)
-        throw std::runtime_error("hik codebook cluster sizes do not match its tables");
-      e->n_max = std::max(e->n_max, static_cast<double>(cluster_sizes_[j]));
-    }
-    e->stride_v = vmax + 1;
-    const std::size_t entries = kPatchDims * static_cast<std::size_t>(e->stride_v) * kpad;
-    std::vector<std::uint32_t> counts(entries, 0);
-    for (std::size_t j = 0; j < K; ++j)
-      for (std::uint64_t t = hik_offsets_[j]; t < hik_offsets_[j + 1]; ++t)
-        counts[(static_cast<std::size_t>(hik_bins_[t]) * e->stride_v + hik_values_[t]) * kpad + j] += hik_counts_[t];
-    e->table.resize(entries);
-    std::vector<std::uint64_t> b(kpad);
-    detail::hik_tables_and_sums(counts.data(), e->stride_v, e->kpad, e->table.data(), b.data());
-    e->c.resize(K);
-    e->inv_n.resize(K);
-    for (std::size_t j = 0; j < K; ++j) {
-      const double n = cluster_sizes_[j];
-      e->c[j] = static_cast<double>(b[j]) / n;
-      e->inv_n[j] = 1.0 / n;
-    }
+    engine_ = detail::euclidean_engine(quantised_, k_, frac_bits_, centres_);
+    return;
   }
-  engine_ = std::move(e);
+  if (cluster_sizes_.size() != K || hik_offsets_.size() != K + 1 || hik_offsets_.front() != 0 ||
+      hik_offsets_.back() != hik_bins_.size() || hik_values_.size() != hik_bins_.size() ||
+      hik_counts_.size() != hik_bins_.size())
+    throw std::runtime_error("hik codebook with inconsistent cluster tables");
+  for (std::size_t j = 0; j < K; ++j) {
+    if (hik_offsets_[j] > hik_offsets_[j + 1]) throw std::runtime_error("hik codebook offsets decrease");
+    std::uint64_t members = 0;
+    for (std::uint64_t t = hik_offsets_[j]; t < hik_offsets_[j + 1]; ++t) {
+      if (hik_values_[t] == 0 || hik_counts_[t] == 0) throw std::runtime_error("hik codebook with a zero entry");
+      members += hik_counts_[t];
+    }
+    if (cluster_sizes_[j] == 0 || members > static_cast<std::uint64_t>(cluster_sizes_[j]) * kPatchDims)
+      throw std::runtime_error("hik codebook cluster sizes do not match its tables");
+  }
+  engine_ = detail::hik_engine(hik_offsets_, hik_bins_, hik_values_, hik_counts_, cluster_sizes_, centres_);
 }
 
 const detail::AssignEngine& Codebook::engine() const {
@@ -381,7 +192,7 @@ void Codebook::assign_histograms(const std::uint16_t* rows, std::size_t n, std::
   auto patch = [&](std::size_t i, std::uint8_t* b, std::uint16_t* v) {
     return preprocess_patch(rows + i * kPatchDims, variances ? variances[i] : -1.0f, pp, b, v, table);
   };
-  for_blocks(n, [&](std::size_t begin, std::size_t end) { assign_block(e, options, begin, end, patch, words.data()); });
+  detail::parallel_blocks(n, kBlock, [&](std::size_t begin, std::size_t end) { assign_block(e, options, begin, end, patch, words.data()); });
 }
 
 void Codebook::assign_packed(const PackedDescriptors& set, std::size_t image, std::vector<int>& words,
@@ -407,7 +218,7 @@ void Codebook::assign_packed(const PackedDescriptors& set, std::size_t image, st
     }
     return preprocess_sparse_patch(b, v, z, variances[i], pp, table);
   };
-  for_blocks(n, [&](std::size_t begin, std::size_t end) { assign_block(e, options, begin, end, patch, words.data()); });
+  detail::parallel_blocks(n, kBlock, [&](std::size_t begin, std::size_t end) { assign_block(e, options, begin, end, patch, words.data()); });
 }
 
 void Codebook::assign(const PatchSet& patches, std::vector<int>& words, const AssignOptions& options) const {
@@ -420,17 +231,17 @@ void Codebook::assign(const PatchSet& patches, std::vector<int>& words, const As
     std::copy_n(patches.values(i), z, v);
     return z;
   };
-  for_blocks(patches.size(),
+  detail::parallel_blocks(patches.size(), kBlock,
              [&](std::size_t begin, std::size_t end) { assign_block(e, options, begin, end, patch, words.data()); });
 }
 
 int Codebook::nearest(const std::uint8_t* bins, const std::uint16_t* values, int nnz) const {
   const auto& e = engine();
-  std::vector<float> facc(static_cast<std::size_t>(e.kpad));
-  std::vector<std::uint32_t> uacc(static_cast<std::size_t>(e.kpad));
-  std::vector<double> dist(static_cast<std::size_t>(e.k));
-  e.scores(bins, values, nnz, dist.data(), facc.data(), uacc.data());
-  return detail::argmin(dist.data(), e.k);
+  detail::PatchBatch batch;
+  batch.add(bins, values, nnz, 0);
+  int word = -1;
+  e.nearest(batch, &word);
+  return word;
 }
 
 void Codebook::distances(const std::uint8_t* bins, const std::uint16_t* values, int nnz, double* out) const {

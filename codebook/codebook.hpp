@@ -21,15 +21,21 @@
 //
 // Exact assignment cost, per patch with z non-zero bins (z ~ 75 on 15-scene):
 //  - euclidean: z*K multiply-adds (||c||^2 - 2 x.c over x's non-zero bins,
-//    codebook stored transposed so the loop over the K codewords vectorises)
+//    codebook stored transposed so the loop over the K codewords vectorises,
+//    register-blocked for each instruction-set level: kernels/sparse_dot.hpp)
 //    + K for the arg-min. Tables: 256*K floats (200 KB for K = 200).
-//  - hik: z*K integer additions of table entries T[d][x_d][0..K) (uint32,
-//    256*(v_max+1)*K entries: 26 MB for K = 200, v_max = 128).
+//  - hik: z*K integer additions of table entries T_j[d][x_d]
+//    (kernels/hik_tables.hpp: uint32, 256*(v_max+1)*K entries, 26 MB for
+//    K = 200, v_max = 128, laid out in blocks of 16 codewords). A batch of
+//    patches is scored block by block: the lines of one block that a batch
+//    reads (a few hundred KB) stay in L2 while all its patches use them,
+//    instead of every patch streaming its rows from the whole table.
 // Approximate assignment (AssignMethod::flann) queries a FLANN hierarchical
 // k-means tree over the K explicit centres (the cluster means) for a few
 // candidates and re-scores them exactly; see AssignOptions for the measured
 // agreement with exact assignment (99.9% at K = 200, 68-90% at K = 4000).
-// Measured exact speed (one core): ~1 us per patch for K = 200, both kernels.
+// Speed per instruction-set level: benchmarks/README.md ("Nearest-codeword
+// assignment"); every level assigns the same words.
 //
 // Thread safety: const methods may be called concurrently. Assignment of
 // many patches runs in parallel with TBB; its result does not depend on the

@@ -14,81 +14,13 @@
 
 #include "core/census_transform.hpp"
 #include "core/random.hpp"
-#include "core/simd.hpp"
+#include "kernels/argmin.hpp"
 
 namespace centrist::codebook {
 namespace {
 
 constexpr int kLanes = 16;
 constexpr std::int32_t kPadDistance = std::numeric_limits<std::int32_t>::max() / 2;
-
-// d[k] += add[t][k] - sub[t][k] for every update t. uint32 arithmetic: the
-// true sums are bounded (see the constructor), wrap-around cannot change
-// them and is not undefined behaviour.
-// 16 lanes as one GCC vector: a zmm register with AVX-512, two ymm with
-// AVX2, four xmm otherwise (GCC does not vectorise the equivalent plain
-// loops reliably: the accumulators spill, the index reduction stays scalar).
-typedef std::uint32_t U32x16 __attribute__((vector_size(64)));
-typedef std::int32_t I32x16 __attribute__((vector_size(64)));
-
-// d[k] += sum_t plus[t][k] - sum_t minus[t][k], blocked by 16 codewords so
-// that the accumulators stay in a register across all the updates of a
-// pixel; returns min_k d[k] (as int32) over the kpad entries. uint32
-// arithmetic: the true sums are bounded (see the constructor), wrap-around
-// cannot change them and is not undefined behaviour.
-CENTRIST_MULTIVERSION
-std::int32_t apply_updates(std::uint32_t* d, const std::uint32_t* const* plus, int n_plus,
-                           const std::uint32_t* const* minus, int n_minus, int kpad) {
-  I32x16 low;
-  for (int i = 0; i < kLanes; ++i) low[i] = std::numeric_limits<std::int32_t>::max();
-  for (int k0 = 0; k0 < kpad; k0 += kLanes) {
-    U32x16 acc, r;
-    std::memcpy(&acc, d + k0, sizeof acc);
-    for (int t = 0; t < n_plus; ++t) {
-      std::memcpy(&r, plus[t] + k0, sizeof r);
-      acc += r;
-    }
-    for (int t = 0; t < n_minus; ++t) {
-      std::memcpy(&r, minus[t] + k0, sizeof r);
-      acc -= r;
-    }
-    std::memcpy(d + k0, &acc, sizeof acc);
-    const I32x16 v = reinterpret_cast<I32x16&>(acc);
-    low = v < low ? v : low;
-  }
-  std::int32_t best = low[0];
-  for (int i = 1; i < kLanes; ++i) best = low[i] < best ? low[i] : best;
-  return best;
-}
-
-// How many of d[0..kpad) are <= limit, and (in `first`) the first index
-// whose value is `best`.
-CENTRIST_MULTIVERSION
-int count_at_most(const std::int32_t* d, int kpad, std::int32_t best, std::int32_t limit, int& first) {
-  I32x16 count, index, first_v, lane;
-  for (int i = 0; i < kLanes; ++i) {
-    count[i] = 0;
-    lane[i] = i;
-    first_v[i] = std::numeric_limits<std::int32_t>::max();
-  }
-  const I32x16 none = first_v;
-  for (int k0 = 0; k0 < kpad; k0 += kLanes) {
-    I32x16 v;
-    std::memcpy(&v, d + k0, sizeof v);
-    count -= v <= limit;  // true lanes are -1
-    index = lane + k0;
-    const I32x16 hit = v == best ? index : none;
-    first_v = hit < first_v ? hit : first_v;
-  }
-  int n = 0;
-  int f = std::numeric_limits<int>::max();
-  for (int i = 0; i < kLanes; ++i) {
-    n += count[i];
-    f = first_v[i] < f ? first_v[i] : f;
-  }
-  first = f;
-  return n;
-}
 
 // Variance of `count` pixels from exact integer sums, written exactly as
 // core/dense_grid.cpp computes patch variances (so the low-variance test
@@ -308,7 +240,7 @@ void CodewordMapper::map_row(const cv::Mat1b& gray, const cv::Mat1b& ct, const c
     nonzero += top > 0 ? 1 : 0;
     for (int vi = 1; vi <= top; ++vi) plus.push_back(step_row(b, vi));
   }
-  std::int32_t best = apply_updates(dist.data(), plus.data(), static_cast<int>(plus.size()), nullptr, 0, kpad_);
+  std::int32_t best = kernels::add_rows_min(dist.data(), plus.data(), static_cast<int>(plus.size()), nullptr, 0, kpad_);
   int decided = kMapOutside;  // the codeword of the last window whose distances were compared
   bool changed = true;        // the distances changed since
 
@@ -344,7 +276,7 @@ void CodewordMapper::map_row(const cv::Mat1b& gray, const cv::Mat1b& ct, const c
         hist[static_cast<std::size_t>(b)] = static_cast<std::uint16_t>(hb);
       }
       if (!plus.empty() || !minus.empty()) {
-        best = apply_updates(dist.data(), plus.data(), static_cast<int>(plus.size()), minus.data(),
+        best = kernels::add_rows_min(dist.data(), plus.data(), static_cast<int>(plus.size()), minus.data(),
                              static_cast<int>(minus.size()), kpad_);
         changed = true;
       }
@@ -371,7 +303,7 @@ void CodewordMapper::map_row(const cv::Mat1b& gray, const cv::Mat1b& ct, const c
     // own double rounding is far below one unit), so codewords within
     // nonzero + 2 units of the minimum may be in either order.
     int first = 0;
-    if (count_at_most(d, kpad_, best, best + nonzero + 2, first) == 1) {
+    if (kernels::count_at_most(d, kpad_, best, best + nonzero + 2, &first) == 1) {
       decided = first;
     } else {
       ++fallbacks;

@@ -26,23 +26,25 @@
 //      J = (1/N) sum_i ||phi(x_i) - m_{a(i)}||^2 = (1/N) (sum_i k(x_i,x_i) - sum_j b_j / n_j),
 //    b_j = sum_{i,i' in j} k(x_i, x_i'). Per iteration the tables
 //    T_jd[v] = sum_{i in j} min(v, x_id) (v in [0, v_max]) are rebuilt from
-//    per-cluster value counts: O(256 (v_max + 1) K); a point-to-centre
-//    distance costs z table lookups (kernel sums exact in uint32).
+//    per-cluster value counts (kernels/hik_tables.hpp): O(256 (v_max + 1) K);
+//    a point-to-centre distance costs z table lookups (kernel sums exact in uint32).
 //  - Bounds (Yinyang k-means, Ding et al. ICML 2015; Hamerly 2010 with one
 //    lower bound per group instead of one): the centres are put in groups of
-//    16 nearby seeds, each group one SIMD block of the transposed tables.
-//    Each point keeps an upper bound on the distance to its centre and, per
-//    group, a lower bound on the distance to the group's other centres,
-//    updated by the centres' movements (in feature space for HIK, computed
-//    exactly from the tables). A point whose upper bound is below every
-//    group bound keeps its label at no cost; otherwise only the groups whose
-//    bound does not exceed the best distance found are computed (z vector
-//    operations each). After a few iterations ~85% of the distances are
-//    skipped on 15-scene. The bounds are rounded outwards and carry a margin
-//    larger than the rounding error, so the accelerated run gives exactly
-//    the labels and centres of plain Lloyd (accelerated = false) from the
-//    same seeds. Extra memory: N * (K_pad / 16) floats (17 MB for 340k
-//    patches, K = 200).
+//    16 nearby seeds, each group one block of the kernels' tables (one
+//    64-byte line per bin and value). Each point keeps an upper bound on the
+//    distance to its centre and, per group, a lower bound on the distance to
+//    the group's other centres, updated by the centres' movements (in
+//    feature space for HIK, computed exactly from the tables). A point whose
+//    upper bound is below every group bound keeps its label at no cost;
+//    otherwise only the groups whose bound does not exceed the best distance
+//    found are computed (z vector operations each). After a few iterations
+//    ~85% of the distances are skipped on 15-scene. The bounds are rounded
+//    outwards and carry a margin larger than the rounding error, so the
+//    accelerated run gives exactly the labels and centres of plain Lloyd
+//    (accelerated = false) from the same seeds. Points are taken in chunks
+//    of 512, group by group over the chunk (kmeans_lloyd.hpp), so that the
+//    HIK tables of a group stay in cache for the whole chunk. Extra memory:
+//    N * (K_pad / 16) floats (17 MB for 340k patches, K = 200).
 //  - Empty clusters: each takes the point farthest from its centre (lowest
 //    index on ties) among clusters of two or more points.
 //  - Stops when no label changes, when J decreased by less than
@@ -58,6 +60,8 @@
 // O(K d) for Euclidean centres, and for HIK the count and table arrays,
 // 2 x 256 (v_max + 1) K_pad uint32 (55 MB for K = 200, v_max = 128). The
 // k-means++ subsample is held densely (512 bytes per sampled patch).
+// The inner loops run at the instruction-set level chosen at start-up
+// (core/isa.hpp); every level gives the same result.
 #pragma once
 
 #include <cstddef>

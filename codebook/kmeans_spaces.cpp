@@ -8,8 +8,9 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "codebook/assign_kernels.hpp"
+#include "codebook/codeword_distance.hpp"
 #include "core/random.hpp"
+#include "kernels/sparse_dot.hpp"
 
 namespace centrist::codebook::detail {
 namespace {
@@ -115,7 +116,7 @@ void EuclideanSpace::set_centre(int j, const std::int32_t* q) {
 }
 
 void EuclideanSpace::all(std::size_t i, Scratch& s, double* dist) const {
-  dot_float(data_.bins(i), data_.values(i), data_.nnz(i), qt_.data(), kpad_, s.acc.data());
+  kernels::sparse_dot(data_.bins(i), data_.values(i), data_.nnz(i), qt_.data(), kpad_, s.acc.data());
   const double xx4 = xx4_[i];
   for (std::size_t t = 0; t < static_cast<std::size_t>(kpad_); ++t)
     dist[t] = euclid_distance2_scaled(xx4, s.acc[t], qq_[t], two_f_);
@@ -124,10 +125,14 @@ void EuclideanSpace::all(std::size_t i, Scratch& s, double* dist) const {
 void EuclideanSpace::group(std::size_t i, int g, double* dist) const {
   float acc[kLanes];
   const int col = g * kLanes;
-  dot_float16(data_.bins(i), data_.values(i), data_.nnz(i), qt_.data(), kpad_, col, acc);
+  kernels::sparse_dot_block(data_.bins(i), data_.values(i), data_.nnz(i), qt_.data(), kpad_, g, acc);
   const double xx4 = xx4_[i];
   const double* qq = qq_.data() + col;
   for (int t = 0; t < kLanes; ++t) dist[t] = euclid_distance2_scaled(xx4, acc[t], qq[t], two_f_);
+}
+
+void EuclideanSpace::groups(const std::size_t* points, std::size_t n, int g, double* out) const {
+  for (std::size_t p = 0; p < n; ++p) group(points[p], g, out + p * kLanes);
 }
 
 double EuclideanSpace::one(std::size_t i, int j) const {
@@ -204,7 +209,7 @@ Codebook EuclideanSpace::make_codebook(const PatchParams& params) const {
 // ---- HIK ----------------------------------------------------------------
 
 HikSpace::HikSpace(const PatchSet& data, int k, const std::vector<std::size_t>& seeds)
-    : data_(data), k_(k), kpad_(padded(k)), stride_v_(static_cast<int>(data.max_value()) + 1), seeds_(seeds) {
+    : data_(data), k_(k), kpad_(padded(k)), seeds_(seeds) {
   if (static_cast<double>(data.size()) * data.max_row_sum() >= 4294967295.0)
     throw std::invalid_argument("kmeans (hik): N x max row sum must stay below 2^32 for the exact uint32 tables (" +
                                 std::to_string(data.size()) + " patches of sum up to " +
@@ -220,36 +225,31 @@ HikSpace::HikSpace(const PatchSet& data, int k, const std::vector<std::size_t>& 
     return d2;
   });
   const auto K = static_cast<std::size_t>(k);
-  const std::size_t entries = kPatchDims * static_cast<std::size_t>(stride_v_) * static_cast<std::size_t>(kpad_);
-  counts_.assign(entries, 0);
-  table_.assign(entries, 0);
+  tables_ = kernels::HikCountTables(static_cast<int>(data.max_value()) + 1, kpad_);
   n_.assign(K, 0);
   // Initial centres: the seed points themselves (clusters of one).
   for (std::size_t j = 0; j < K; ++j) {
     const std::size_t i = seeds[j];
-    const auto slot = static_cast<std::size_t>(layout_.slot_of[j]);
-    for (int t = 0; t < data.nnz(i); ++t)
-      ++counts_[(static_cast<std::size_t>(data.bins(i)[t]) * stride_v_ + data.values(i)[t]) * kpad_ + slot];
+    tables_.add(data.bins(i), data.values(i), data.nnz(i), layout_.slot_of[j]);
     n_[j] = 1;
   }
   finish_tables();
   n_old_ = n_;
   b_old_ = b_;
   // The first moves rebuild the clusters from nothing.
-  std::fill(counts_.begin(), counts_.end(), 0u);
+  tables_.clear_counts();
   std::fill(n_.begin(), n_.end(), 0u);
 }
 
 void HikSpace::finish_tables() {
-  std::vector<std::uint64_t> b(static_cast<std::size_t>(kpad_));
-  hik_tables_and_sums(counts_.data(), stride_v_, kpad_, table_.data(), b.data());
+  tables_.build();
   b_.assign(static_cast<std::size_t>(k_), 0);
   // Padding slots: c = +inf makes their distances +inf.
   c_.assign(static_cast<std::size_t>(kpad_), std::numeric_limits<double>::infinity());
   inv_n_.assign(static_cast<std::size_t>(kpad_), 1.0);
   for (std::size_t j = 0; j < static_cast<std::size_t>(k_); ++j) {
     const auto slot = static_cast<std::size_t>(layout_.slot_of[j]);
-    b_[j] = b[slot];
+    b_[j] = tables_.self_sum(static_cast<int>(slot));
     c_[slot] = 0.0;
     if (n_[j] == 0) continue;
     const double n = n_[j];
@@ -259,29 +259,21 @@ void HikSpace::finish_tables() {
 }
 
 std::uint64_t HikSpace::kernel_sum(std::size_t i, int j) const {
-  const std::uint8_t* b = data_.bins(i);
-  const std::uint16_t* v = data_.values(i);
-  const auto slot = static_cast<std::size_t>(layout_.slot_of[static_cast<std::size_t>(j)]);
-  std::uint64_t a = 0;
-  for (int t = 0; t < data_.nnz(i); ++t) a += table_[(static_cast<std::size_t>(b[t]) * stride_v_ + v[t]) * kpad_ + slot];
-  return a;
-}
-
-void HikSpace::all(std::size_t i, Scratch& s, double* dist) const {
-  table_sum_u32(data_.bins(i), data_.values(i), data_.nnz(i), table_.data(), stride_v_, kpad_, s.acc.data());
-  const double kxx = data_.row_sum(i);
-  for (std::size_t t = 0; t < static_cast<std::size_t>(kpad_); ++t)
-    dist[t] = hik_distance2(kxx, static_cast<double>(s.acc[t]), c_[t], inv_n_[t]);
+  return tables_.sum(data_.bins(i), data_.values(i), data_.nnz(i), layout_.slot_of[static_cast<std::size_t>(j)]);
 }
 
 void HikSpace::group(std::size_t i, int g, double* dist) const {
   std::uint32_t acc[kLanes];
   const int col = g * kLanes;
-  table_sum_u32_16(data_.bins(i), data_.values(i), data_.nnz(i), table_.data(), stride_v_, kpad_, col, acc);
+  tables_.block_sums(data_.bins(i), data_.values(i), data_.nnz(i), g, acc);
   const double kxx = data_.row_sum(i);
   const double* c = c_.data() + col;
   const double* inv = inv_n_.data() + col;
   for (int t = 0; t < kLanes; ++t) dist[t] = hik_distance2(kxx, static_cast<double>(acc[t]), c[t], inv[t]);
+}
+
+void HikSpace::groups(const std::size_t* points, std::size_t n, int g, double* out) const {
+  for (std::size_t p = 0; p < n; ++p) group(points[p], g, out + p * kLanes);
 }
 
 double HikSpace::one(std::size_t i, int j) const {
@@ -293,14 +285,11 @@ void HikSpace::move(const Move& m) {
   const std::uint8_t* b = data_.bins(m.point);
   const std::uint16_t* v = data_.values(m.point);
   const int z = data_.nnz(m.point);
-  const auto kp = static_cast<std::size_t>(kpad_);
   if (m.from >= 0) {
-    const auto slot = static_cast<std::size_t>(layout_.slot_of[static_cast<std::size_t>(m.from)]);
-    for (int t = 0; t < z; ++t) --counts_[(static_cast<std::size_t>(b[t]) * stride_v_ + v[t]) * kp + slot];
+    tables_.remove(b, v, z, layout_.slot_of[static_cast<std::size_t>(m.from)]);
     --n_[static_cast<std::size_t>(m.from)];
   }
-  const auto slot = static_cast<std::size_t>(layout_.slot_of[static_cast<std::size_t>(m.to)]);
-  for (int t = 0; t < z; ++t) ++counts_[(static_cast<std::size_t>(b[t]) * stride_v_ + v[t]) * kp + slot];
+  tables_.add(b, v, z, layout_.slot_of[static_cast<std::size_t>(m.to)]);
   ++n_[static_cast<std::size_t>(m.to)];
   if (!first_) moves_.push_back(m);
 }

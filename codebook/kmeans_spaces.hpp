@@ -15,11 +15,15 @@
 #include <functional>
 #include <vector>
 
-#include "codebook/assign_kernels.hpp"
 #include "codebook/codebook.hpp"
 #include "codebook/patch_set.hpp"
+#include "kernels/hik_tables.hpp"
 
 namespace centrist::codebook::detail {
+
+/// Centres per group: one block of the kernels' tables (16).
+inline constexpr int kLanes = kernels::HikCountTables::kBlock;
+constexpr int padded(int k) noexcept { return (k + kLanes - 1) / kLanes * kLanes; }
 
 struct Move {
   std::size_t point;
@@ -41,6 +45,8 @@ struct SlotLayout {
 /// Centres on the grid 2^-F; distances in units of 4^-F, exact integers.
 class EuclideanSpace {
  public:
+  /// all() shares each non-zero's broadcast over every slot: cheaper than group by group.
+  static constexpr bool kAllAtOnce = true;
   struct Scratch {
     std::vector<float> acc;
   };
@@ -51,6 +57,8 @@ class EuclideanSpace {
   void all(std::size_t i, Scratch& s, double* dist) const;
   /// Squared distances to the kLanes slots of group g.
   void group(std::size_t i, int g, double* dist) const;
+  /// group() for n points (out: n x kLanes).
+  void groups(const std::size_t* points, std::size_t n, int g, double* out) const;
   /// Squared distance to centre j (original index).
   double one(std::size_t i, int j) const;
   /// Margin for the bounds (distances are exact: 0).
@@ -83,14 +91,15 @@ class EuclideanSpace {
 /// k(x,x) - 2 a/n + b/n^2 with a, b exact integers (tables of uint32).
 class HikSpace {
  public:
-  struct Scratch {
-    std::vector<std::uint32_t> acc;
-  };
+  /// Distances are computed group by group over a batch of points (groups()):
+  /// one group's tables then serve the whole batch from cache.
+  static constexpr bool kAllAtOnce = false;
+  struct Scratch {};
   HikSpace(const PatchSet& data, int k, const std::vector<std::size_t>& seeds);
   const SlotLayout& layout() const noexcept { return layout_; }
-  Scratch scratch() const { return Scratch{std::vector<std::uint32_t>(static_cast<std::size_t>(layout_.kpad))}; }
-  void all(std::size_t i, Scratch& s, double* dist) const;
+  Scratch scratch() const { return Scratch{}; }
   void group(std::size_t i, int g, double* dist) const;
+  void groups(const std::size_t* points, std::size_t n, int g, double* out) const;
   double one(std::size_t i, int j) const;
   /// Margin on squared distances, far above their rounding error.
   double eps2() const noexcept { return eps2_; }
@@ -102,16 +111,15 @@ class HikSpace {
 
  private:
   std::uint64_t kernel_sum(std::size_t i, int j) const;  // sum_d T_jd[x_id]
-  void finish_tables();  // tables, b, c, inv from counts_
+  void finish_tables();  // tables, b, c, inv from the counts
   const PatchSet& data_;
   SlotLayout layout_;
-  int k_, kpad_, stride_v_;
+  int k_, kpad_;
   std::vector<std::size_t> seeds_;
   bool first_ = true;
   double eps2_ = 0;
   std::uint64_t total_kxx_ = 0;
-  std::vector<std::uint32_t> counts_;  // 256 x stride_v x kpad, slot order
-  std::vector<std::uint32_t> table_;   // same layout: T
+  kernels::HikCountTables tables_;      // outputs = slots
   // per centre, original order:
   std::vector<std::uint64_t> b_, b_old_;
   std::vector<std::uint32_t> n_, n_old_;

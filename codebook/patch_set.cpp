@@ -200,16 +200,4 @@ std::size_t append_patches(const core::DenseDescriptors& d, const PatchParams& p
   return added;
 }
 
-PatchSet preprocess_rows(const std::uint16_t* rows, std::size_t n, const PatchParams& params) {
-  params.validate();
-  PatchSet out;
-  std::uint8_t b[kPatchDims];
-  std::uint16_t v[kPatchDims];
-  for (std::size_t i = 0; i < n; ++i) {
-    const int z = preprocess_patch(rows + i * kPatchDims, -1.0f, params, b, v);
-    if (z >= 0) out.push_back(b, v, z);
-  }
-  return out;
-}
-
 }  // namespace centrist::codebook

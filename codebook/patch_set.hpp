@@ -130,8 +130,4 @@ class PatchSet {
 std::size_t append_patches(const core::DenseDescriptors& d, const PatchParams& params, PatchSet& out,
                            std::vector<bool>* kept = nullptr);
 
-/// A PatchSet of raw dense rows (n x 256 uint16, row-major) preprocessed
-/// with `params` (variances unknown: only all-zero rows are left out).
-PatchSet preprocess_rows(const std::uint16_t* rows, std::size_t n, const PatchParams& params);
-
 }  // namespace centrist::codebook

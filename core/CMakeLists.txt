@@ -8,6 +8,7 @@ add_library(centrist_core
   dense_grid.cpp
   describe.cpp
   image.cpp
+  isa_kernels.cpp
   memory.cpp
   model_file.cpp
   progress.cpp
@@ -23,9 +24,17 @@ target_link_libraries(centrist_core PUBLIC
 target_include_directories(centrist_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 centrist_target_defaults(centrist_core)
 
-# Spatial PACT (helper D): pyramid levels + block CENTRIST, zero-mean PCA, encoder.
+# Spatial PACT: pyramid levels + block CENTRIST, zero-mean PCA, encoder.
 target_sources(centrist_core PRIVATE
   pact_levels.cpp
   pca.cpp
   spatial_pact.cpp
+)
+# The hot loops of the census transform and dense CENTRIST, once per
+# instruction-set level (isa_kernels.hpp, cmake/CentristIsa.cmake).
+include(CentristIsa)
+centrist_isa_objects(centrist_core
+  isa/census_kernels.cpp
+  isa/dense_kernels.cpp
+  isa/level_table.cpp
 )

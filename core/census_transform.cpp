@@ -6,58 +6,9 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "core/simd.hpp"
+#include "core/isa_kernels.hpp"
 
 namespace centrist::core {
-namespace {
-
-// 0xFF when a >= b, else 0: a byte-wide mask, so that the whole row is
-// computed in 8-bit lanes (written with ints, as `(c >= u) << 7`, GCC widens
-// every compare to 32-bit lanes and runs 4 times slower).
-inline std::uint8_t ge_mask(std::uint8_t a, std::uint8_t b) {
-  return static_cast<std::uint8_t>(a >= b ? 0xFF : 0x00);
-}
-
-// `n` output pixels: independent compares AND-ed with their bit and OR-ed
-// together, branch-free. With a constant n the loop becomes straight vector
-// code (one 64-byte vector with AVX-512, two with AVX2, four with SSE4).
-template <int n>
-inline void census_span(const std::uint8_t* __restrict up, const std::uint8_t* __restrict mid,
-                        const std::uint8_t* __restrict down, std::uint8_t* __restrict out) {
-  for (int x = 0; x < n; ++x) {
-    const std::uint8_t c = mid[x + 1];
-    out[x] = static_cast<std::uint8_t>(
-        (ge_mask(c, up[x]) & 0x80) | (ge_mask(c, up[x + 1]) & 0x40) | (ge_mask(c, up[x + 2]) & 0x20) |
-        (ge_mask(c, mid[x]) & 0x10) | (ge_mask(c, mid[x + 2]) & 0x08) | (ge_mask(c, down[x]) & 0x04) |
-        (ge_mask(c, down[x + 1]) & 0x02) | (ge_mask(c, down[x + 2]) & 0x01));
-  }
-}
-
-// One output row of n pixels in blocks of 64; the last block overlaps the
-// previous one instead of falling back to a scalar tail (each output pixel
-// only depends on the input, so computing some twice is harmless).
-CENTRIST_MULTIVERSION
-void census_row(const std::uint8_t* up, const std::uint8_t* mid, const std::uint8_t* down, std::uint8_t* out,
-                int n) {
-  constexpr int kBlock = 64, kSmall = 16;
-  if (n >= kBlock) {
-    for (int x = 0;; x += kBlock) {
-      if (x > n - kBlock) x = n - kBlock;
-      census_span<kBlock>(up + x, mid + x, down + x, out + x);
-      if (x == n - kBlock) break;
-    }
-  } else if (n >= kSmall) {
-    for (int x = 0;; x += kSmall) {
-      if (x > n - kSmall) x = n - kSmall;
-      census_span<kSmall>(up + x, mid + x, down + x, out + x);
-      if (x == n - kSmall) break;
-    }
-  } else {
-    for (int x = 0; x < n; ++x) census_span<1>(up + x, mid + x, down + x, out + x);
-  }
-}
-
-}  // namespace
 
 cv::Mat1b census_transform(const cv::Mat1b& gray) {
   if (gray.rows < 3 || gray.cols < 3) {
@@ -67,6 +18,7 @@ cv::Mat1b census_transform(const cv::Mat1b& gray) {
   const int out_rows = gray.rows - 2;
   const int out_cols = gray.cols - 2;
   cv::Mat1b ct(out_rows, out_cols);
+  const auto census_row = detail::isa_kernels().census_row;
   auto rows = [&](int begin, int end) {
     for (int y = begin; y < end; ++y) census_row(gray.ptr(y), gray.ptr(y + 1), gray.ptr(y + 2), ct.ptr(y), out_cols);
   };

@@ -9,16 +9,7 @@
 #include <type_traits>
 
 #include "core/census_transform.hpp"
-#include "core/simd.hpp"
-
-// Hand-written AVX-512 pixel moments, chosen at run time; a build with
-// -DCENTRIST_NO_MULTIVERSION uses (and tests) the portable loops only.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(CENTRIST_NO_MULTIVERSION)
-#include <immintrin.h>
-#define CENTRIST_HAVE_AVX512_MOMENTS 1
-#else
-#define CENTRIST_HAVE_AVX512_MOMENTS 0
-#endif
+#include "core/isa_kernels.hpp"
 
 namespace centrist::core {
 namespace {
@@ -65,55 +56,19 @@ inline float variance_of(double sum, double sum_sq, double count) {
   return static_cast<float>(v > 0.0 ? v : 0.0);
 }
 
-// variance_of over arrays of exact integer sums (vectorised). IEEE
-// division and rounding give the same bits as the scalar calls of the naive
-// loop; when the count is a power of two (256 for 16x16 patches) x / count
-// and x * (1 / count) are the same number, and the multiply is 10x cheaper.
-// uint32 holds any patch: at most 255^2 pixels of value^2 <= 255^2.
-CENTRIST_MULTIVERSION
-void variances_of(const std::uint32_t* sum, const std::uint32_t* sum_sq, double count, float* __restrict out,
-                  std::size_t n) {
-  const auto whole = static_cast<std::uint64_t>(count);
-  if ((whole & (whole - 1)) == 0) {
-    const double inv = 1.0 / count;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double mean = static_cast<double>(sum[i]) * inv;
-      const double v = static_cast<double>(sum_sq[i]) * inv - mean * mean;
-      out[i] = static_cast<float>(v > 0.0 ? v : 0.0);
-    }
-    return;
-  }
-  for (std::size_t i = 0; i < n; ++i)
-    out[i] = variance_of(static_cast<double>(sum[i]), static_cast<double>(sum_sq[i]), count);
-}
+// The element-wise loops, at the level chosen at start-up (core/isa_kernels.hpp).
+const detail::IsaKernels& simd() { return detail::isa_kernels(); }
 
-// ---- Element-wise kernels (vectorised by GCC, one clone per ISA level) ----
-// dst = a + b and dst += a for the three count widths the fast path uses.
-
-CENTRIST_MULTIVERSION
-void add2(std::uint8_t* __restrict dst, const std::uint8_t* a, const std::uint8_t* b, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) dst[i] = static_cast<std::uint8_t>(a[i] + b[i]);
+void add2(std::uint8_t* dst, const std::uint8_t* a, const std::uint8_t* b, std::size_t n) { simd().add2_u8(dst, a, b, n); }
+void add2(std::uint16_t* dst, const std::uint8_t* a, const std::uint8_t* b, std::size_t n) {
+  simd().add2_u8_u16(dst, a, b, n);
 }
-CENTRIST_MULTIVERSION
-void add2(std::uint16_t* __restrict dst, const std::uint8_t* a, const std::uint8_t* b, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) dst[i] = static_cast<std::uint16_t>(a[i] + b[i]);
+void add2(std::uint16_t* dst, const std::uint16_t* a, const std::uint16_t* b, std::size_t n) {
+  simd().add2_u16(dst, a, b, n);
 }
-CENTRIST_MULTIVERSION
-void add2(std::uint16_t* __restrict dst, const std::uint16_t* a, const std::uint16_t* b, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) dst[i] = static_cast<std::uint16_t>(a[i] + b[i]);
-}
-CENTRIST_MULTIVERSION
-void add_into(std::uint8_t* __restrict dst, const std::uint8_t* a, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) dst[i] = static_cast<std::uint8_t>(dst[i] + a[i]);
-}
-CENTRIST_MULTIVERSION
-void add_into(std::uint16_t* __restrict dst, const std::uint8_t* a, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) dst[i] = static_cast<std::uint16_t>(dst[i] + a[i]);
-}
-CENTRIST_MULTIVERSION
-void add_into(std::uint16_t* __restrict dst, const std::uint16_t* a, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) dst[i] = static_cast<std::uint16_t>(dst[i] + a[i]);
-}
+void add_into(std::uint8_t* dst, const std::uint8_t* a, std::size_t n) { simd().add_into_u8(dst, a, n); }
+void add_into(std::uint16_t* dst, const std::uint8_t* a, std::size_t n) { simd().add_into_u8_u16(dst, a, n); }
+void add_into(std::uint16_t* dst, const std::uint16_t* a, std::size_t n) { simd().add_into_u16(dst, a, n); }
 
 // Forward iterator over the element-wise sum a[i] + b[i] widened to
 // uint16: appending a patch row through it writes the output exactly once
@@ -142,95 +97,9 @@ struct SumIterator {
 };
 
 // out += a[0..n) + b[0..n) (appended; capacity reserved by the caller).
-CENTRIST_MULTIVERSION
 void append_sum(std::vector<std::uint16_t>& out, const std::uint8_t* a, const std::uint8_t* b, std::size_t n) {
   out.insert(out.end(), SumIterator{a, b}, SumIterator{a + n, b + n});
 }
-
-// hs[i] = cells[i] + cells[i + 256] for the default grid (patch = 2 cells
-// of one step), clearing cells[i] on the way: the cell histograms are then
-// zero again for the next cell row without a separate memset pass (the
-// caller clears the last 256 counts). Reads run 256 ahead of the writes.
-CENTRIST_MULTIVERSION
-void add_pairs_and_clear(std::uint8_t* __restrict hs, std::uint8_t* cells, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) {
-    hs[i] = static_cast<std::uint8_t>(cells[i] + cells[i + kCentristBins]);
-    cells[i] = 0;
-  }
-}
-
-// Column sums of one image row into per-column accumulators:
-// sum[x] += g[x], sq[x] += g[x]^2 (any cell size).
-CENTRIST_MULTIVERSION
-void add_pixel_moments(const std::uint8_t* __restrict g, std::uint32_t* __restrict sum, std::uint32_t* __restrict sq,
-                       std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t v = g[i];
-    sum[i] += v;
-    sq[i] += v * v;
-  }
-}
-
-// Pixel sums and sums of squares of 8 neighbouring 8x8 cells (a 64 x 8
-// block starting at g), portable version: the block's column sums stay in
-// registers (about 1.5x faster than column accumulators in memory).
-CENTRIST_MULTIVERSION
-void cell_moments_8x8(const std::uint8_t* g, std::size_t stride, std::uint32_t* __restrict sum,
-                      std::uint32_t* __restrict sq) {
-  std::uint16_t s[64] = {};
-  std::uint32_t q[64] = {};
-  for (int y = 0; y < 8; ++y) {
-    const std::uint8_t* row = g + static_cast<std::size_t>(y) * stride;
-    for (int i = 0; i < 64; ++i) {
-      const std::uint16_t v = row[i];
-      const auto v2 = static_cast<std::uint16_t>(v * v);  // <= 255^2: a 16-bit multiply
-      s[i] = static_cast<std::uint16_t>(s[i] + v);
-      q[i] += v2;
-    }
-  }
-  for (int c = 0; c < 8; ++c) {
-    std::uint32_t a = 0, b = 0;
-    for (int k = 0; k < 8; ++k) {
-      a += s[8 * c + k];
-      b += q[8 * c + k];
-    }
-    sum[c] = a;
-    sq[c] = b;
-  }
-}
-
-#if CENTRIST_HAVE_AVX512_MOMENTS
-// The same with AVX-512BW, 2x faster again: per 64-pixel row, one psadbw
-// gives the 8 cells' row sums, two pmaddwd the squares summed in pairs.
-__attribute__((target("avx512f,avx512bw"))) void cell_moments_8x8_avx512(const std::uint8_t* g, std::size_t stride,
-                                                                         std::uint32_t* sum, std::uint32_t* sq) {
-  const __m512i zero = _mm512_setzero_si512();
-  __m512i s = zero, qa = zero, qb = zero;
-  for (int y = 0; y < 8; ++y) {
-    const std::uint8_t* row = g + static_cast<std::size_t>(y) * stride;
-    const __m512i v = _mm512_loadu_si512(row);
-    s = _mm512_add_epi64(s, _mm512_sad_epu8(v, zero));  // 64-bit lane c: cell c
-    const __m512i lo = _mm512_cvtepu8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(row)));
-    const __m512i hi = _mm512_cvtepu8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + 32)));
-    qa = _mm512_add_epi32(qa, _mm512_madd_epi16(lo, lo));  // dwords 4c..4c+3: cell c (0..3)
-    qb = _mm512_add_epi32(qb, _mm512_madd_epi16(hi, hi));  // cells 4..7
-  }
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(sum), _mm512_maskz_cvtepi64_epi32(0xFF, s));
-  // Dword pairs -> 64-bit lanes (2 per cell), then the two lanes of each cell.
-  const __m512i low32 = _mm512_set1_epi64(0xFFFFFFFF);
-  const __m512i a = _mm512_add_epi64(_mm512_and_si512(qa, low32), _mm512_maskz_srli_epi64(0xFF, qa, 32));
-  const __m512i b = _mm512_add_epi64(_mm512_and_si512(qb, low32), _mm512_maskz_srli_epi64(0xFF, qb, 32));
-  const __m512i even = _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0);
-  const __m512i odd = _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1);
-  const __m512i q = _mm512_add_epi64(_mm512_permutex2var_epi64(a, even, b), _mm512_permutex2var_epi64(a, odd, b));
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(sq), _mm512_maskz_cvtepi64_epi32(0xFF, q));
-}
-
-bool use_avx512_moments() {
-  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
-  return yes;
-}
-#endif
 
 // Pixel sums and sums of squares of the cells of one cell row (cell_cols
 // cells of cell x cell pixels starting at g).
@@ -238,22 +107,10 @@ void cell_moments(const std::uint8_t* g, std::size_t stride, int cell, int cell_
                   std::uint32_t* sq, std::vector<std::uint32_t>& col_sum, std::vector<std::uint32_t>& col_sq) {
   if (cell == 8 && cell_cols >= 8) {
     // Blocks of 8 cells; the last block overlaps the previous one.
-#if CENTRIST_HAVE_AVX512_MOMENTS
-    const bool avx512 = use_avx512_moments();
-#else
-    constexpr bool avx512 = false;
-#endif
+    const auto moments_8x8 = simd().cell_moments_8x8;
     for (int c = 0;; c += 8) {
       if (c > cell_cols - 8) c = cell_cols - 8;
-      const std::uint8_t* block = g + static_cast<std::size_t>(c) * 8;
-#if CENTRIST_HAVE_AVX512_MOMENTS
-      if (avx512) {
-        cell_moments_8x8_avx512(block, stride, sum + c, sq + c);
-      } else
-#endif
-      {
-        cell_moments_8x8(block, stride, sum + c, sq + c);
-      }
+      moments_8x8(g + static_cast<std::size_t>(c) * 8, stride, sum + c, sq + c);
       if (c == cell_cols - 8) break;
     }
     return;
@@ -261,7 +118,8 @@ void cell_moments(const std::uint8_t* g, std::size_t stride, int cell, int cell_
   const std::size_t px = static_cast<std::size_t>(cell_cols) * cell;
   col_sum.assign(px, 0u);
   col_sq.assign(px, 0u);
-  for (int y = 0; y < cell; ++y) add_pixel_moments(g + static_cast<std::size_t>(y) * stride, col_sum.data(), col_sq.data(), px);
+  for (int y = 0; y < cell; ++y)
+    simd().add_pixel_moments(g + static_cast<std::size_t>(y) * stride, col_sum.data(), col_sq.data(), px);
   for (int c = 0; c < cell_cols; ++c) {
     std::uint32_t a = 0, b = 0;
     for (int k = 0; k < cell; ++k) {
@@ -342,104 +200,137 @@ void sum_rows(D* dst, const S* const* srcs, int k, std::size_t n) {
 // are the narrowest types that hold cell*cell and patch*cell counts: uint8
 // for the default 16/8 grid, which halves the memory traffic of the adds.
 template <class CellT, class HsT>
-void dense_fast(const cv::Mat1b& gray, const cv::Mat1b& ct, const DenseParams& params, DenseDescriptors& d) {
-  const int p = params.patch_size;
-  const int cell = std::gcd(p, params.step);
-  const int cpp = p / cell;            // cells per patch side
-  const int cps = params.step / cell;  // cells per step
-  const int cell_cols = (d.grid_cols - 1) * cps + cpp;
-  const int cell_rows = (d.grid_rows - 1) * cps + cpp;
-  const auto bins = static_cast<std::size_t>(kCentristBins);
-  const std::size_t cells_n = static_cast<std::size_t>(cell_cols) * bins;
-  const std::size_t row_n = static_cast<std::size_t>(d.grid_cols) * bins;
-  const auto ncols = static_cast<std::size_t>(d.grid_cols);
+class DenseFast {
+ public:
+  DenseFast(const DenseParams& params, DenseDescriptors& d)
+      : d_(d),
+        p_(params.patch_size),
+        cell_(std::gcd(p_, params.step)),
+        cpp_(p_ / cell_),
+        cps_(params.step / cell_),
+        cell_cols_((d.grid_cols - 1) * cps_ + cpp_),
+        row_n_(static_cast<std::size_t>(d.grid_cols) * kBins),
+        ncols_(static_cast<std::size_t>(d.grid_cols)),
+        // Scratch, O(cell_cols * 256 * (1 + cpp)) bytes: about 30 KB for a
+        // 300-px-wide image, L1/L2-resident (large buffers would cost page faults).
+        cells_(static_cast<std::size_t>(cell_cols_) * kBins),
+        ring_(static_cast<std::size_t>(cpp_) * row_n_),
+        cell_sum_(static_cast<std::size_t>(cell_cols_)),
+        cell_sq_(cell_sum_.size()),
+        ring_sum_(static_cast<std::size_t>(cpp_) * ncols_),
+        ring_sq_(ring_sum_.size()),
+        patch_sum_(ncols_),
+        patch_sq_(ncols_),
+        rows_of_patch_(static_cast<std::size_t>(cpp_)),
+        cells_of_patch_(static_cast<std::size_t>(cpp_)) {}
 
-  // Scratch, O(cell_cols * 256 * (1 + cpp)) bytes: about 30 KB for a
-  // 300-px-wide image, L1/L2-resident (large buffers would cost page faults).
-  std::vector<CellT> cells(cells_n);
-  std::vector<HsT> ring(static_cast<std::size_t>(cpp) * row_n);
-  std::vector<std::uint32_t> cell_sum(static_cast<std::size_t>(cell_cols)), cell_sq(cell_sum.size());
-  std::vector<std::uint32_t> col_sum, col_sq;  // only for cells other than 8x8
-  std::vector<std::uint32_t> ring_sum(static_cast<std::size_t>(cpp) * ncols), ring_sq(ring_sum.size());
-  std::vector<const HsT*> rows_of_patch(static_cast<std::size_t>(cpp));
-  std::vector<const CellT*> cells_of_patch(static_cast<std::size_t>(cpp));
-  std::vector<std::uint32_t> patch_sum(ncols), patch_sq(ncols);
-  const double area = static_cast<double>(p) * p;
-  bool cleared = true;  // cells are zero (fresh, or cleared by the last horizontal pass)
+  void run(const cv::Mat1b& gray, const cv::Mat1b& ct) {
+    const int cell_rows = (d_.grid_rows - 1) * cps_ + cpp_;
+    for (int cy = 0; cy < cell_rows; ++cy) {
+      // Cell rows that no patch row covers (step > patch) are skipped.
+      if (cps_ > cpp_ && cy % cps_ >= cpp_) continue;
+      const auto slot = static_cast<std::size_t>(cy % cpp_);
+      if (!cleared_) std::fill(cells_.begin(), cells_.end(), CellT{0});
+      cleared_ = false;
+      count_cells(ct.ptr(cy * cell_), ct.step, cell_, cell_cols_, cells_.data());
+      cell_moments(gray.ptr(cy * cell_ + kCensusBorder) + kCensusBorder, gray.step, cell_, cell_cols_,
+                   cell_sum_.data(), cell_sq_.data(), col_sum_, col_sq_);
+      horizontal_sums(ring_.data() + slot * row_n_);
+      horizontal_moments(slot);
+      // Patch row r covers cell rows r*cps .. r*cps + cpp - 1: complete now?
+      const int first = cy - cpp_ + 1;
+      if (first < 0 || first % cps_ != 0 || first / cps_ >= d_.grid_rows) continue;
+      patch_row(first);
+    }
+  }
 
-  for (int cy = 0; cy < cell_rows; ++cy) {
-    // Cell rows that no patch row covers (step > patch) are skipped.
-    if (cps > cpp && cy % cps >= cpp) continue;
-    const auto slot = static_cast<std::size_t>(cy % cpp);
-    if (!cleared) std::fill(cells.begin(), cells.end(), CellT{0});
-    cleared = false;
-    count_cells(ct.ptr(cy * cell), ct.step, cell, cell_cols, cells.data());
-    cell_moments(gray.ptr(cy * cell + kCensusBorder) + kCensusBorder, gray.step, cell, cell_cols, cell_sum.data(),
-                 cell_sq.data(), col_sum, col_sq);
+ private:
+  static constexpr std::size_t kBins = kCentristBins;
 
-    // Horizontal patch sums of this cell row: histograms and moments.
-    HsT* hs = ring.data() + slot * row_n;
+  // The patches' horizontal sums of this cell row's histograms into hs.
+  void horizontal_sums(HsT* hs) {
     if constexpr (std::is_same_v<CellT, std::uint8_t> && std::is_same_v<HsT, std::uint8_t>) {
-      if (cps == 1 && cpp == 2) {
-        // The default grid: cell_cols = grid_cols + 1.
-        add_pairs_and_clear(hs, cells.data(), row_n);
-        std::fill(cells.begin() + static_cast<std::ptrdiff_t>(row_n), cells.end(), CellT{0});
-        cleared = true;
+      if (cps_ == 1 && cpp_ == 2) {
+        // The default grid (cell_cols = grid_cols + 1), clearing the cells on the way.
+        simd().add_pairs_and_clear(hs, cells_.data(), row_n_);
+        std::fill(cells_.begin() + static_cast<std::ptrdiff_t>(row_n_), cells_.end(), CellT{0});
+        cleared_ = true;
+        return;
       }
     }
-    if (cleared) {
-      // Done above.
-    } else if (cps == 1) {
+    std::vector<const CellT*>& cells_of_patch = cells_of_patch_;
+    if (cps_ == 1) {
       // Patch c covers cells c .. c + cpp - 1: whole-row shifted sums.
-      for (int k = 0; k < cpp; ++k) cells_of_patch[static_cast<std::size_t>(k)] = cells.data() + k * bins;
-      sum_rows(hs, cells_of_patch.data(), cpp, row_n);
-    } else {
-      for (int c = 0; c < d.grid_cols; ++c) {
-        for (int k = 0; k < cpp; ++k)
-          cells_of_patch[static_cast<std::size_t>(k)] = cells.data() + static_cast<std::size_t>(c * cps + k) * bins;
-        sum_rows(hs + static_cast<std::size_t>(c) * bins, cells_of_patch.data(), cpp, bins);
-      }
+      for (int k = 0; k < cpp_; ++k) cells_of_patch[static_cast<std::size_t>(k)] = cells_.data() + k * kBins;
+      sum_rows(hs, cells_of_patch.data(), cpp_, row_n_);
+      return;
     }
-    std::uint32_t* rs = ring_sum.data() + slot * ncols;
-    std::uint32_t* rq = ring_sq.data() + slot * ncols;
-    for (int c = 0; c < d.grid_cols; ++c) {
+    for (int c = 0; c < d_.grid_cols; ++c) {
+      for (int k = 0; k < cpp_; ++k)
+        cells_of_patch[static_cast<std::size_t>(k)] = cells_.data() + static_cast<std::size_t>(c * cps_ + k) * kBins;
+      sum_rows(hs + static_cast<std::size_t>(c) * kBins, cells_of_patch.data(), cpp_, kBins);
+    }
+  }
+
+  // The same for the pixel moments, into ring slot `slot`.
+  void horizontal_moments(std::size_t slot) {
+    std::uint32_t* rs = ring_sum_.data() + slot * ncols_;
+    std::uint32_t* rq = ring_sq_.data() + slot * ncols_;
+    for (int c = 0; c < d_.grid_cols; ++c) {
       std::uint32_t s = 0, q = 0;
-      for (int k = 0; k < cpp; ++k) {
-        s += cell_sum[static_cast<std::size_t>(c * cps + k)];
-        q += cell_sq[static_cast<std::size_t>(c * cps + k)];
+      for (int k = 0; k < cpp_; ++k) {
+        s += cell_sum_[static_cast<std::size_t>(c * cps_ + k)];
+        q += cell_sq_[static_cast<std::size_t>(c * cps_ + k)];
       }
       rs[c] = s;
       rq[c] = q;
     }
-
-    // Patch row r covers cell rows r*cps .. r*cps + cpp - 1: complete now?
-    const int first = cy - cpp + 1;
-    if (first < 0 || first % cps != 0 || first / cps >= d.grid_rows) continue;
-    const int r = first / cps;
-    for (int k = 0; k < cpp; ++k)
-      rows_of_patch[static_cast<std::size_t>(k)] = ring.data() + static_cast<std::size_t>((first + k) % cpp) * row_n;
-    if constexpr (std::is_same_v<HsT, std::uint8_t>) {
-      if (cpp == 2) {
-        append_sum(d.histograms, rows_of_patch[0], rows_of_patch[1], row_n);
-      }
-    }
-    if (!(std::is_same_v<HsT, std::uint8_t> && cpp == 2)) {
-      const std::size_t at = d.histograms.size();
-      d.histograms.resize(at + row_n);  // within the reserved capacity: no reallocation
-      sum_rows(d.histograms.data() + at, rows_of_patch.data(), cpp, row_n);
-    }
-    std::fill(patch_sum.begin(), patch_sum.end(), 0u);
-    std::fill(patch_sq.begin(), patch_sq.end(), 0u);
-    for (int k = 0; k < cpp; ++k) {
-      const std::size_t base = static_cast<std::size_t>((first + k) % cpp) * ncols;
-      for (std::size_t c = 0; c < ncols; ++c) {
-        patch_sum[c] += ring_sum[base + c];
-        patch_sq[c] += ring_sq[base + c];
-      }
-    }
-    variances_of(patch_sum.data(), patch_sq.data(), area, d.variances.data() + static_cast<std::size_t>(r) * ncols, ncols);
   }
-}
+
+  // Patch row first / cps from the ring: histograms appended to the output, variances.
+  void patch_row(int first) {
+    std::vector<const HsT*>& rows = rows_of_patch_;
+    for (int k = 0; k < cpp_; ++k)
+      rows[static_cast<std::size_t>(k)] = ring_.data() + static_cast<std::size_t>((first + k) % cpp_) * row_n_;
+    bool appended = false;
+    if constexpr (std::is_same_v<HsT, std::uint8_t>) {
+      if (cpp_ == 2) {
+        append_sum(d_.histograms, rows[0], rows[1], row_n_);
+        appended = true;
+      }
+    }
+    if (!appended) {
+      const std::size_t at = d_.histograms.size();
+      d_.histograms.resize(at + row_n_);  // within the reserved capacity: no reallocation
+      sum_rows(d_.histograms.data() + at, rows.data(), cpp_, row_n_);
+    }
+    std::fill(patch_sum_.begin(), patch_sum_.end(), 0u);
+    std::fill(patch_sq_.begin(), patch_sq_.end(), 0u);
+    for (int k = 0; k < cpp_; ++k) {
+      const std::size_t base = static_cast<std::size_t>((first + k) % cpp_) * ncols_;
+      for (std::size_t c = 0; c < ncols_; ++c) {
+        patch_sum_[c] += ring_sum_[base + c];
+        patch_sq_[c] += ring_sq_[base + c];
+      }
+    }
+    const double area = static_cast<double>(p_) * p_;
+    simd().variances_of(patch_sum_.data(), patch_sq_.data(), area,
+                        d_.variances.data() + static_cast<std::size_t>(first / cps_) * ncols_, ncols_);
+  }
+
+  DenseDescriptors& d_;
+  const int p_, cell_, cpp_, cps_, cell_cols_;  // cpp: cells per patch side, cps: cells per step
+  const std::size_t row_n_, ncols_;
+  std::vector<CellT> cells_;
+  std::vector<HsT> ring_;
+  std::vector<std::uint32_t> cell_sum_, cell_sq_;
+  std::vector<std::uint32_t> col_sum_, col_sq_;  // only for cells other than 8x8
+  std::vector<std::uint32_t> ring_sum_, ring_sq_;
+  std::vector<std::uint32_t> patch_sum_, patch_sq_;
+  std::vector<const HsT*> rows_of_patch_;
+  std::vector<const CellT*> cells_of_patch_;
+  bool cleared_ = true;  // cells are zero (fresh, or cleared by the last horizontal pass)
+};
 
 }  // namespace
 
@@ -461,11 +352,11 @@ DenseDescriptors dense_centrist(const cv::Mat1b& gray, const DenseParams& params
   const cv::Mat1b ct = census_transform(gray);
   const int cell = std::gcd(params.patch_size, params.step);
   if (cell * cell <= 255 && params.patch_size * cell <= 255) {
-    dense_fast<std::uint8_t, std::uint8_t>(gray, ct, params, d);
+    DenseFast<std::uint8_t, std::uint8_t>(params, d).run(gray, ct);
   } else if (cell * cell <= 255) {
-    dense_fast<std::uint8_t, std::uint16_t>(gray, ct, params, d);
+    DenseFast<std::uint8_t, std::uint16_t>(params, d).run(gray, ct);
   } else {
-    dense_fast<std::uint16_t, std::uint16_t>(gray, ct, params, d);
+    DenseFast<std::uint16_t, std::uint16_t>(params, d).run(gray, ct);
   }
   return d;
 }

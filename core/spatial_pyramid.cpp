@@ -30,19 +30,6 @@ int level_offset(int level) {
   return offset;
 }
 
-// The regular block index along one axis that contains coordinate v, and the
-// shifted one (or -1).
-void axis_blocks(int v, int level, int side, int& regular, int& shifted) {
-  const int n = 1 << level;
-  regular = -1;
-  shifted = -1;
-  // n is at most 64: a linear scan over boundaries is cheap and exact.
-  for (int i = 0; i < n; ++i) {
-    if (v >= boundary(2 * i, level, side) && v < boundary(2 * i + 2, level, side)) regular = i;
-    if (i + 1 < n && v >= boundary(2 * i + 1, level, side) && v < boundary(2 * i + 3, level, side)) shifted = i;
-  }
-}
-
 }  // namespace
 
 int pyramid_block_count(int max_level) { return level_offset(max_level + 1); }
@@ -67,31 +54,6 @@ std::vector<PyramidBlock> pyramid_blocks(int max_level, int width, int height) {
     }
   }
   return blocks;
-}
-
-PyramidIndex::PyramidIndex(int max_level, int width, int height)
-    : max_level_(max_level), width_(width), height_(height), block_count_(0) {
-  check(max_level, width, height);
-  block_count_ = pyramid_block_count(max_level);
-}
-
-void PyramidIndex::append_blocks_containing(cv::Point p, std::vector<int>& out) const {
-  if (p.x < 0 || p.y < 0 || p.x >= width_ || p.y >= height_) return;
-  for (int level = 0; level <= max_level_; ++level) {
-    const int n = 1 << level;
-    int rx, sx, ry, sy;
-    axis_blocks(p.x, level, width_, rx, sx);
-    axis_blocks(p.y, level, height_, ry, sy);
-    const int offset = level_offset(level);
-    out.push_back(offset + ry * n + rx);
-    if (sx >= 0 && sy >= 0) out.push_back(offset + n * n + sy * (n - 1) + sx);
-  }
-}
-
-std::vector<int> PyramidIndex::blocks_containing(cv::Point p) const {
-  std::vector<int> out;
-  append_blocks_containing(p, out);
-  return out;
 }
 
 }  // namespace centrist::core

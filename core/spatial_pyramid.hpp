@@ -4,8 +4,8 @@
 // blocks; levels 0..3 give 144.
 //
 //   auto blocks = pyramid_blocks(2, 273, 245);   // 31 blocks
-//   PyramidIndex index(2, 273, 245);
-//   for (int b : index.blocks_containing({x, y})) hist[b * K + word] += 1;
+//   for (int b = 0; b < 31; ++b) if (blocks[b].rect.contains({x, y})) hist[b * K + word] += 1;
+// (codebook/bow_pyramid.hpp finds a point's blocks in O(levels) for encoding.)
 //
 // Order: level 0 first, then level 1, then level 2; inside a level the regular
 // blocks row-major, then the shifted blocks row-major.
@@ -35,24 +35,5 @@ int pyramid_block_count(int max_level);
 /// @throws std::invalid_argument for max_level outside [0, 6] or a size
 ///         smaller than 2^max_level pixels.
 std::vector<PyramidBlock> pyramid_blocks(int max_level, int width, int height);
-
-/// Maps points to the blocks that contain them in O(levels) per point.
-class PyramidIndex {
- public:
-  PyramidIndex(int max_level, int width, int height);
-  /// Indices (into pyramid_blocks order) of the blocks containing `p`,
-  /// ascending; empty for a point outside the image.
-  std::vector<int> blocks_containing(cv::Point p) const;
-  /// Same, appended to `out` (no allocation once `out` has capacity).
-  void append_blocks_containing(cv::Point p, std::vector<int>& out) const;
-  int block_count() const noexcept { return block_count_; }
-  int max_level() const noexcept { return max_level_; }
-
- private:
-  int max_level_;
-  int width_;
-  int height_;
-  int block_count_;
-};
 
 }  // namespace centrist::core

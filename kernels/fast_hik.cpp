@@ -9,7 +9,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "core/simd.hpp"
+#include "kernels/isa_kernels.hpp"
 
 namespace centrist::kernels {
 namespace {
@@ -158,17 +158,6 @@ inline std::size_t lower_bound_branchless(const float* a, std::size_t n, float v
   return static_cast<std::size_t>(base - a) + (*base < v ? 1 : 0);
 }
 
-// Adds row[m] + s * row[M + m] to out[m]: element-wise over m (no reduction),
-// so every instruction-set clone gives the same bits (-ffp-contract=off).
-CENTRIST_MULTIVERSION
-void add_rows(const double* const* rows, const double* s, std::size_t count, std::size_t M, double* out) noexcept {
-  for (std::size_t r = 0; r < count; ++r) {
-    const double* row = rows[r];
-    const double v = s[r];
-    for (std::size_t m = 0; m < M; ++m) out[m] += row[m] + v * row[M + m];
-  }
-}
-
 }  // namespace
 
 // The table rows a query touches are scattered over megabytes: the loop
@@ -194,7 +183,7 @@ void HikSumEvaluator::accumulate(const std::uint32_t* indices, const float* valu
       rows[c] = row;
       s[c] = v;
     }
-    add_rows(rows, s, n, M, out);
+    detail::isa_kernels().add_rows(rows, s, n, M, out);  // element-wise: the same bits on every level
   }
 }
 

@@ -21,8 +21,8 @@
 //
 // Cost: one pair O(d) (vectorised: the loops keep 16 independent float
 // partial sums, so they compile to SSE/AVX2/AVX-512 without -ffast-math and
-// give the same bits on every instruction set; AVX2 and AVX-512 versions are
-// chosen at run time, core/simd.hpp). A batch of n rows: O(n d), parallel
+// give the same bits on every instruction set; the SSE4.2, AVX2 or AVX-512
+// version is chosen at run time, core/isa.hpp). A batch of n rows: O(n d), parallel
 // over rows with TBB when n d is large. Memory: none beyond the output.
 // Data layout: one sample per row, row-major (matrix.hpp).
 #pragma once
@@ -85,6 +85,11 @@ void kernel_values_x4(const KernelParams& params, const float* a, const float* c
 void hik_u8_x4(const std::uint8_t* a, const std::uint8_t* const* b, std::size_t n, std::uint32_t* out) noexcept;
 /// One pair of 8-bit count vectors.
 std::uint32_t hik_u8(const std::uint8_t* a, const std::uint8_t* b, std::size_t n) noexcept;
+
+/// sum_i min(a_i, b_i) of 16-bit integer vectors, exact while the sum stays below 2^32.
+std::uint32_t hik_u16(const std::uint16_t* a, const std::uint16_t* b, std::size_t n) noexcept;
+/// sum_i a_i b_i of 16-bit integer vectors, exact while the sum stays below 2^32.
+std::uint32_t dot_u16(const std::uint16_t* a, const std::uint16_t* b, std::size_t n) noexcept;
 
 /// out[j] = k(q, X.row(j)) for begin <= j < end only, serially (out is
 /// indexed by j). Same bits as kernel_value().

@@ -10,23 +10,14 @@
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
 
+#include "kernels/kernel_terms.hpp"
+
 namespace centrist::kernels {
 namespace {
 
-// The per-dimension terms, identical to the dense ones in
-// kernel_functions.cpp (so sparse and dense agree on integer data exactly).
-struct MinTerm {
-  float operator()(float x, float y) const noexcept { return y < x ? y : x; }
-};
-struct ProductTerm {
-  float operator()(float x, float y) const noexcept { return x * y; }
-};
-struct Chi2Term {
-  float operator()(float x, float y) const noexcept {
-    const float s = x + y;
-    return s > 0.0f ? (2.0f * x * y) / s : 0.0f;
-  }
-};
+using terms::Chi2Term;
+using terms::MinTerm;
+using terms::ProductTerm;
 
 void require_applies(KernelKind kind, const SparseRows& X, const char* where) {
   if (!sparse_kernel_applies(kind, X)) {

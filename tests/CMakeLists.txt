@@ -24,6 +24,35 @@ function(centrist_add_test_suite name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
+# centrist_add_isa_runs(<suite> <library>): runs the suite's tests again
+# once per instruction-set level compiled into <library>, with CENTRIST_ISA
+# set (names get the suffix .<level>); on a machine without a level the run
+# is clamped to what it has, and the IsaSelection test of that run skips.
+function(centrist_add_isa_runs suite library)
+  get_target_property(levels ${library} CENTRIST_ISA_LEVELS)
+  list(LENGTH levels count)
+  if(count LESS 2)
+    return()
+  endif()
+  foreach(level ${levels})
+    gtest_discover_tests(${suite} TEST_SUFFIX .${level} DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT 600 ENVIRONMENT CENTRIST_ISA=${level})
+  endforeach()
+endfunction()
+
 foreach(module core kernels codebook classifiers tools)
   add_subdirectory(${module})
 endforeach()
+
+# The per-level kernel objects define nothing outside their level's
+# namespace (core/simd.hpp explains why that matters).
+if(UNIX)
+  foreach(library centrist_core centrist_kernels)
+    get_target_property(levels ${library} CENTRIST_ISA_LEVELS)
+    foreach(level ${levels})
+      add_test(NAME isa_symbols.${library}.${level}
+               COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/check_isa_symbols.sh ${level}
+                       "$<TARGET_OBJECTS:${library}_${level}>")
+    endforeach()
+  endforeach()
+endif()

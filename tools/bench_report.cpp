@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/isa.hpp"
+
 namespace centrist::tools {
 namespace {
 
@@ -76,6 +78,7 @@ std::string bench_table(const BenchResult& result, const BenchSample& sample, co
       << sample.train.size() << " train, " << sample.test.size() << " test, " << sample.class_names.size()
       << " classes, " << short_number(static_cast<double>(result.sample_patches)) << " patches), "
       << params.warmup << " warm-up + " << params.repeat << " measured runs per stage and thread count\n";
+  out << "instruction set: " << core::isa_description() << "\n";
   out << "time: min / median / max over the runs; throughput from the median run; latency over images\n";
   char line[256];
   std::snprintf(line, sizeof line, "%-9s %7s %10s %10s %10s %10s %10s %9s %9s %8s %8s %8s\n", "stage", "threads",
@@ -136,7 +139,12 @@ nlohmann::json bench_json(const BenchResult& result, const BenchSample& sample, 
                    {"sample_fraction", params.sample},
                    {"seed", params.seed}};
   for (const BenchStage s : params.stages) j["settings"]["stages"].push_back(to_string(s));
+  const core::IsaSelection& isa = core::isa_selection();
   j["machine"] = {{"hardware_threads", context.hardware_threads},
+                  {"cpu_model", core::cpu_model_name()},
+                  {"isa_level", core::to_string(isa.level)},
+                  {"isa_cpu_level", core::to_string(isa.cpu)},
+                  {"isa_requested", isa.requested},
                   {"load_average_start", std::vector<double>(context.load_before, context.load_before + 3)},
                   {"load_average_end", std::vector<double>(context.load_after, context.load_after + 3)}};
   j["memory"] = {{"reset_per_run", result.memory_reset}, {"note", memory_note(result)}};

@@ -3,11 +3,13 @@
 
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "centrist_version.hpp"
 #include "core/errors.hpp"
+#include "core/isa.hpp"
 #include "tools/commands.hpp"
 #include "tools/terminal_progress.hpp"
 
@@ -21,7 +23,9 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 512 << 20);
   mallopt(M_TRIM_THRESHOLD, 1024 << 20);
   CLI::App app{"centrist: scene classification with the CENTRIST descriptor (Wu & Rehg)", "centrist"};
-  app.set_version_flag("--version", std::string("centrist ") + CENTRIST_VERSION_STRING);
+  app.set_version_flag("--version", [] {
+    return std::string("centrist ") + CENTRIST_VERSION_STRING + "\ninstruction set: " + centrist::core::isa_description();
+  });
   app.require_subcommand(1);
   app.fallthrough(false);
   add_describe_command(app);
@@ -34,6 +38,9 @@ int main(int argc, char** argv) {
   add_experiment_command(app);
   add_bench_command(app);
 
+  // A CENTRIST_ISA the machine cannot honour runs at another level: say so.
+  if (const std::string& warning = centrist::core::isa_selection().warning; !warning.empty())
+    std::fprintf(stderr, "centrist: warning: %s\n", warning.c_str());
   install_interrupt_handlers();
   try {
     app.parse(argc, argv);

@@ -297,6 +297,7 @@ struct LibsvmPeer {
 int main(int argc, char** argv) {
   try {
     const bench::ComparisonArgs args = bench::parse_comparison_args(argc, argv);
+    bench::print_machine(std::cout);
     const Options opt = parse(args.rest);
     const Dataset data = load_data(opt);
     const RowMatrixXf& X = data.train.X;

@@ -22,6 +22,7 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include "benchmarks/tools/gbench_main.hpp"
 #include "bench_data.hpp"
 #include "codebook/codebook.hpp"
 #include "codebook/kmeans.hpp"
@@ -233,4 +234,4 @@ BENCHMARK(BM_EigenGemm)->ArgNames({"K"})->Arg(200)->Arg(1000)->Unit(benchmark::k
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) { return centrist::bench::gbench_main(argc, argv); }

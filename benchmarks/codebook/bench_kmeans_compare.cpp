@@ -117,34 +117,116 @@ Run run_ours(const codebook::PatchSet& data, int k, int iterations, const std::v
   return run;
 }
 
+struct Options {
+  std::size_t patches = 200000;
+  int k = 200, iterations = 20, lloyd_iterations = 3;
+};
+
+// Returns false (after a message) on an unknown option.
+bool parse_options(const std::vector<std::string>& rest, Options& o) {
+  for (std::size_t i = 0; i + 1 < rest.size(); i += 2) {
+    const std::string& a = rest[i];
+    const long v = std::atol(rest[i + 1].c_str());
+    if (a == "--patches") o.patches = static_cast<std::size_t>(v);
+    else if (a == "--k") o.k = static_cast<int>(v);
+    else if (a == "--iterations") o.iterations = static_cast<int>(v);
+    else if (a == "--lloyd-iterations") o.lloyd_iterations = static_cast<int>(v);
+    else {
+      std::fprintf(stderr, "bench_kmeans_compare: unknown option %s\n", a.c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
+// cv::kmeans on one thread from the seeds' labels.
+Run run_opencv(const codebook::PatchSet& data, std::vector<float>& dense, const std::vector<float>& init, int k,
+               int iterations) {
+  cv::setNumThreads(1);
+  std::vector<std::int32_t> q(init.size());
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] = static_cast<std::int32_t>(init[i]);
+  std::vector<int> labels;
+  codebook::Codebook::euclidean(codebook::PatchParams{}, q, k, 0).assign(data, labels);
+  cv::Mat samples(static_cast<int>(data.size()), kPatchDims, CV_32F, dense.data());
+  cv::Mat best_labels(static_cast<int>(data.size()), 1, CV_32S, labels.data());
+  cv::Mat centres;
+  const Timer t0;
+  cv::kmeans(samples, k, best_labels, cv::TermCriteria(cv::TermCriteria::COUNT, iterations, 0.0), 1,
+             cv::KMEANS_USE_INITIAL_LABELS, centres);
+  Run run{"cv::kmeans (OpenCV " CV_VERSION ")", 1, iterations, 0, 0, 0};
+  run.stop(t0);
+  run.objective = evaluate(data, std::vector<float>(centres.begin<float>(), centres.end<float>()), k);
+  cv::setNumThreads(-1);
+  return run;
+}
+
+#ifdef CENTRIST_HAVE_VLFEAT
+// vl_kmeans (Elkan or Lloyd) on one thread from the seeds.
+Run run_vlfeat(const codebook::PatchSet& data, const std::vector<float>& dense, const std::vector<float>& init, int k,
+               VlKMeansAlgorithm algorithm, const char* name, int iterations) {
+  vl_set_num_threads(1);
+  VlKMeans* km = vl_kmeans_new(VL_TYPE_FLOAT, VlDistanceL2);
+  vl_kmeans_set_algorithm(km, algorithm);
+  vl_kmeans_set_max_num_iterations(km, static_cast<vl_size>(iterations));
+  vl_kmeans_set_min_energy_variation(km, 0.0);
+  vl_kmeans_set_centers(km, init.data(), kPatchDims, static_cast<vl_size>(k));
+  const Timer t0;
+  vl_kmeans_refine_centers(km, dense.data(), data.size());
+  Run run{name, 1, iterations, 0, 0, 0};
+  run.stop(t0);
+  const auto* c = static_cast<const float*>(vl_kmeans_get_centers(km));
+  run.objective = evaluate(data, std::vector<float>(c, c + init.size()), k);
+  vl_kmeans_delete(km);
+  return run;
+}
+#endif
+
+void print_runs(const std::vector<Run>& runs, int iterations) {
+  const Run& ours = runs[0];
+  std::printf("| implementation | threads | iterations | CPU s / iteration | wall s / iteration | objective | objective vs ours | CPU time / ours |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const Run& r : runs) {
+    std::printf("| %s | %d | %d | %.4f | %.4f | %.4f | %+.3f%% | %.2fx |\n", r.name.c_str(), r.threads, r.iterations,
+                r.cpu_per_iteration(), r.per_iteration(), r.objective, 100.0 * (r.objective / ours.objective - 1.0),
+                r.cpu_per_iteration() / ours.cpu_per_iteration());
+  }
+  std::printf("\nObjectives after %d iterations from the same seeds (Lloyd rows: after their own iteration count).\n"
+              "Single-threaded rows compare CPU time (the machine may be shared); the 2-thread row, wall time.\n",
+              iterations);
+}
+
+// Rows: ours against each peer (runs[3..]), 2 threads against 1, bounds against plain Lloyd.
+std::vector<bench::ComparisonRow> comparison_rows(const std::vector<Run>& runs, std::size_t n, int k) {
+  std::vector<bench::ComparisonRow> rows;
+  const Run& ours = runs[0];
+  const std::string size = std::to_string(n) + " x 256, K=" + std::to_string(k);
+  for (std::size_t i = 3; i < runs.size(); ++i)
+    rows.push_back({"k-means iteration (CPU), " + size + ", 1 thread", ours.cpu_per_iteration(), runs[i].name,
+                    runs[i].cpu_per_iteration()});
+  rows.push_back({"k-means iteration (wall), " + size + ", 2 threads", runs[1].per_iteration(), "ours, 1 thread",
+                  ours.per_iteration()});
+  rows.push_back({"k-means iteration (CPU), " + size + ", group bounds", ours.cpu_per_iteration(), "ours, plain Lloyd",
+                  runs[2].cpu_per_iteration()});
+  return rows;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const bench::ComparisonArgs args = bench::parse_comparison_args(argc, argv);
-  std::size_t patches = 200000;
-  int k = 200, iterations = 20, lloyd_iterations = 3;
-  for (std::size_t i = 0; i + 1 < args.rest.size(); i += 2) {
-    const std::string& a = args.rest[i];
-    const long v = std::atol(args.rest[i + 1].c_str());
-    if (a == "--patches") patches = static_cast<std::size_t>(v);
-    else if (a == "--k") k = static_cast<int>(v);
-    else if (a == "--iterations") iterations = static_cast<int>(v);
-    else if (a == "--lloyd-iterations") lloyd_iterations = static_cast<int>(v);
-    else {
-      std::fprintf(stderr, "bench_kmeans_compare: unknown option %s\n", a.c_str());
-      return 2;
-    }
-  }
-  std::vector<bench::ComparisonRow> rows;
-  const codebook::PatchSet data = bench::scene15_patches(patches);
-  if (data.size() < static_cast<std::size_t>(k)) {
+  Options o;
+  if (!parse_options(args.rest, o)) return 2;
+  bench::print_machine(std::cout);
+  const codebook::PatchSet data = bench::scene15_patches(o.patches);
+  if (data.size() < static_cast<std::size_t>(o.k)) {
     std::printf("bench_kmeans_compare: 15-scene not found (set CENTRIST_SCENE15); skipping\n");
-    if (args.json) bench::write_json(*args.json, rows);
+    if (args.json) bench::write_json(*args.json, {});
     return 0;
   }
   const std::size_t n = data.size();
+  const int k = o.k;
   std::printf("## k-means: %zu x 256 dense CENTRIST patches of 15-scene (l1/128), K = %d, %d iterations\n\n", n, k,
-              iterations);
+              o.iterations);
   const std::vector<std::size_t> seeds = codebook::kmeanspp_seeds(data, k, codebook::CodebookKernel::euclidean, 1);
 
   // Dense float copies for the peers.
@@ -157,70 +239,18 @@ int main(int argc, char** argv) {
                 init.data() + static_cast<std::size_t>(j) * kPatchDims);
 
   std::vector<Run> runs;
-  runs.push_back(run_ours(data, k, iterations, seeds, 1, true));
-  runs.push_back(run_ours(data, k, iterations, seeds, 2, true));
-  runs.push_back(run_ours(data, k, std::min(iterations, 3), seeds, 1, false));
-
-  {  // cv::kmeans, one thread, from the seeds' labels.
-    cv::setNumThreads(1);
-    std::vector<std::int32_t> q(init.size());
-    for (std::size_t i = 0; i < q.size(); ++i) q[i] = static_cast<std::int32_t>(init[i]);
-    std::vector<int> labels;
-    codebook::Codebook::euclidean(codebook::PatchParams{}, q, k, 0).assign(data, labels);
-    cv::Mat samples(static_cast<int>(n), kPatchDims, CV_32F, dense.data());
-    cv::Mat best_labels(static_cast<int>(n), 1, CV_32S, labels.data());
-    cv::Mat centres;
-    const Timer t0;
-    cv::kmeans(samples, k, best_labels, cv::TermCriteria(cv::TermCriteria::COUNT, iterations, 0.0), 1,
-               cv::KMEANS_USE_INITIAL_LABELS, centres);
-    Run run{"cv::kmeans (OpenCV " CV_VERSION ")", 1, iterations, 0, 0, 0};
-    run.stop(t0);
-    std::vector<float> c(centres.begin<float>(), centres.end<float>());
-    run.objective = evaluate(data, c, k);
-    runs.push_back(run);
-    cv::setNumThreads(-1);
-  }
+  runs.push_back(run_ours(data, k, o.iterations, seeds, 1, true));
+  runs.push_back(run_ours(data, k, o.iterations, seeds, 2, true));
+  runs.push_back(run_ours(data, k, std::min(o.iterations, 3), seeds, 1, false));
+  runs.push_back(run_opencv(data, dense, init, k, o.iterations));
 #ifdef CENTRIST_HAVE_VLFEAT
-  for (auto [algorithm, name, its] : {std::tuple{VlKMeansElkan, "vl_kmeans Elkan (VLFeat)", iterations},
-                                      std::tuple{VlKMeansLloyd, "vl_kmeans Lloyd (VLFeat)", lloyd_iterations}}) {
-    vl_set_num_threads(1);
-    VlKMeans* km = vl_kmeans_new(VL_TYPE_FLOAT, VlDistanceL2);
-    vl_kmeans_set_algorithm(km, algorithm);
-    vl_kmeans_set_max_num_iterations(km, static_cast<vl_size>(its));
-    vl_kmeans_set_min_energy_variation(km, 0.0);
-    vl_kmeans_set_centers(km, init.data(), kPatchDims, static_cast<vl_size>(k));
-    const Timer t0;
-    vl_kmeans_refine_centers(km, dense.data(), n);
-    Run run{name, 1, its, 0, 0, 0};
-    run.stop(t0);
-    const auto* c = static_cast<const float*>(vl_kmeans_get_centers(km));
-    run.objective = evaluate(data, std::vector<float>(c, c + init.size()), k);
-    runs.push_back(run);
-    vl_kmeans_delete(km);
-  }
+  runs.push_back(run_vlfeat(data, dense, init, k, VlKMeansElkan, "vl_kmeans Elkan (VLFeat)", o.iterations));
+  runs.push_back(run_vlfeat(data, dense, init, k, VlKMeansLloyd, "vl_kmeans Lloyd (VLFeat)", o.lloyd_iterations));
 #else
   std::printf("(VLFeat not found: vl_kmeans rows skipped)\n\n");
 #endif
-
-  const Run& ours = runs[0];
-  std::printf("| implementation | threads | iterations | CPU s / iteration | wall s / iteration | objective | objective vs ours | CPU time / ours |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");
-  for (const Run& r : runs) {
-    std::printf("| %s | %d | %d | %.4f | %.4f | %.4f | %+.3f%% | %.2fx |\n", r.name.c_str(), r.threads, r.iterations,
-                r.cpu_per_iteration(), r.per_iteration(), r.objective, 100.0 * (r.objective / ours.objective - 1.0),
-                r.cpu_per_iteration() / ours.cpu_per_iteration());
-  }
-  std::printf("\nObjectives after %d iterations from the same seeds (Lloyd rows: after their own iteration count).\n"
-              "Single-threaded rows compare CPU time (the machine may be shared); the 2-thread row, wall time.\n",
-              iterations);
-  const std::string size = std::to_string(n) + " x 256, K=" + std::to_string(k);
-  for (std::size_t i = 3; i < runs.size(); ++i)
-    rows.push_back({"k-means iteration (CPU), " + size + ", 1 thread", ours.cpu_per_iteration(), runs[i].name,
-                    runs[i].cpu_per_iteration()});
-  rows.push_back({"k-means iteration (wall), " + size + ", 2 threads", runs[1].per_iteration(), "ours, 1 thread",
-                  ours.per_iteration()});
-  rows.push_back({"k-means iteration (CPU), " + size + ", group bounds", ours.cpu_per_iteration(), "ours, plain Lloyd",
-                  runs[2].cpu_per_iteration()});
+  print_runs(runs, o.iterations);
+  const std::vector<bench::ComparisonRow> rows = comparison_rows(runs, n, k);
   std::printf("\n");
   bench::print_markdown(std::cout, rows);
   if (args.json) bench::write_json(*args.json, rows);

@@ -16,11 +16,11 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "benchmarks/tools/gbench_main.hpp"
 #include "benchmarks/core/bench_images.hpp"
 #include "core/census_transform.hpp"
 #include "core/dense_grid.hpp"
 #include "core/image.hpp"
-#include "core/simd.hpp"
 
 namespace {
 
@@ -70,16 +70,16 @@ void BM_DenseCentristNaive(benchmark::State& state) {
 }
 
 // The floor under any dense descriptor: read every pixel once and write the
-// patches x 256 uint16 output once (uninitialised memory, vectorised with
-// the same AVX2/AVX-512 clones as the kernels), with no counting at all.
-CENTRIST_MULTIVERSION
+// patches x 256 uint16 output once (uninitialised memory), with no counting
+// at all. Vectorised at the build's baseline level (SSE4.2), where the
+// kernels run at the level chosen at start-up: on a wider machine the floor
+// is a little higher than what that level could do.
 std::uint32_t sum_pixels(const std::uint8_t* p, std::size_t n) {
   std::uint32_t s = 0;
   for (std::size_t i = 0; i < n; ++i) s += p[i];
   return s;
 }
 
-CENTRIST_MULTIVERSION
 void fill_u16(std::uint16_t* out, std::uint16_t value, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<std::uint16_t>(value + (i & 1));
 }
@@ -124,4 +124,4 @@ BENCHMARK(BM_DecodeJpeg)->CENTRIST_SIZES;
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) { return centrist::bench::gbench_main(argc, argv); }

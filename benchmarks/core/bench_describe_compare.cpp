@@ -74,6 +74,7 @@ double time_once(F&& f) {
 
 int main(int argc, char** argv) try {
   const bench::ComparisonArgs args = bench::parse_comparison_args(argc, argv);
+  bench::print_machine(std::cout);
   const Options opt = parse(args.rest);
   const auto root = bench::scene15_dir();
   if (!root) {

@@ -70,6 +70,7 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) try {
   const bench::ComparisonArgs args = bench::parse_comparison_args(argc, argv);
+  bench::print_machine(std::cout);
   const Options opt = parse(args.rest);
   const auto root = bench::scene15_dir();
   if (!root) {

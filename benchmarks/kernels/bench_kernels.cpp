@@ -15,6 +15,7 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include "benchmarks/tools/gbench_main.hpp"
 #include "classifiers/synthetic_data.hpp"
 #include "core/random.hpp"
 #include "kernels/fast_hik.hpp"
@@ -166,4 +167,4 @@ BENCHMARK(BM_HikSumTable)->RangeMultiplier(2)->Range(64, 2048)->Complexity(bench
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) { return centrist::bench::gbench_main(argc, argv); }

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.hpp"
+#include "core/isa.hpp"
 
 namespace centrist::bench {
 namespace fs = std::filesystem;
@@ -49,6 +50,15 @@ std::string format_seconds(double seconds) {
   return buf;
 }
 
+std::string machine_description() {
+  return "CPU: " + core::cpu_model_name() + "; instruction set: " + core::isa_description();
+}
+
+void print_machine(std::ostream& out) {
+  out << machine_description() << "\n\n";
+  out.flush();
+}
+
 void print_markdown(std::ostream& out, const std::vector<ComparisonRow>& rows) {
   out << "| stage | ours | peer | peer time | ours/peer |\n";
   out << "|---|---:|---|---:|---:|\n";
@@ -63,7 +73,13 @@ void print_markdown(std::ostream& out, const std::vector<ComparisonRow>& rows) {
 void write_json(const fs::path& file, const std::vector<ComparisonRow>& rows) {
   nlohmann::json j = nlohmann::json::array();
   for (const ComparisonRow& r : rows) {
-    j.push_back({{"stage", r.stage}, {"ours_s", r.ours_s}, {"peer", r.peer}, {"peer_s", r.peer_s}, {"ratio", r.ratio()}});
+    j.push_back({{"stage", r.stage},
+                 {"ours_s", r.ours_s},
+                 {"peer", r.peer},
+                 {"peer_s", r.peer_s},
+                 {"ratio", r.ratio()},
+                 {"isa", r.isa.empty() ? std::string(core::to_string(core::isa_level())) : r.isa},
+                 {"cpu", r.cpu.empty() ? core::cpu_model_name() : r.cpu}});
   }
   try {
     core::write_file_atomically(file, j.dump(2) + "\n");
@@ -85,6 +101,8 @@ std::vector<ComparisonRow> read_json(const fs::path& file) {
       row.ours_s = r.at("ours_s").get<double>();
       row.peer = r.at("peer").get<std::string>();
       row.peer_s = r.at("peer_s").get<double>();
+      row.isa = r.value("isa", std::string());
+      row.cpu = r.value("cpu", std::string());
       rows.push_back(std::move(row));
     }
   } catch (const nlohmann::json::exception& e) {

@@ -2,13 +2,17 @@
 // every program prints a Markdown table to stdout and, given `--json FILE`,
 // writes its rows as a JSON array
 //
-//   [{"stage": "...", "ours_s": 1.2e-4, "peer": "...", "peer_s": 3.4e-4, "ratio": 0.35}, ...]
+//   [{"stage": "...", "ours_s": 1.2e-4, "peer": "...", "peer_s": 3.4e-4, "ratio": 0.35,
+//     "isa": "avx2", "cpu": "AMD EPYC"}, ...]
 //
-// (ratio = ours_s / peer_s: below 1 means ours is faster). benchmarks/run_all.sh
+// (ratio = ours_s / peer_s: below 1 means ours is faster; isa: the
+// instruction-set level our code ran at, core/isa.hpp, set with
+// CENTRIST_ISA; cpu: /proc/cpuinfo's model name). benchmarks/run_all.sh
 // collects the files of every program into benchmarks/results/latest.md and a
 // chart (bench_report).
 //
 //   ComparisonArgs args = parse_comparison_args(argc, argv);   // strips --json FILE
+//   print_machine(std::cout);                                  // CPU model and level
 //   std::vector<ComparisonRow> rows;
 //   rows.push_back({"k-means 10k x 256, k=200", ours, "cv::kmeans", theirs});
 //   print_markdown(std::cout, rows);
@@ -33,9 +37,17 @@ struct ComparisonRow {
   double ours_s = 0;   ///< seconds taken by our implementation
   std::string peer;    ///< the peer implementation (e.g. "cv::kmeans", "LIBSVM 3.25")
   double peer_s = 0;   ///< seconds taken by the peer on the same input
+  std::string isa = {};  ///< instruction-set level ours ran at (write_json fills it in when empty)
+  std::string cpu = {};  ///< CPU model (likewise)
   /// ours_s / peer_s (below 1: ours is faster); 0 when peer_s is not positive.
   double ratio() const noexcept { return peer_s > 0 ? ours_s / peer_s : 0.0; }
 };
+
+/// "CPU: <model>; instruction set: <level> (...)", what every program prints first.
+std::string machine_description();
+
+/// Prints machine_description() as a Markdown line (and a blank line).
+void print_machine(std::ostream& out);
 
 struct ComparisonArgs {
   std::optional<std::filesystem::path> json;  ///< --json FILE
@@ -50,7 +62,8 @@ ComparisonArgs parse_comparison_args(int argc, const char* const* argv);
 /// adaptive units (ns, us, ms, s).
 void print_markdown(std::ostream& out, const std::vector<ComparisonRow>& rows);
 
-/// Writes the rows as a JSON array (the format above), atomically.
+/// Writes the rows as a JSON array (the format above), atomically; rows
+/// without isa / cpu get this process's.
 /// @throws std::runtime_error when the file cannot be written.
 void write_json(const std::filesystem::path& file, const std::vector<ComparisonRow>& rows);
 

@@ -3,8 +3,9 @@ centrist_add_test_suite(centrist_codebook_tests
   codebook_test_data.cpp
   kmeans_test.cpp
   LIBS centrist::codebook)
+centrist_add_isa_runs(centrist_codebook_tests centrist_kernels)
 
-# Bag-of-words encoding, descriptor cache, codeword maps, feature files (helper C).
+# Bag-of-words encoding, descriptor cache, codeword maps, feature files.
 centrist_add_test_suite(centrist_encoding_tests
   bow_encoder_test.cpp
   bow_pyramid_test.cpp

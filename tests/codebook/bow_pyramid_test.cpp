@@ -6,6 +6,7 @@
 
 #include "core/random.hpp"
 #include "core/spatial_pyramid.hpp"
+#include "support/test_support.hpp"
 
 namespace centrist::codebook {
 namespace {
@@ -59,15 +60,15 @@ TEST(BowPyramid, KnownPositionsLandInTheExpectedBlocks) {
   EXPECT_TRUE(acc.blocks_containing({-1, 3}).empty());
 }
 
-TEST(BowPyramid, AgreesWithCorePyramidIndex) {
+TEST(BowPyramid, AgreesWithThePyramidRectangles) {
   for (const int levels : {0, 1, 2, 3}) {
     for (const cv::Size size : {cv::Size(256, 256), cv::Size(273, 245), cv::Size(97, 131), cv::Size(552, 200)}) {
       const PyramidAccumulator acc(levels, size.width, size.height);
-      const core::PyramidIndex index(levels, size.width, size.height);
-      ASSERT_EQ(acc.block_count(), index.block_count());
+      const std::vector<core::PyramidBlock> blocks = core::pyramid_blocks(levels, size.width, size.height);
+      ASSERT_EQ(acc.block_count(), static_cast<int>(blocks.size()));
       for (int y = -1; y <= size.height; y += 2) {
         for (int x = -1; x <= size.width; x += 3) {
-          ASSERT_EQ(acc.blocks_containing({x, y}), index.blocks_containing({x, y}))
+          ASSERT_EQ(acc.blocks_containing({x, y}), testing::blocks_containing(blocks, {x, y}))
               << levels << " " << size << " at " << x << "," << y;
         }
       }

@@ -6,9 +6,10 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
-#include "codebook/assign_kernels.hpp"
 #include "codebook_test_data.hpp"
 #include "core/model_file.hpp"
+#include "kernels/argmin.hpp"
+#include "kernels/hik_tables.hpp"
 
 namespace centrist::codebook {
 namespace {
@@ -162,9 +163,9 @@ TEST(HikKMeans, AssignmentsEqualBruteForceKernelSpace) {
     for (std::size_t j = 0; j < 7; ++j) {
       std::uint64_t a = 0;
       for (std::size_t y : members[j]) a += hik(data, i, y);
-      dist[j] = detail::hik_distance2(kxx, static_cast<double>(a), c[j], inv[j]);
+      dist[j] = kernels::hik_distance2(kxx, static_cast<double>(a), c[j], inv[j]);
     }
-    const int best = detail::argmin(dist.data(), 7);
+    const int best = kernels::argmin(dist.data(), 7);
     // Converged: the k-means labels are the nearest implicit centres...
     EXPECT_EQ(r.labels[i], best) << "point " << i;
     // ... and the codebook computes the very same distances.

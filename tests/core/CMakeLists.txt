@@ -1,9 +1,5 @@
 centrist_add_test_suite(centrist_core_tests
-  census_transform_rows_test.cpp
-  census_transform_test.cpp
   dataset_test.cpp
-  dense_grid_fast_path_test.cpp
-  dense_grid_test.cpp
   image_test.cpp
   memory_test.cpp
   model_file_test.cpp
@@ -11,7 +7,18 @@ centrist_add_test_suite(centrist_core_tests
   truncated_jpeg_test.cpp
   LIBS centrist::core)
 
-# Spatial PACT (helper D).
+# The hot loops of core (census transform, dense CENTRIST), also run once
+# per instruction-set level.
+centrist_add_test_suite(centrist_core_simd_tests
+  census_transform_rows_test.cpp
+  census_transform_test.cpp
+  dense_grid_fast_path_test.cpp
+  dense_grid_test.cpp
+  isa_levels_test.cpp
+  LIBS centrist::core)
+centrist_add_isa_runs(centrist_core_simd_tests centrist_core)
+
+# Spatial PACT.
 centrist_add_test_suite(centrist_pact_tests
   pact_levels_test.cpp
   pca_test.cpp

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/test_support.hpp"
+
 namespace centrist::core {
 namespace {
 
@@ -40,29 +42,30 @@ TEST(SpatialPyramid, NonDivisibleSizeUsesFloorBoundaries) {
   EXPECT_EQ(b[22].rect.y, 30);
 }
 
-TEST(SpatialPyramid, IndexAgreesWithRectangles) {
+// Every pixel lies in exactly one regular block per level and in at most
+// one shifted block per level.
+TEST(SpatialPyramid, PixelsLieInOneRegularAndAtMostOneShiftedBlockPerLevel) {
   for (const cv::Size size : {cv::Size(256, 256), cv::Size(273, 245), cv::Size(97, 131)}) {
     const auto blocks = pyramid_blocks(2, size.width, size.height);
-    const PyramidIndex index(2, size.width, size.height);
     for (int y = 0; y < size.height; y += 3) {
       for (int x = 0; x < size.width; x += 5) {
-        std::vector<int> expected;
-        for (int i = 0; i < 31; ++i)
-          if (blocks[i].rect.contains({x, y})) expected.push_back(i);
-        std::vector<int> got = index.blocks_containing({x, y});
-        std::sort(got.begin(), got.end());
-        ASSERT_EQ(got, expected) << x << "," << y;
+        int regular[3] = {}, shifted[3] = {};
+        for (int b : testing::blocks_containing(blocks, {x, y}))
+          ++(blocks[static_cast<std::size_t>(b)].shifted ? shifted : regular)[blocks[static_cast<std::size_t>(b)].level];
+        for (int l = 0; l < 3; ++l) {
+          ASSERT_EQ(regular[l], 1) << x << "," << y << " level " << l;
+          ASSERT_LE(shifted[l], 1) << x << "," << y << " level " << l;
+        }
       }
     }
-    EXPECT_TRUE(index.blocks_containing({-1, 0}).empty());
+    EXPECT_TRUE(testing::blocks_containing(blocks, {-1, 0}).empty());
   }
 }
 
-TEST(SpatialPyramid, PointLiesInOneRegularAndAtMostOneShiftedBlockPerLevel) {
-  const PyramidIndex index(2, 256, 256);
+TEST(SpatialPyramid, PointLiesInTheExpectedBlocks) {
   // (100, 100): level 0; level 1 regular (0,0) + centre; level 2 regular (1,1) + shifted (1,1).
-  const auto got = index.blocks_containing({100, 100});
-  EXPECT_EQ(got, (std::vector<int>{0, 1, 5, 6 + 5, 6 + 16 + 4}));
+  EXPECT_EQ(testing::blocks_containing(pyramid_blocks(2, 256, 256), {100, 100}),
+            (std::vector<int>{0, 1, 5, 6 + 5, 6 + 16 + 4}));
 }
 
 TEST(SpatialPyramid, RejectsBadLevels) {

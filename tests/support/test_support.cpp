@@ -14,6 +14,13 @@
 #include "core/random.hpp"
 
 namespace centrist::testing {
+
+std::vector<int> blocks_containing(const std::vector<core::PyramidBlock>& blocks, cv::Point p) {
+  std::vector<int> out;
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+    if (blocks[b].rect.contains(p)) out.push_back(static_cast<int>(b));
+  return out;
+}
 namespace fs = std::filesystem;
 
 std::optional<fs::path> scene15_dir() {

@@ -8,8 +8,11 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <opencv2/core.hpp>
+
+#include "core/spatial_pyramid.hpp"
 
 // Defined when AddressSanitizer is on (GCC and clang spell it differently):
 // it reserves terabytes of address space, so RLIMIT_AS tests cannot run.
@@ -43,6 +46,10 @@ cv::Mat1b random_levels_image(int rows, int cols, int levels, std::uint64_t seed
 /// Synthetic scene of class `kind` (0: horizontal stripes, 1: vertical
 /// stripes, 2: blobs, 3: smooth gradient, 4: checkerboard...), varied by seed.
 cv::Mat1b synthetic_scene(int kind, int rows, int cols, std::uint64_t seed);
+
+/// Indices of the blocks containing `p`, ascending, by testing every
+/// block's rectangle: the plain reference for pyramid lookups.
+std::vector<int> blocks_containing(const std::vector<core::PyramidBlock>& blocks, cv::Point p);
 
 /// Writes a small class-per-folder dataset of synthetic scenes (PNG files)
 /// under `root`: `classes` classes, `per_class` images each.

@@ -1,0 +1,24 @@
+// Lloyd iterations with group bounds (Yinyang k-means, Ding et al. ICML
+// 2015; Hamerly 2010 with one lower bound per group), run by kmeans()
+// (kmeans.hpp documents what is computed) in either space of
+// kmeans_spaces.hpp. Internal to the codebook library.
+//
+// The assignment step takes the points a chunk at a time: first each
+// point's filters (which points keep their label at no cost, which need
+// all groups, which only some), then the groups in ascending order over
+// the whole chunk, so that the centres' tables of one group (a block of the
+// kernels' layout) serve every point of the chunk while they are in cache.
+// Each point still sees its groups in ascending order, with the same
+// comparisons, so the labels are those of the point-by-point algorithm.
+#pragma once
+
+#include "codebook/kmeans.hpp"
+#include "codebook/kmeans_spaces.hpp"
+
+namespace centrist::codebook::detail {
+
+/// Runs the iterations from the space's initial centres; the codebook is left to the caller.
+KMeansResult lloyd(const PatchSet& data, const KMeansParams& params, EuclideanSpace& space, Progress& progress);
+KMeansResult lloyd(const PatchSet& data, const KMeansParams& params, HikSpace& space, Progress& progress);
+
+}  // namespace centrist::codebook::detail

@@ -1,0 +1,304 @@
+// Sparse-query kernels of one level (kernels/isa_kernels.hpp): dot products
+// and HIK table sums of a sparse patch against all outputs of a column
+// table, arg-min selection, and the running sums of codeword maps.
+//
+// Register blocking: a pass over the query's non-zeros accumulates R
+// vectors of outputs, R as large as the level's registers allow (13 of the
+// 16 ymm / xmm registers, 28 of the 32 zmm), and the passes are balanced:
+// K = 200 outputs (208 padded) take one pass of 13 zmm with AVX-512, two of
+// 13 ymm with AVX2 and four of 13 xmm with SSE. The accumulators then stay
+// in registers; each non-zero costs one broadcast and R multiply-adds with
+// a memory operand.
+//
+// Exactness: the dot products are sums of integer products below 2^24, exact
+// in float with or without fused multiply-add and in any order, so the
+// kernels use FMA where the level has it. Table sums are uint32.
+//
+// No standard-library templates here (core/simd.hpp says why).
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <utility>
+
+#if defined(__x86_64__) && (defined(__FMA__) || defined(__AVX512F__))
+#include <immintrin.h>
+#define CENTRIST_KERNEL_FMA 1
+#endif
+
+#include "core/simd.hpp"
+#include "kernels/isa/level.hpp"
+
+namespace centrist::kernels::detail::CENTRIST_ISA_NAME {
+namespace {
+
+using namespace centrist::simd;
+
+constexpr int kMaxPass = kRegisters >= 32 ? 28 : 13;  // accumulators per pass
+constexpr int kBlockVectors = kBlock / kFloatLanes;   // vectors of 32-bit lanes per block
+constexpr int kBlockDoubles = kBlock / kDoubleLanes;  // vectors of doubles per block
+
+// a * b + c; exact here (integers below 2^24), so fused or not is the same number.
+[[gnu::always_inline]] inline VF mul_add(VF a, VF b, VF c) noexcept {
+#if defined(CENTRIST_KERNEL_FMA) && defined(__AVX512F__)
+  return reinterpret_cast<VF>(
+      _mm512_fmadd_ps(reinterpret_cast<__m512>(a), reinterpret_cast<__m512>(b), reinterpret_cast<__m512>(c)));
+#elif defined(CENTRIST_KERNEL_FMA)
+  return reinterpret_cast<VF>(
+      _mm256_fmadd_ps(reinterpret_cast<__m256>(a), reinterpret_cast<__m256>(b), reinterpret_cast<__m256>(c)));
+#else
+  return a * b + c;
+#endif
+}
+
+// Applies f(integral_constant<r>) for r = 0..R-1, unrolled at compile time.
+template <int R, class F>
+[[gnu::always_inline]] inline void unrolled(F&& f) noexcept {
+  [&]<int... r>(std::integer_sequence<int, r...>) { (f(std::integral_constant<int, r>{}), ...); }(
+      std::make_integer_sequence<int, R>{});
+}
+
+// ---- dot products -----------------------------------------------------------
+
+// out[col, col + R lanes) = sum_t values[t] * table[bins[t] * mpad + col ...].
+template <int R>
+void dot_pass(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const float* table, int mpad, int col,
+              float* out) noexcept {
+  VF acc[R];
+  unrolled<R>([&](auto r) { acc[r] = VF{}; });
+  const float* base = table + col;
+  for (int t = 0; t < nnz; ++t) {
+    const VF x = splat<VF>(static_cast<float>(values[t]));
+    const float* row = base + static_cast<std::ptrdiff_t>(bins[t]) * mpad;
+    unrolled<R>([&](auto r) { acc[r] = mul_add(x, load<VF>(row + r * kFloatLanes), acc[r]); });
+  }
+  unrolled<R>([&](auto r) { store(out + col + r * kFloatLanes, acc[r]); });
+}
+
+using DotPass = void (*)(const std::uint8_t*, const std::uint16_t*, int, const float*, int, int, float*) noexcept;
+
+template <class Seq>
+struct DotPasses;
+template <int... I>
+struct DotPasses<std::integer_sequence<int, I...>> {
+  static constexpr DotPass pass[] = {&dot_pass<I + 1>...};
+};
+
+void sparse_dot(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const float* table, int mpad,
+                float* out) noexcept {
+  const int vectors = mpad / kFloatLanes;
+  const int passes = (vectors + kMaxPass - 1) / kMaxPass;
+  int col = 0;
+  for (int p = 0; p < passes; ++p) {
+    const int r = vectors / passes + (p < vectors % passes ? 1 : 0);
+    DotPasses<std::make_integer_sequence<int, kMaxPass>>::pass[r - 1](bins, values, nnz, table, mpad, col, out);
+    col += r * kFloatLanes;
+  }
+}
+
+// One block: four independent partial sums (over the non-zeros t mod the
+// chain count) hide the latency of the multiply-adds; their sum is exact.
+void sparse_dot_block(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const float* table, int mpad,
+                      int block, float* out) noexcept {
+  constexpr int kChains = kBlockVectors >= 4 ? 1 : 4 / kBlockVectors;
+  VF acc[kChains][kBlockVectors];
+  unrolled<kChains>([&](auto c) { unrolled<kBlockVectors>([&](auto v) { acc[c][v] = VF{}; }); });
+  const float* base = table + block * kBlock;
+  int t = 0;
+  for (; t + kChains <= nnz; t += kChains) {
+    unrolled<kChains>([&](auto c) {
+      const VF x = splat<VF>(static_cast<float>(values[t + c]));
+      const float* row = base + static_cast<std::ptrdiff_t>(bins[t + c]) * mpad;
+      unrolled<kBlockVectors>([&](auto v) { acc[c][v] = mul_add(x, load<VF>(row + v * kFloatLanes), acc[c][v]); });
+    });
+  }
+  for (; t < nnz; ++t) {
+    const VF x = splat<VF>(static_cast<float>(values[t]));
+    const float* row = base + static_cast<std::ptrdiff_t>(bins[t]) * mpad;
+    unrolled<kBlockVectors>([&](auto v) { acc[0][v] = mul_add(x, load<VF>(row + v * kFloatLanes), acc[0][v]); });
+  }
+  unrolled<kBlockVectors>([&](auto v) {
+    VF s = acc[0][v];
+    unrolled<kChains - 1>([&](auto c) { s += acc[c + 1][v]; });
+    store(out + v * kFloatLanes, s);
+  });
+}
+
+// ---- selection ------------------------------------------------------------
+
+// The first index of the smallest of score(j), j < n, given vectors of
+// kDoubleLanes scores (score_vec(j0)) and single ones for the tail: lanes
+// keep their own minimum and its first index (strict <), then the lanes
+// are merged by (value, index).
+template <class VecScore, class Score>
+[[gnu::always_inline]] inline int first_minimum(int n, VecScore score_vec, Score score, double* best) noexcept {
+  typedef std::int64_t VIdx __attribute__((vector_size(kVectorBytes)));
+  VD low = VD{} + std::numeric_limits<double>::infinity();
+  VIdx at = VIdx{} - 1;
+  VIdx lane;
+  for (int i = 0; i < kDoubleLanes; ++i) lane[i] = i;
+  int j = 0;
+  for (; j + kDoubleLanes <= n; j += kDoubleLanes) {
+    const VD s = score_vec(j);
+    const VIdx take = s < low;
+    low = take ? s : low;
+    at = take ? lane + j : at;
+  }
+  double m = std::numeric_limits<double>::infinity();
+  int arg = -1;
+  for (int i = 0; i < kDoubleLanes; ++i) {
+    if (at[i] >= 0 && (low[i] < m || (low[i] == m && at[i] < arg))) {
+      m = low[i];
+      arg = static_cast<int>(at[i]);
+    }
+  }
+  for (; j < n; ++j) {
+    const double s = score(j);
+    if (s < m) {
+      m = s;
+      arg = j;
+    }
+  }
+  *best = m;
+  return arg;
+}
+
+int nearest_scaled(const float* dots, const double* norms, double scale, int n, double* best) noexcept {
+  return first_minimum(
+      n,
+      [&](int j) {
+        const VD d = __builtin_convertvector(load<HF>(dots + j), VD);
+        return load<VD>(norms + j) - d * scale;
+      },
+      [&](int j) { return norms[j] - static_cast<double>(dots[j]) * scale; }, best);
+}
+
+double min_value(const double* v, int n) noexcept {
+  VD low = VD{} + std::numeric_limits<double>::infinity();
+  int j = 0;
+  for (; j + kDoubleLanes <= n; j += kDoubleLanes) low = vmin(low, load<VD>(v + j));
+  double m = v[0];
+  for (int i = 0; i < kDoubleLanes; ++i) m = low[i] < m ? low[i] : m;
+  for (; j < n; ++j) m = v[j] < m ? v[j] : m;
+  return m;
+}
+
+// ---- HIK table sums -------------------------------------------------------
+
+[[gnu::always_inline]] inline void block_sums(const std::uint8_t* bins, const std::uint16_t* values, int nnz,
+                                              const std::uint32_t* block_table, int values_per_bin,
+                                              VU* acc) noexcept {
+  // Two chains: the adds of consecutive non-zeros do not wait on each other.
+  VU a[2][kBlockVectors];
+  unrolled<2>([&](auto c) { unrolled<kBlockVectors>([&](auto v) { a[c][v] = VU{}; }); });
+  int t = 0;
+  for (; t + 2 <= nnz; t += 2) {
+    unrolled<2>([&](auto c) {
+      const std::uint32_t* row =
+          block_table + (static_cast<std::ptrdiff_t>(bins[t + c]) * values_per_bin + values[t + c]) * kBlock;
+      unrolled<kBlockVectors>([&](auto v) { a[c][v] += load<VU>(row + v * kFloatLanes); });
+    });
+  }
+  if (t < nnz) {
+    const std::uint32_t* row = block_table + (static_cast<std::ptrdiff_t>(bins[t]) * values_per_bin + values[t]) * kBlock;
+    unrolled<kBlockVectors>([&](auto v) { a[0][v] += load<VU>(row + v * kFloatLanes); });
+  }
+  unrolled<kBlockVectors>([&](auto v) { acc[v] = a[0][v] + a[1][v]; });
+}
+
+void table_sums_block(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const std::uint32_t* block_table,
+                      int values_per_bin, std::uint32_t* out) noexcept {
+  VU acc[kBlockVectors];
+  block_sums(bins, values, nnz, block_table, values_per_bin, acc);
+  unrolled<kBlockVectors>([&](auto v) { store(out + v * kFloatLanes, acc[v]); });
+}
+
+void nearest_block(const std::uint8_t* bins, const std::uint16_t* values, const std::uint32_t* offsets, std::size_t n,
+                   const std::uint32_t* block_table, int values_per_bin, const double* c, const double* inv,
+                   int first_output, double* best, int* best_index) noexcept {
+  VD cv[kBlockDoubles], iv[kBlockDoubles];
+  unrolled<kBlockDoubles>([&](auto v) {
+    cv[v] = load<VD>(c + v * kDoubleLanes);
+    iv[v] = load<VD>(inv + v * kDoubleLanes);
+  });
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::uint32_t e0 = offsets[q];
+    VU acc[kBlockVectors];
+    block_sums(bins + e0, values + e0, static_cast<int>(offsets[q + 1] - e0), block_table, values_per_bin, acc);
+    std::uint32_t a[kBlock];
+    unrolled<kBlockVectors>([&](auto v) { store(a + v * kFloatLanes, acc[v]); });
+    double s[kBlock];
+    unrolled<kBlockDoubles>([&](auto v) {
+      const VD av = __builtin_convertvector(load<HU>(a + v * kDoubleLanes), VD);
+      store(s + v * kDoubleLanes, (cv[v] - 2.0 * av) * iv[v]);
+    });
+    double m = best[q];
+    int arg = -1;
+    for (int l = 0; l < kBlock; ++l) {
+      if (s[l] < m) {
+        m = s[l];
+        arg = l;
+      }
+    }
+    if (arg >= 0) {
+      best[q] = m;
+      best_index[q] = first_output + arg;
+    }
+  }
+}
+
+// ---- running sums of codeword maps ----------------------------------------
+
+std::int32_t apply_updates(std::uint32_t* d, const std::uint32_t* const* plus, int n_plus,
+                           const std::uint32_t* const* minus, int n_minus, int mpad) noexcept {
+  VI low = VI{} + std::numeric_limits<std::int32_t>::max();
+  for (int k0 = 0; k0 < mpad; k0 += kBlock) {
+    VU acc[kBlockVectors];
+    unrolled<kBlockVectors>([&](auto v) { acc[v] = load<VU>(d + k0 + v * kFloatLanes); });
+    for (int t = 0; t < n_plus; ++t)
+      unrolled<kBlockVectors>([&](auto v) { acc[v] += load<VU>(plus[t] + k0 + v * kFloatLanes); });
+    for (int t = 0; t < n_minus; ++t)
+      unrolled<kBlockVectors>([&](auto v) { acc[v] -= load<VU>(minus[t] + k0 + v * kFloatLanes); });
+    unrolled<kBlockVectors>([&](auto v) {
+      store(d + k0 + v * kFloatLanes, acc[v]);
+      low = vmin(low, reinterpret_cast<VI>(acc[v]));
+    });
+  }
+  std::int32_t best = low[0];
+  for (int i = 1; i < kFloatLanes; ++i) best = low[i] < best ? low[i] : best;
+  return best;
+}
+
+int count_at_most(const std::int32_t* d, int mpad, std::int32_t best, std::int32_t limit, int* first) noexcept {
+  VI count = VI{}, lane, first_v = VI{} + std::numeric_limits<std::int32_t>::max();
+  for (int i = 0; i < kFloatLanes; ++i) lane[i] = i;
+  const VI none = first_v;
+  for (int k0 = 0; k0 < mpad; k0 += kFloatLanes) {
+    const VI v = load<VI>(d + k0);
+    count -= v <= limit;  // true lanes are -1
+    const VI hit = v == best ? lane + k0 : none;
+    first_v = vmin(first_v, hit);
+  }
+  int n = 0;
+  int f = std::numeric_limits<int>::max();
+  for (int i = 0; i < kFloatLanes; ++i) {
+    n += count[i];
+    f = first_v[i] < f ? first_v[i] : f;
+  }
+  *first = f;
+  return n;
+}
+
+}  // namespace
+
+void add_query_kernels(IsaKernels& t) noexcept {
+  t.sparse_dot = sparse_dot;
+  t.sparse_dot_block = sparse_dot_block;
+  t.nearest_scaled = nearest_scaled;
+  t.table_sums_block = table_sums_block;
+  t.nearest_block = nearest_block;
+  t.min_value = min_value;
+  t.apply_updates = apply_updates;
+  t.count_at_most = count_at_most;
+}
+
+}  // namespace centrist::kernels::detail::CENTRIST_ISA_NAME

@@ -1,0 +1,287 @@
+// Every instruction-set level of kernels/ gives the same bits as the lowest
+// one, entry by entry of the dispatch table (kernels/isa_kernels.hpp), on
+// random inputs of awkward sizes. Levels the machine cannot run are skipped.
+#include "kernels/isa_kernels.hpp"
+
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace centrist::kernels::detail {
+namespace {
+
+using core::IsaLevel;
+
+std::vector<IsaLevel> runnable_levels() {
+  std::vector<IsaLevel> out;
+  for (IsaLevel l : {IsaLevel::generic, IsaLevel::sse4, IsaLevel::avx2, IsaLevel::avx512})
+    if (core::isa_level_runs(l)) out.push_back(l);
+  return out;
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+// Sparse patches: bins ascending, values in [1, vmax].
+struct Patches {
+  std::vector<std::uint8_t> bins;
+  std::vector<std::uint16_t> values;
+  std::vector<std::uint32_t> offsets{0};
+};
+
+Patches random_patches(std::size_t n, int vmax, std::mt19937& rng) {
+  Patches p;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int b = static_cast<int>(rng() % 7); b < 256; b += 1 + static_cast<int>(rng() % 9)) {
+      p.bins.push_back(static_cast<std::uint8_t>(b));
+      p.values.push_back(static_cast<std::uint16_t>(1 + rng() % static_cast<unsigned>(vmax)));
+    }
+    p.offsets.push_back(static_cast<std::uint32_t>(p.bins.size()));
+  }
+  return p;
+}
+
+class IsaLevels : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    levels_ = runnable_levels();
+    ASSERT_FALSE(levels_.empty());
+    if (levels_.size() == 1) GTEST_SKIP() << "only one level runs here (" << core::to_string(levels_[0]) << ")";
+  }
+  const IsaKernels& base() const { return isa_kernels(levels_.front()); }
+  std::vector<IsaLevel> levels_;
+  std::mt19937 rng_{2024};
+};
+
+TEST_F(IsaLevels, FloatPairKernels) {
+  for (std::size_t n : {1u, 15u, 16u, 17u, 255u, 6200u}) {
+    std::uniform_real_distribution<float> u(-1.0f, 3.0f);
+    std::vector<float> a(n), b0(n), b1(n), b2(n), b3(n);
+    for (auto* v : {&a, &b0, &b1, &b2, &b3})
+      for (float& x : *v) x = u(rng_) > 1.5f ? 0.0f : u(rng_);
+    const float* b[4] = {b0.data(), b1.data(), b2.data(), b3.data()};
+    const auto run = [&](const IsaKernels& k) {
+      std::vector<float> out;
+      for (auto f : {k.hik, k.dot, k.squared_distance, k.chi2}) out.push_back(f(a.data(), b0.data(), n));
+      for (auto f : {k.hik_x4, k.dot_x4, k.squared_distance_x4, k.chi2_x4}) {
+        float o[4];
+        f(a.data(), b, n, o);
+        out.insert(out.end(), o, o + 4);
+      }
+      return out;
+    };
+    const std::vector<float> expected = run(base());
+    for (IsaLevel l : levels_) EXPECT_TRUE(same_bits(run(isa_kernels(l)), expected)) << core::to_string(l) << " n " << n;
+  }
+}
+
+TEST_F(IsaLevels, IntegerPairKernels) {
+  for (std::size_t n : {1u, 31u, 32u, 33u, 256u, 20000u}) {
+    std::vector<std::uint8_t> a(n), b0(n), b1(n), b2(n), b3(n);
+    for (auto* v : {&a, &b0, &b1, &b2, &b3})
+      for (auto& x : *v) x = static_cast<std::uint8_t>(rng_() % 256);
+    std::vector<std::uint16_t> a16(n), c16(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      a16[i] = static_cast<std::uint16_t>(rng_() % 2049);
+      c16[i] = static_cast<std::uint16_t>(rng_() % 2049);
+    }
+    const std::uint8_t* b[4] = {b0.data(), b1.data(), b2.data(), b3.data()};
+    const auto run = [&](const IsaKernels& k) {
+      std::vector<std::uint32_t> out(4);
+      k.hik_u8_x4(a.data(), b, n, out.data());
+      if (n <= 256) out.push_back(k.dot_u16(a16.data(), c16.data(), n));
+      out.push_back(k.hik_u16(a16.data(), c16.data(), n));
+      return out;
+    };
+    const std::vector<std::uint32_t> expected = run(base());
+    for (IsaLevel l : levels_) EXPECT_EQ(run(isa_kernels(l)), expected) << core::to_string(l) << " n " << n;
+  }
+}
+
+TEST_F(IsaLevels, AddRows) {
+  for (std::size_t M : {1u, 3u, 15u, 105u}) {
+    std::uniform_real_distribution<double> u(-2.0, 2.0);
+    std::vector<std::vector<double>> rows(9, std::vector<double>(2 * M));
+    std::vector<const double*> ptr;
+    for (auto& r : rows) {
+      for (double& x : r) x = u(rng_);
+      ptr.push_back(r.data());
+    }
+    std::vector<double> s(rows.size());
+    for (double& x : s) x = u(rng_);
+    const auto run = [&](const IsaKernels& k) {
+      std::vector<double> out(M, 0.25);
+      k.add_rows(ptr.data(), s.data(), ptr.size(), M, out.data());
+      return out;
+    };
+    const std::vector<double> expected = run(base());
+    for (IsaLevel l : levels_) EXPECT_TRUE(same_bits(run(isa_kernels(l)), expected)) << core::to_string(l);
+  }
+}
+
+TEST_F(IsaLevels, SparseDotAndNearest) {
+  for (int k : {1, 16, 17, 200, 431}) {
+    const int mpad = (k + kBlock - 1) / kBlock * kBlock;
+    std::vector<float> table(256 * static_cast<std::size_t>(mpad));
+    for (float& x : table) x = static_cast<float>(rng_() % 4096);
+    std::vector<double> norms(static_cast<std::size_t>(k));
+    for (double& x : norms) x = static_cast<double>(rng_() % 100000000);
+    const Patches p = random_patches(40, 128, rng_);
+    const auto run = [&](const IsaKernels& kt) {
+      std::vector<float> out;
+      std::vector<int> nearest;
+      std::vector<float> dots(static_cast<std::size_t>(mpad)), block(kBlock);
+      for (std::size_t q = 0; q + 1 < p.offsets.size(); ++q) {
+        const auto z = static_cast<int>(p.offsets[q + 1] - p.offsets[q]);
+        const std::uint8_t* b = p.bins.data() + p.offsets[q];
+        const std::uint16_t* v = p.values.data() + p.offsets[q];
+        kt.sparse_dot(b, v, z, table.data(), mpad, dots.data());
+        out.insert(out.end(), dots.begin(), dots.end());
+        kt.sparse_dot_block(b, v, z, table.data(), mpad, mpad / kBlock - 1, block.data());
+        out.insert(out.end(), block.begin(), block.end());
+        double best = 0;
+        nearest.push_back(kt.nearest_scaled(dots.data(), norms.data(), 4.0, k, &best));
+        out.push_back(static_cast<float>(best));
+      }
+      return std::make_pair(out, nearest);
+    };
+    const auto expected = run(base());
+    for (IsaLevel l : levels_) {
+      const auto got = run(isa_kernels(l));
+      EXPECT_TRUE(same_bits(got.first, expected.first)) << core::to_string(l) << " k " << k;
+      EXPECT_EQ(got.second, expected.second) << core::to_string(l) << " k " << k;
+    }
+  }
+}
+
+// Ties: the first index of the smallest score on every level.
+TEST_F(IsaLevels, NearestTakesTheFirstOfEqualScores) {
+  const int k = 37;
+  std::vector<float> dots(48, 0.0f);
+  std::vector<double> norms(static_cast<std::size_t>(k), 5.0);
+  for (int first : {0, 3, 8, 21, 36}) {
+    std::fill(norms.begin(), norms.end(), 5.0);
+    for (int j = first; j < k; j += 4) norms[static_cast<std::size_t>(j)] = 1.0;
+    for (IsaLevel l : levels_) {
+      double best = 0;
+      EXPECT_EQ(isa_kernels(l).nearest_scaled(dots.data(), norms.data(), 2.0, k, &best), first) << core::to_string(l);
+      EXPECT_EQ(best, 1.0);
+    }
+  }
+}
+
+TEST_F(IsaLevels, HikTablesAndQueries) {
+  const int V = 37;
+  const std::size_t rows = 256 * static_cast<std::size_t>(V) * kBlock;
+  std::vector<std::uint32_t> counts(rows);
+  for (auto& c : counts) c = rng_() % 5 == 0 ? rng_() % 40 : 0;
+  const Patches p = random_patches(30, V - 1, rng_);
+  std::vector<double> c(kBlock), inv(kBlock);
+  for (int l = 0; l < kBlock; ++l) {
+    c[static_cast<std::size_t>(l)] = 1000.0 + static_cast<double>(rng_() % 5000);
+    inv[static_cast<std::size_t>(l)] = 1.0 / (1.0 + static_cast<double>(rng_() % 300));
+  }
+  const auto run = [&](const IsaKernels& k) {
+    std::vector<std::uint32_t> table(rows);
+    k.tables_from_counts(counts.data(), V, 0, 256, table.data());
+    std::vector<std::uint64_t> self(kBlock, 0);
+    k.self_sums(counts.data(), table.data(), V, 0, 256, self.data());
+    std::vector<std::uint64_t> out(self);
+    std::uint32_t sums[kBlock];
+    for (std::size_t q = 0; q + 1 < p.offsets.size(); ++q) {
+      k.table_sums_block(p.bins.data() + p.offsets[q], p.values.data() + p.offsets[q],
+                         static_cast<int>(p.offsets[q + 1] - p.offsets[q]), table.data(), V, sums);
+      out.insert(out.end(), sums, sums + kBlock);
+    }
+    const std::size_t n = p.offsets.size() - 1;
+    std::vector<double> best(n, std::numeric_limits<double>::infinity());
+    std::vector<int> index(n, -1);
+    k.nearest_block(p.bins.data(), p.values.data(), p.offsets.data(), n, table.data(), V, c.data(), inv.data(), 32,
+                    best.data(), index.data());
+    for (std::size_t q = 0; q < n; ++q) {
+      out.push_back(static_cast<std::uint64_t>(index[q]));
+      std::uint64_t bits;
+      std::memcpy(&bits, &best[q], sizeof bits);
+      out.push_back(bits);
+    }
+    out.insert(out.end(), table.begin(), table.end());
+    return out;
+  };
+  const std::vector<std::uint64_t> expected = run(base());
+  for (IsaLevel l : levels_) EXPECT_EQ(run(isa_kernels(l)), expected) << core::to_string(l);
+}
+
+TEST_F(IsaLevels, MinValueAndRunningSums) {
+  for (int n : {1, 7, 8, 9, 208}) {
+    std::vector<double> v(static_cast<std::size_t>(n));
+    for (double& x : v) x = static_cast<double>(static_cast<int>(rng_() % 1000) - 500);
+    for (IsaLevel l : levels_) EXPECT_EQ(isa_kernels(l).min_value(v.data(), n), base().min_value(v.data(), n));
+  }
+  const int mpad = 208;
+  std::vector<std::vector<std::uint32_t>> rows(11, std::vector<std::uint32_t>(mpad));
+  std::vector<const std::uint32_t*> plus, minus;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (auto& x : rows[r]) x = static_cast<std::uint32_t>(rng_());
+    (r % 2 ? plus : minus).push_back(rows[r].data());
+  }
+  const auto run = [&](const IsaKernels& k) {
+    std::vector<std::uint32_t> d(mpad, 7);
+    const std::int32_t best = k.apply_updates(d.data(), plus.data(), static_cast<int>(plus.size()), minus.data(),
+                                              static_cast<int>(minus.size()), mpad);
+    int first = -1;
+    const int count = k.count_at_most(reinterpret_cast<const std::int32_t*>(d.data()), mpad, best, best / 2 + 1000000,
+                                      &first);
+    d.push_back(static_cast<std::uint32_t>(best));
+    d.push_back(static_cast<std::uint32_t>(count));
+    d.push_back(static_cast<std::uint32_t>(first));
+    return d;
+  };
+  const std::vector<std::uint32_t> expected = run(base());
+  for (IsaLevel l : levels_) EXPECT_EQ(run(isa_kernels(l)), expected) << core::to_string(l);
+}
+
+TEST(IsaSelection, ClampsAndWarns) {
+  using core::select_isa_level;
+  EXPECT_EQ(select_isa_level(nullptr, IsaLevel::avx2).level, IsaLevel::avx2);
+  EXPECT_TRUE(select_isa_level(nullptr, IsaLevel::avx2).warning.empty());
+  EXPECT_EQ(select_isa_level("", IsaLevel::avx512).level, IsaLevel::avx512);
+  const core::IsaSelection above = select_isa_level("avx512", IsaLevel::avx2);
+  EXPECT_EQ(above.level, IsaLevel::avx2);
+  EXPECT_NE(above.warning.find("above what this CPU supports"), std::string::npos) << above.warning;
+  const core::IsaSelection unknown = select_isa_level("avx3", IsaLevel::avx2);
+  EXPECT_EQ(unknown.level, IsaLevel::avx2);
+  EXPECT_NE(unknown.warning.find("not a level"), std::string::npos) << unknown.warning;
+  if (core::isa_levels_compiled()) {
+    const core::IsaSelection lower = select_isa_level("sse4", IsaLevel::avx512);
+    EXPECT_EQ(lower.level, IsaLevel::sse4);
+    EXPECT_TRUE(lower.warning.empty());
+    EXPECT_EQ(select_isa_level("generic", IsaLevel::avx2).level, IsaLevel::sse4);
+  }
+  for (IsaLevel l : {IsaLevel::generic, IsaLevel::sse4, IsaLevel::avx2, IsaLevel::avx512})
+    EXPECT_EQ(core::isa_level_from_string(core::to_string(l)), l);
+}
+
+// Under CENTRIST_ISA (the per-level runs of this suite, tests/kernels/CMakeLists.txt)
+// the dispatch uses the level asked for, or says why not.
+TEST(IsaSelection, ActiveLevelFollowsTheEnvironment) {
+  const core::IsaSelection& s = core::isa_selection();
+  EXPECT_EQ(isa_kernels().level, s.level);
+  const char* env = std::getenv("CENTRIST_ISA");
+  if (env == nullptr || *env == '\0') {
+    EXPECT_EQ(s.level, core::cpu_isa_level());
+    return;
+  }
+  const auto want = core::isa_level_from_string(env);
+  ASSERT_TRUE(want.has_value()) << env;
+  if (!core::isa_level_runs(*want)) GTEST_SKIP() << "this machine cannot run " << env << ": " << s.warning;
+  EXPECT_EQ(s.level, *want);
+  EXPECT_TRUE(s.warning.empty()) << s.warning;
+}
+
+}  // namespace
+}  // namespace centrist::kernels::detail

@@ -112,10 +112,11 @@ void AssignEngine::nearest_hik(const PatchBatch& batch, int* words) const {
     }
   }
   if (fast.size() == 0) return;
+  std::vector<kernels::SparseQuery> queries(fast.size());
+  for (std::size_t p = 0; p < fast.size(); ++p) queries[p] = {fast.bins_of(p), fast.values_of(p), fast.nnz(p)};
   std::vector<double> best(fast.size());
   std::vector<int> best_index(fast.size());
-  tables.nearest({fast.bins.data(), fast.values.data(), fast.offsets.data(), fast.size()}, c.data(), inv_n.data(),
-                 best.data(), best_index.data());
+  tables.nearest(queries.data(), queries.size(), c.data(), inv_n.data(), best.data(), best_index.data());
   for (std::size_t p = 0; p < fast.size(); ++p) words[fast.index[p]] = best_index[p];
 }
 

@@ -40,9 +40,8 @@ inline float round_down_float(double x) { return static_cast<float>(x * (1.0 - 0
 
 // Where a point of the chunk stands in the assignment step.
 enum class Mode : std::uint8_t {
-  done,     // label decided (kept by a filter, or all groups computed already)
-  all,      // every group still to compute
-  partial,  // only the groups whose bound does not exceed best_u
+  done,     // label decided (kept by a filter, or every group computed)
+  partial,  // the groups whose bound does not exceed best_u still to compute
 };
 
 struct PointState {
@@ -130,7 +129,6 @@ void Lloyd<Space>::filter_point(Chunk& c, std::size_t r, typename Space::Scratch
   PointState& s = c.state[r];
   s = PointState{};
   std::fill_n(c.computed.data() + r * groups_, groups_, std::uint8_t{0});
-  s.mode = Mode::all;
   if (bounds_ && !fresh_[i]) {
     s.filtered = true;
     const int a = label_[i];
@@ -169,19 +167,16 @@ void Lloyd<Space>::filter_point(Chunk& c, std::size_t r, typename Space::Scratch
       return;
     }
   }
-  if constexpr (Space::kAllAtOnce) {
-    // All slots in one pass (cheaper than group by group for this space).
-    space_.all(i, scratch, c.dist.data());
-    c.evals += static_cast<std::uint64_t>(params_.k);
-    std::fill_n(c.computed.data() + r * groups_, groups_, std::uint8_t{1});
-    for (int g = 0; g < layout_.groups; ++g) consider(c, r, g, c.dist.data() + g * kLanes);
-    s.mode = Mode::done;
-  } else {
-    c.evals += static_cast<std::uint64_t>(params_.k);  // computed group by group in compute_groups
-  }
+  // Every slot in one pass (cheaper than group by group: each non-zero's
+  // table row or broadcast serves all slots).
+  space_.all(i, scratch, c.dist.data());
+  c.evals += static_cast<std::uint64_t>(params_.k);
+  std::fill_n(c.computed.data() + r * groups_, groups_, std::uint8_t{1});
+  for (int g = 0; g < layout_.groups; ++g) consider(c, r, g, c.dist.data() + g * kLanes);
+  s.mode = Mode::done;
 }
 
-// The groups in ascending order over the chunk's open points.
+// The groups in ascending order over the chunk's partial points.
 template <class Space>
 void Lloyd<Space>::compute_groups(Chunk& c) {
   for (int g = 0; g < layout_.groups; ++g) {
@@ -191,9 +186,7 @@ void Lloyd<Space>::compute_groups(Chunk& c) {
     rows.clear();
     for (std::size_t r = 0; r < c.size; ++r) {
       const PointState& s = c.state[r];
-      const bool open = s.mode == Mode::all ||
-                        (s.mode == Mode::partial && static_cast<double>(lower_[(c.begin + r) * groups_ + gi]) <= s.best_u);
-      if (!open) continue;
+      if (s.mode != Mode::partial || static_cast<double>(lower_[(c.begin + r) * groups_ + gi]) > s.best_u) continue;
       c.points.push_back(c.begin + r);
       rows.push_back(r);
     }
@@ -203,11 +196,11 @@ void Lloyd<Space>::compute_groups(Chunk& c) {
     for (std::size_t p = 0; p < rows.size(); ++p) {
       const std::size_t r = rows[p];
       PointState& s = c.state[r];
-      if (s.mode == Mode::partial) c.evals += kLanes;  // all-group points counted K once (filter_point)
+      c.evals += kLanes;
       c.computed[r * groups_ + gi] = 1;
       const double before = s.best_d2;
       consider(c, r, g, c.group_dist.data() + p * kLanes);
-      if (s.mode == Mode::partial && s.best_d2 < before) s.best_u = round_up(std::sqrt(s.best_d2 + space_.eps2()));
+      if (s.best_d2 < before) s.best_u = round_up(std::sqrt(s.best_d2 + space_.eps2()));
     }
   }
 }

@@ -5,11 +5,10 @@
 //
 // The assignment step takes the points a chunk at a time: first each
 // point's filters (which points keep their label at no cost, which need
-// all groups, which only some), then the groups in ascending order over
-// the whole chunk, so that the centres' tables of one group (a block of the
-// kernels' layout) serve every point of the chunk while they are in cache.
-// Each point still sees its groups in ascending order, with the same
-// comparisons, so the labels are those of the point-by-point algorithm.
+// all groups: computed there in one pass, which only some), then the
+// remaining groups in ascending order over the whole chunk, one batched call
+// per group. Each point still sees its groups in ascending order, with the
+// same comparisons, so the labels are those of the point-by-point algorithm.
 #pragma once
 
 #include "codebook/kmeans.hpp"

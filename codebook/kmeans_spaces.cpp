@@ -262,18 +262,26 @@ std::uint64_t HikSpace::kernel_sum(std::size_t i, int j) const {
   return tables_.sum(data_.bins(i), data_.values(i), data_.nnz(i), layout_.slot_of[static_cast<std::size_t>(j)]);
 }
 
-void HikSpace::group(std::size_t i, int g, double* dist) const {
-  std::uint32_t acc[kLanes];
-  const int col = g * kLanes;
-  tables_.block_sums(data_.bins(i), data_.values(i), data_.nnz(i), g, acc);
+void HikSpace::all(std::size_t i, Scratch& s, double* dist) const {
+  tables_.sums(data_.bins(i), data_.values(i), data_.nnz(i), s.acc.data());
   const double kxx = data_.row_sum(i);
-  const double* c = c_.data() + col;
-  const double* inv = inv_n_.data() + col;
-  for (int t = 0; t < kLanes; ++t) dist[t] = hik_distance2(kxx, static_cast<double>(acc[t]), c[t], inv[t]);
+  for (std::size_t t = 0; t < static_cast<std::size_t>(kpad_); ++t)
+    dist[t] = hik_distance2(kxx, static_cast<double>(s.acc[t]), c_[t], inv_n_[t]);
 }
 
 void HikSpace::groups(const std::size_t* points, std::size_t n, int g, double* out) const {
-  for (std::size_t p = 0; p < n; ++p) group(points[p], g, out + p * kLanes);
+  std::vector<kernels::SparseQuery> queries(n);
+  for (std::size_t p = 0; p < n; ++p) queries[p] = {data_.bins(points[p]), data_.values(points[p]), data_.nnz(points[p])};
+  std::vector<std::uint32_t> acc(n * kLanes);
+  tables_.block_sums(queries.data(), n, g, acc.data());
+  const double* c = c_.data() + g * kLanes;
+  const double* inv = inv_n_.data() + g * kLanes;
+  for (std::size_t p = 0; p < n; ++p) {
+    const double kxx = data_.row_sum(points[p]);
+    for (int t = 0; t < kLanes; ++t)
+      out[p * kLanes + static_cast<std::size_t>(t)] =
+          hik_distance2(kxx, static_cast<double>(acc[p * kLanes + static_cast<std::size_t>(t)]), c[t], inv[t]);
+  }
 }
 
 double HikSpace::one(std::size_t i, int j) const {

@@ -45,8 +45,6 @@ struct SlotLayout {
 /// Centres on the grid 2^-F; distances in units of 4^-F, exact integers.
 class EuclideanSpace {
  public:
-  /// all() shares each non-zero's broadcast over every slot: cheaper than group by group.
-  static constexpr bool kAllAtOnce = true;
   struct Scratch {
     std::vector<float> acc;
   };
@@ -91,14 +89,15 @@ class EuclideanSpace {
 /// k(x,x) - 2 a/n + b/n^2 with a, b exact integers (tables of uint32).
 class HikSpace {
  public:
-  /// Distances are computed group by group over a batch of points (groups()):
-  /// one group's tables then serve the whole batch from cache.
-  static constexpr bool kAllAtOnce = false;
-  struct Scratch {};
+  struct Scratch {
+    std::vector<std::uint32_t> acc;
+  };
   HikSpace(const PatchSet& data, int k, const std::vector<std::size_t>& seeds);
   const SlotLayout& layout() const noexcept { return layout_; }
-  Scratch scratch() const { return Scratch{}; }
-  void group(std::size_t i, int g, double* dist) const;
+  Scratch scratch() const { return Scratch{std::vector<std::uint32_t>(static_cast<std::size_t>(layout_.kpad))}; }
+  /// Squared distances of point i to the centres of every slot (kpad values; padding +inf).
+  void all(std::size_t i, Scratch& s, double* dist) const;
+  /// Squared distances of n points to the kLanes slots of group g (out: n x kLanes).
   void groups(const std::size_t* points, std::size_t n, int g, double* out) const;
   double one(std::size_t i, int j) const;
   /// Margin on squared distances, far above their rounding error.

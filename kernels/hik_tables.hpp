@@ -20,13 +20,18 @@
 //   t.build();                                       // T and b from the counts
 //   t.sums(bins, values, nnz, a.data());             // a_m(q) for every m
 //
-// Layout (what keeps the queries in cache): outputs in blocks of 16, the
-// unit of one 64-byte line of uint32; block-major, for each block the
-// 256 x V rows (bin, value) of 16 entries. A query against one block reads
-// one line per non-zero from that block's 256 V 64 bytes (2.1 MB for
-// V = 129), and nearest() runs a batch of queries block by block, so that
-// the lines a batch uses (a few thousand (bin, value) pairs: a few hundred
-// KB) stay in the L2 cache while every query of the batch reads them.
+// Layout: row (bin, value) holds the M_pad entries of all outputs
+// contiguous (M_pad = M rounded up to 16; 832 bytes for M = 200). A query
+// reads one row per non-zero, front to back (the hardware prefetcher
+// streams the rest of a row after its first line), and sums() adds it with
+// the accumulators of all outputs held in registers (13 of 16 vector
+// registers per pass, 28 of 32 with AVX-512), so each row is read once per
+// pass. Measured alternatives (docs/isa.md): a block-major layout scored a
+// batch at a time (each block's lines in L2 for the whole batch) was 2-3x
+// slower, its first touch of every line being a random access; storing the
+// rows of 16-bit bins as uint16 (72% of the rows read, half the bytes) was
+// 1.1-1.5x slower, the widening costing more than the bytes saved while
+// the hot rows fit the L3 cache.
 //
 // Exactness: uint32 entries and sums; the caller keeps the sums below 2^32
 // (members x max row sum < 2^32: every entry of T_m is at most that).
@@ -40,16 +45,13 @@
 #include <cstdint>
 #include <vector>
 
+#include "kernels/sparse_query.hpp"
+
 namespace centrist::kernels {
 
-/// A batch of sparse queries: query q has the entries [offsets[q], offsets[q+1])
-/// of bins / values (bins ascending, values > 0).
-struct SparseQueries {
-  const std::uint8_t* bins = nullptr;
-  const std::uint16_t* values = nullptr;
-  const std::uint32_t* offsets = nullptr;  ///< count + 1 entries
-  std::size_t count = 0;
-};
+namespace detail {
+struct HikTableView;  // isa_kernels.hpp
+}
 
 /// HIK feature-space squared distance of a point with self-similarity kxx
 /// to the mean of a group of n members, given a = sum_{i in m} k(x, x_i),
@@ -94,33 +96,31 @@ class HikCountTables {
 
   /// out[m] = a_m(q) for every m < padded_outputs() (padding: 0).
   void sums(const std::uint8_t* bins, const std::uint16_t* values, int nnz, std::uint32_t* out) const noexcept;
-  /// out[0..16) = a_m(q) for the outputs of block `block`.
-  void block_sums(const std::uint8_t* bins, const std::uint16_t* values, int nnz, int block,
-                  std::uint32_t* out) const noexcept;
+  /// out[16 q + l] = a_m(queries[q]) for the 16 outputs m = 16 block + l, q < n.
+  void block_sums(const SparseQuery* queries, std::size_t n, int block, std::uint32_t* out) const noexcept;
   /// a_m(q) of one output (64-bit: no overflow check needed).
   std::uint64_t sum(const std::uint8_t* bins, const std::uint16_t* values, int nnz, int output) const noexcept;
 
-  /// For every query of `q`: the first output m minimising (c[m] - 2 a_m(q)) inv[m]
-  /// (c, inv: padded_outputs() values; give padding c = +inf), in best_index,
-  /// its score in best. Block by block over the whole batch (see the layout).
-  void nearest(const SparseQueries& q, const double* c, const double* inv, double* best, int* best_index) const;
+  /// For each of the n queries: the first output m < outputs() minimising
+  /// (c[m] - 2 a_m(q)) inv[m], in best_index, its score in best.
+  void nearest(const SparseQuery* queries, std::size_t n, const double* c, const double* inv, double* best,
+               int* best_index) const;
 
   std::size_t memory_bytes() const noexcept;
 
  private:
   std::size_t row(int bin, int value) const noexcept {
     return (static_cast<std::size_t>(bin) * static_cast<std::size_t>(values_) + static_cast<std::size_t>(value)) *
-           kBlock;
+           static_cast<std::size_t>(padded_outputs());
   }
-  const std::uint32_t* block_table(int block) const noexcept { return table_.data() + block_size() * block; }
-  std::size_t block_size() const noexcept { return 256 * static_cast<std::size_t>(values_) * kBlock; }
+  detail::HikTableView view() const noexcept;
 
   int values_ = 0;
   int outputs_ = 0;
   int blocks_ = 0;
   bool counts_dropped_ = false;
-  std::vector<std::uint32_t> counts_;  // same layout as table_
-  std::vector<std::uint32_t> table_;   // [block][bin][value][16]
+  std::vector<std::uint32_t> counts_;  // [bin][value][padded output]
+  std::vector<std::uint32_t> table_;   // the tables, same layout
   std::vector<std::uint64_t> self_;    // padded_outputs()
 };
 

@@ -14,7 +14,7 @@
 //  - "column table": for each bin d, the entries of all outputs contiguous,
 //    row d at table + d * mpad, mpad a multiple of kBlock;
 //  - "block": kBlock consecutive outputs (one 64-byte line of 32-bit
-//    values), the unit of the HIK tables' layout and of k-means' bounds.
+//    values), the unit of k-means' bounds.
 // Exactness: integer sums are exact (the callers check the bounds); float
 // sums of integers below 2^24 are exact in any order; float reductions of
 // other values run in one fixed order on every level.
@@ -24,11 +24,20 @@
 #include <cstdint>
 
 #include "core/isa.hpp"
+#include "kernels/sparse_query.hpp"
 
 namespace centrist::kernels::detail {
 
 /// Outputs per block.
 inline constexpr int kBlock = 16;
+
+/// The tables of HikCountTables (hik_tables.hpp): row (bin * values_per_bin
+/// + value) holds mpad uint32 entries, one per output, at table + row * mpad.
+struct HikTableView {
+  const std::uint32_t* table = nullptr;
+  int values_per_bin = 0;
+  int mpad = 0;
+};
 
 struct IsaKernels {
   core::IsaLevel level;
@@ -62,23 +71,23 @@ struct IsaKernels {
   /// First m < n minimising norms[m] - scale * dots[m] (in double; dots exact integers), its score in *best.
   int (*nearest_scaled)(const float* dots, const double* norms, double scale, int n, double* best) noexcept;
 
-  // ---- HIK count tables (hik_tables.hpp), block-major: block b's rows at table + b * rows * kBlock
-  /// out[0..kBlock) = sum_t rows[bins[t] * values_per_bin + values[t]] of one block's table.
-  void (*table_sums_block)(const std::uint8_t* bins, const std::uint16_t* values, int nnz,
-                           const std::uint32_t* block_table, int values_per_bin, std::uint32_t* out) noexcept;
-  /// For `n` queries (entries [offsets[q], offsets[q+1]) of bins/values), the scores
-  /// (c[m] - 2 a[m]) * inv[m] of one block's kBlock outputs (a: table sums); where one is
-  /// strictly below best[q], best[q] and best_index[q] (= first_output + lane) take it.
-  void (*nearest_block)(const std::uint8_t* bins, const std::uint16_t* values, const std::uint32_t* offsets,
-                        std::size_t n, const std::uint32_t* block_table, int values_per_bin, const double* c,
-                        const double* inv, int first_output, double* best, int* best_index) noexcept;
-  /// One block's tables from its counts (same layout): T[v] = sum_{x >= 1} min(v, x) C[x] per bin,
-  /// for the bins [bin_begin, bin_end); entries of v = 0 are 0.
-  void (*tables_from_counts)(const std::uint32_t* counts, int values_per_bin, int bin_begin, int bin_end,
+  // ---- HIK count tables (hik_tables.hpp)
+  /// out[m] = sum_t row(bins[t], values[t])[m] for m < mpad, register-blocked like sparse_dot.
+  void (*table_sums)(const SparseQuery& query, const HikTableView& table, std::uint32_t* out) noexcept;
+  /// The same for the kBlock outputs of block `block`, for n queries: out[q * kBlock + lane].
+  void (*table_sums_block)(const SparseQuery* queries, std::size_t n, const HikTableView& table, int block,
+                           std::uint32_t* out) noexcept;
+  /// For each of the n queries, the first m < k minimising (c[m] - 2 a[m]) * inv[m]
+  /// (a: its table sums, computed into scratch, mpad entries), in best_index[q], its score in best[q].
+  void (*nearest_table)(const SparseQuery* queries, std::size_t n, const HikTableView& table, const double* c,
+                        const double* inv, int k, std::uint32_t* scratch, double* best, int* best_index) noexcept;
+  /// Tables (the layout of HikTableView) from counts of the same layout, for the bins [bin_begin, bin_end):
+  /// T[v] = sum_{x >= 1} min(v, x) C[x] per bin and output; rows of v = 0 are 0.
+  void (*tables_from_counts)(const std::uint32_t* counts, int values_per_bin, int mpad, int bin_begin, int bin_end,
                              std::uint32_t* table) noexcept;
-  /// out[lane] += sum over the rows of bins [bin_begin, bin_end) of counts * table (64-bit).
-  void (*self_sums)(const std::uint32_t* counts, const std::uint32_t* table, int values_per_bin, int bin_begin,
-                    int bin_end, std::uint64_t* out) noexcept;
+  /// out[m] += sum over the rows of bins [bin_begin, bin_end) of counts * table (64-bit), m < mpad.
+  void (*self_sums)(const std::uint32_t* counts, const std::uint32_t* table, int values_per_bin, int mpad,
+                    int bin_begin, int bin_end, std::uint64_t* out) noexcept;
 
   // ---- selection
   /// Smallest of v[0..n), n >= 1.

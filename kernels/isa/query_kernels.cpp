@@ -35,7 +35,6 @@ using namespace centrist::simd;
 
 constexpr int kMaxPass = kRegisters >= 32 ? 28 : 13;  // accumulators per pass
 constexpr int kBlockVectors = kBlock / kFloatLanes;   // vectors of 32-bit lanes per block
-constexpr int kBlockDoubles = kBlock / kDoubleLanes;  // vectors of doubles per block
 
 // a * b + c; exact here (integers below 2^24), so fused or not is the same number.
 [[gnu::always_inline]] inline VF mul_add(VF a, VF b, VF c) noexcept {
@@ -184,65 +183,80 @@ double min_value(const double* v, int n) noexcept {
 
 // ---- HIK table sums -------------------------------------------------------
 
-[[gnu::always_inline]] inline void block_sums(const std::uint8_t* bins, const std::uint16_t* values, int nnz,
-                                              const std::uint32_t* block_table, int values_per_bin,
-                                              VU* acc) noexcept {
-  // Two chains: the adds of consecutive non-zeros do not wait on each other.
-  VU a[2][kBlockVectors];
-  unrolled<2>([&](auto c) { unrolled<kBlockVectors>([&](auto v) { a[c][v] = VU{}; }); });
-  int t = 0;
-  for (; t + 2 <= nnz; t += 2) {
-    unrolled<2>([&](auto c) {
-      const std::uint32_t* row =
-          block_table + (static_cast<std::ptrdiff_t>(bins[t + c]) * values_per_bin + values[t + c]) * kBlock;
-      unrolled<kBlockVectors>([&](auto v) { a[c][v] += load<VU>(row + v * kFloatLanes); });
-    });
-  }
-  if (t < nnz) {
-    const std::uint32_t* row = block_table + (static_cast<std::ptrdiff_t>(bins[t]) * values_per_bin + values[t]) * kBlock;
-    unrolled<kBlockVectors>([&](auto v) { a[0][v] += load<VU>(row + v * kFloatLanes); });
-  }
-  unrolled<kBlockVectors>([&](auto v) { acc[v] = a[0][v] + a[1][v]; });
+// The rows a query reads, located once for all the passes.
+struct QueryRows {
+  const std::uint32_t* row[256];
+  int n = 0;
+};
+
+[[gnu::always_inline]] inline void find_rows(const SparseQuery& q, const HikTableView& t, QueryRows& rows) noexcept {
+  rows.n = q.nnz;
+  for (int i = 0; i < q.nnz; ++i)
+    rows.row[i] = t.table + (static_cast<std::ptrdiff_t>(q.bins[i]) * t.values_per_bin + q.values[i]) * t.mpad;
 }
 
-void table_sums_block(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const std::uint32_t* block_table,
-                      int values_per_bin, std::uint32_t* out) noexcept {
-  VU acc[kBlockVectors];
-  block_sums(bins, values, nnz, block_table, values_per_bin, acc);
-  unrolled<kBlockVectors>([&](auto v) { store(out + v * kFloatLanes, acc[v]); });
+// out[0, R lanes) = the sums of columns [col, col + R lanes) of the rows:
+// each row is read once per pass, R vectors of it at a time.
+template <int R>
+void table_pass(const QueryRows& rows, int col, std::uint32_t* out) noexcept {
+  VU acc[R];
+  unrolled<R>([&](auto r) { acc[r] = VU{}; });
+  for (int i = 0; i < rows.n; ++i) {
+    const std::uint32_t* row = rows.row[i] + col;
+    unrolled<R>([&](auto r) { acc[r] += load<VU>(row + r * kFloatLanes); });
+  }
+  unrolled<R>([&](auto r) { store(out + r * kFloatLanes, acc[r]); });
 }
 
-void nearest_block(const std::uint8_t* bins, const std::uint16_t* values, const std::uint32_t* offsets, std::size_t n,
-                   const std::uint32_t* block_table, int values_per_bin, const double* c, const double* inv,
-                   int first_output, double* best, int* best_index) noexcept {
-  VD cv[kBlockDoubles], iv[kBlockDoubles];
-  unrolled<kBlockDoubles>([&](auto v) {
-    cv[v] = load<VD>(c + v * kDoubleLanes);
-    iv[v] = load<VD>(inv + v * kDoubleLanes);
-  });
-  for (std::size_t q = 0; q < n; ++q) {
-    const std::uint32_t e0 = offsets[q];
-    VU acc[kBlockVectors];
-    block_sums(bins + e0, values + e0, static_cast<int>(offsets[q + 1] - e0), block_table, values_per_bin, acc);
-    std::uint32_t a[kBlock];
-    unrolled<kBlockVectors>([&](auto v) { store(a + v * kFloatLanes, acc[v]); });
-    double s[kBlock];
-    unrolled<kBlockDoubles>([&](auto v) {
-      const VD av = __builtin_convertvector(load<HU>(a + v * kDoubleLanes), VD);
-      store(s + v * kDoubleLanes, (cv[v] - 2.0 * av) * iv[v]);
-    });
-    double m = best[q];
-    int arg = -1;
-    for (int l = 0; l < kBlock; ++l) {
-      if (s[l] < m) {
-        m = s[l];
-        arg = l;
-      }
-    }
-    if (arg >= 0) {
-      best[q] = m;
-      best_index[q] = first_output + arg;
-    }
+using TablePass = void (*)(const QueryRows&, int, std::uint32_t*) noexcept;
+
+template <class Seq>
+struct TablePasses;
+template <int... I>
+struct TablePasses<std::integer_sequence<int, I...>> {
+  static constexpr TablePass pass[] = {&table_pass<I + 1>...};
+};
+
+void sums_of_rows(const QueryRows& rows, int mpad, std::uint32_t* out) noexcept {
+  const int vectors = mpad / kFloatLanes;
+  const int passes = (vectors + kMaxPass - 1) / kMaxPass;
+  int col = 0;
+  for (int p = 0; p < passes; ++p) {
+    const int r = vectors / passes + (p < vectors % passes ? 1 : 0);
+    TablePasses<std::make_integer_sequence<int, kMaxPass>>::pass[r - 1](rows, col, out + col);
+    col += r * kFloatLanes;
+  }
+}
+
+void table_sums(const SparseQuery& q, const HikTableView& t, std::uint32_t* out) noexcept {
+  QueryRows rows;
+  find_rows(q, t, rows);
+  sums_of_rows(rows, t.mpad, out);
+}
+
+void table_sums_block(const SparseQuery* queries, std::size_t n, const HikTableView& t, int block,
+                      std::uint32_t* out) noexcept {
+  constexpr int kBlockVectors = kBlock / kFloatLanes;
+  QueryRows rows;
+  for (std::size_t i = 0; i < n; ++i) {
+    find_rows(queries[i], t, rows);
+    table_pass<kBlockVectors>(rows, block * kBlock, out + i * kBlock);
+  }
+}
+
+void nearest_table(const SparseQuery* queries, std::size_t n, const HikTableView& t, const double* c,
+                   const double* inv, int k, std::uint32_t* scratch, double* best, int* best_index) noexcept {
+  QueryRows rows;
+  for (std::size_t i = 0; i < n; ++i) {
+    find_rows(queries[i], t, rows);
+    sums_of_rows(rows, t.mpad, scratch);
+    best_index[i] = first_minimum(
+        k,
+        [&](int j) {
+          const VD a = __builtin_convertvector(load<HU>(scratch + j), VD);
+          return (load<VD>(c + j) - 2.0 * a) * load<VD>(inv + j);
+        },
+        [&](int j) { return (c[j] - 2.0 * static_cast<double>(scratch[j])) * inv[j]; }, best + i);
   }
 }
 
@@ -294,8 +308,9 @@ void add_query_kernels(IsaKernels& t) noexcept {
   t.sparse_dot = sparse_dot;
   t.sparse_dot_block = sparse_dot_block;
   t.nearest_scaled = nearest_scaled;
+  t.table_sums = table_sums;
   t.table_sums_block = table_sums_block;
-  t.nearest_block = nearest_block;
+  t.nearest_table = nearest_table;
   t.min_value = min_value;
   t.apply_updates = apply_updates;
   t.count_at_most = count_at_most;

@@ -86,7 +86,8 @@ TEST_F(HikCountTablesTest, QueriesAndSelfSumsEqualBruteForce) {
   std::uint32_t block[HikCountTables::kBlock];
   for (const Vec& q : queries_) {
     tables_.sums(q.bins.data(), q.values.data(), q.nnz(), all.data());
-    tables_.block_sums(q.bins.data(), q.values.data(), q.nnz(), 1, block);
+    const SparseQuery sq{q.bins.data(), q.values.data(), q.nnz()};
+    tables_.block_sums(&sq, 1, 1, block);
     for (int m = 0; m < tables_.padded_outputs(); ++m) {
       const std::uint64_t expected = m < kOutputs ? brute_sum(q, m) : 0;
       EXPECT_EQ(all[static_cast<std::size_t>(m)], expected) << "output " << m;
@@ -114,18 +115,11 @@ TEST_F(HikCountTablesTest, NearestIsTheFirstSmallestScore) {
     c[static_cast<std::size_t>(m)] = static_cast<double>(tables_.self_sum(m)) / n;
     inv[static_cast<std::size_t>(m)] = 1.0 / n;
   }
-  std::vector<std::uint8_t> bins;
-  std::vector<std::uint16_t> values;
-  std::vector<std::uint32_t> offsets{0};
-  for (const Vec& q : queries_) {
-    bins.insert(bins.end(), q.bins.begin(), q.bins.end());
-    values.insert(values.end(), q.values.begin(), q.values.end());
-    offsets.push_back(static_cast<std::uint32_t>(bins.size()));
-  }
+  std::vector<SparseQuery> queries;
+  for (const Vec& q : queries_) queries.push_back({q.bins.data(), q.values.data(), q.nnz()});
   std::vector<double> best(queries_.size());
   std::vector<int> index(queries_.size());
-  tables_.nearest({bins.data(), values.data(), offsets.data(), queries_.size()}, c.data(), inv.data(), best.data(),
-                  index.data());
+  tables_.nearest(queries.data(), queries.size(), c.data(), inv.data(), best.data(), index.data());
   for (std::size_t qi = 0; qi < queries_.size(); ++qi) {
     std::vector<double> score(kOutputs);
     for (int m = 0; m < kOutputs; ++m)

@@ -176,33 +176,38 @@ TEST_F(IsaLevels, NearestTakesTheFirstOfEqualScores) {
 }
 
 TEST_F(IsaLevels, HikTablesAndQueries) {
-  const int V = 37;
-  const std::size_t rows = 256 * static_cast<std::size_t>(V) * kBlock;
-  std::vector<std::uint32_t> counts(rows);
+  const int V = 37, k = 37, mpad = 48;
+  const std::size_t entries = 256 * static_cast<std::size_t>(V) * mpad;
+  std::vector<std::uint32_t> counts(entries);
   for (auto& c : counts) c = rng_() % 5 == 0 ? rng_() % 40 : 0;
   const Patches p = random_patches(30, V - 1, rng_);
-  std::vector<double> c(kBlock), inv(kBlock);
-  for (int l = 0; l < kBlock; ++l) {
+  const std::size_t n = p.offsets.size() - 1;
+  std::vector<SparseQuery> queries(n);
+  for (std::size_t q = 0; q < n; ++q)
+    queries[q] = {p.bins.data() + p.offsets[q], p.values.data() + p.offsets[q],
+                  static_cast<int>(p.offsets[q + 1] - p.offsets[q])};
+  std::vector<double> c(mpad), inv(mpad);
+  for (int l = 0; l < mpad; ++l) {
     c[static_cast<std::size_t>(l)] = 1000.0 + static_cast<double>(rng_() % 5000);
     inv[static_cast<std::size_t>(l)] = 1.0 / (1.0 + static_cast<double>(rng_() % 300));
   }
-  const auto run = [&](const IsaKernels& k) {
-    std::vector<std::uint32_t> table(rows);
-    k.tables_from_counts(counts.data(), V, 0, 256, table.data());
-    std::vector<std::uint64_t> self(kBlock, 0);
-    k.self_sums(counts.data(), table.data(), V, 0, 256, self.data());
+  const auto run = [&](const IsaKernels& kt) {
+    std::vector<std::uint32_t> table(entries);
+    kt.tables_from_counts(counts.data(), V, mpad, 0, 256, table.data());
+    std::vector<std::uint64_t> self(mpad, 0);
+    kt.self_sums(counts.data(), table.data(), V, mpad, 0, 256, self.data());
+    const HikTableView view{table.data(), V, mpad};
     std::vector<std::uint64_t> out(self);
-    std::uint32_t sums[kBlock];
-    for (std::size_t q = 0; q + 1 < p.offsets.size(); ++q) {
-      k.table_sums_block(p.bins.data() + p.offsets[q], p.values.data() + p.offsets[q],
-                         static_cast<int>(p.offsets[q + 1] - p.offsets[q]), table.data(), V, sums);
-      out.insert(out.end(), sums, sums + kBlock);
+    std::vector<std::uint32_t> all(mpad), block(n * kBlock);
+    for (const SparseQuery& q : queries) {
+      kt.table_sums(q, view, all.data());
+      out.insert(out.end(), all.begin(), all.end());
     }
-    const std::size_t n = p.offsets.size() - 1;
-    std::vector<double> best(n, std::numeric_limits<double>::infinity());
+    kt.table_sums_block(queries.data(), n, view, 2, block.data());
+    out.insert(out.end(), block.begin(), block.end());
+    std::vector<double> best(n);
     std::vector<int> index(n, -1);
-    k.nearest_block(p.bins.data(), p.values.data(), p.offsets.data(), n, table.data(), V, c.data(), inv.data(), 32,
-                    best.data(), index.data());
+    kt.nearest_table(queries.data(), n, view, c.data(), inv.data(), k, all.data(), best.data(), index.data());
     for (std::size_t q = 0; q < n; ++q) {
       out.push_back(static_cast<std::uint64_t>(index[q]));
       std::uint64_t bits;

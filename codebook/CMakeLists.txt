@@ -1,6 +1,5 @@
 # centrist::codebook: patch preprocessing, k-means (Euclidean and HIK),
-# codebooks and nearest-codeword assignment; encoders (helper C) append
-# their sources below.
+# codebooks and nearest-codeword assignment, then the encoders.
 add_library(centrist_codebook
   assign_engine.cpp
   codebook.cpp
@@ -14,7 +13,7 @@ add_library(centrist::codebook ALIAS centrist_codebook)
 target_link_libraries(centrist_codebook PUBLIC centrist::core centrist::kernels PRIVATE Flann::Flann)
 centrist_target_defaults(centrist_codebook)
 
-# Bag-of-words encoding, descriptor cache, codeword maps, feature files (helper C).
+# Bag-of-words encoding, descriptor cache, codeword maps, feature files.
 target_sources(centrist_codebook PRIVATE
   bow_encoder.cpp
   bow_pyramid.cpp

@@ -27,12 +27,11 @@
 //
 // Cost: building the mapper is 2 x 256 x V calls of Codebook::distances (V
 // distinct preprocessed values, 129 for l1 / sqrt at scale 128) and a
-// 256 x 256^2 knapsack for the bound: ~0.2 s for K = 200; its table takes
-// 256 V K' 4 bytes (K' = K rounded up to 16: 27 MB for K = 200, V = 129).
-// A map costs per row O(p^2 + sum of values x K) to start and per pixel
-// O(2p + u K), u ~ 5-15 value steps per slide, against O(p^2 + z K) per pixel
-// for brute force: ~30 ms for 256 x 256 and K = 200 on one (shared, busy)
-// core with AVX-512; see benchmarks/README.md ("Bag-of-words encoding"). Rows run in
+// 256 x 256^2 knapsack for the bound; its table takes 256 V K' 4 bytes
+// (K' = K rounded up to 16: 27 MB for K = 200, V = 129). A map costs per
+// row O(p^2 + sum of values x K) to start and per pixel O(2p + u K), u ~ 5-15
+// value steps per slide, against O(p^2 + z K) per pixel for brute force;
+// measured in benchmarks/README.md ("Bag-of-words encoding"). Rows run in
 // parallel (TBB); the result does not depend on the number of threads.
 #pragma once
 

@@ -25,8 +25,11 @@
 //   store(out, acc);
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
+
+#include "core/isa.hpp"
 
 #ifndef CENTRIST_ISA_NAME
 #error "core/simd.hpp is for the per-level kernel sources (compiled by centrist_isa_objects)"
@@ -81,6 +84,20 @@ template <class V, class T>
 template <class V, class T>
 [[gnu::always_inline]] inline V splat(T x) noexcept {
   return x - V{};
+}
+
+/// The dispatch table of this level (core/isa_kernels.hpp,
+/// kernels/isa_kernels.hpp), built on first use by the `parts` that fill it
+/// in: safe from other static initialisers that call kernels.
+template <class Table, std::size_t N>
+const Table& level_table(void (*const (&parts)[N])(Table&) noexcept) noexcept {
+  static const Table table = [&] {
+    Table t{};
+    t.level = core::IsaLevel::CENTRIST_ISA_NAME;
+    for (const auto part : parts) part(t);
+    return t;
+  }();
+  return table;
 }
 
 /// Lane-wise minimum (exact for every type).

@@ -19,9 +19,7 @@ struct Entry {
   std::uint32_t row;
 };
 
-}  // namespace
-
-HikSumEvaluator::HikSumEvaluator(const SparseRows& X, const RowMatrixXd& A) {
+void check_inputs(const SparseRows& X, const RowMatrixXd& A) {
   if (static_cast<std::size_t>(A.rows()) != X.rows()) {
     throw std::invalid_argument("HikSumEvaluator: " + std::to_string(X.rows()) + " vectors but " +
                                 std::to_string(A.rows()) + " coefficient rows");
@@ -32,21 +30,14 @@ HikSumEvaluator::HikSumEvaluator(const SparseRows& X, const RowMatrixXd& A) {
   for (float v : X.values()) {
     if (!std::isfinite(v)) throw std::invalid_argument("HikSumEvaluator: non-finite vector entry");
   }
-  dimension_ = X.cols();
-  outputs_ = static_cast<std::size_t>(A.cols());
-  const std::size_t M = outputs_;
-  const std::size_t D = dimension_;
-  const std::size_t n = X.rows();
-  const SparseRows columns = X.transposed();
+}
 
-  std::vector<double> total(M, 0.0);  // sum_j A(j, m), in row order
-  for (std::size_t j = 0; j < n; ++j)
-    for (std::size_t m = 0; m < M; ++m) total[m] += A(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(m));
-
-  // Pass 1: each dimension's entries sorted by (value, row); count of
-  // distinct values including the implicit zero (always present when a row
-  // lacks the dimension, and for an empty dimension).
-  std::vector<Entry> sorted(columns.nnz());
+// Pass 1: each dimension's entries sorted by (value, row), and the count of
+// distinct values including the implicit zero (always present when a row
+// lacks the dimension, and for an empty dimension).
+std::vector<std::size_t> sort_columns(const SparseRows& columns, std::size_t n, std::vector<Entry>& sorted) {
+  const std::size_t D = columns.rows();
+  sorted.resize(columns.nnz());
   std::vector<std::size_t> distinct(D, 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, D, 64), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t d = r.begin(); d < r.end(); ++d) {
@@ -60,6 +51,87 @@ HikSumEvaluator::HikSumEvaluator(const SparseRows& X, const RowMatrixXd& A) {
       distinct[d] = u;
     }
   });
+  return distinct;
+}
+
+// One dimension's G value groups in ascending order, with per output the
+// sum of A (sa) and of A x (sax) over each group. The `count` entries of the
+// dimension come sorted (by value) and in row order (rows, ascending); the
+// zero group (values are never stored as 0 in sparse rows) goes between the
+// negatives and the positives, its A summed as the total minus the rows
+// that have the dimension, in row order. Writes the values to u.
+void group_sums(const Entry* sorted, const std::uint32_t* rows, std::size_t count, std::size_t n,
+                const RowMatrixXd& A, const std::vector<double>& total, std::size_t G, float* u,
+                std::vector<double>& sa, std::vector<double>& sax) {
+  const std::size_t M = total.size();
+  sa.assign(G * M, 0.0);
+  sax.assign(G * M, 0.0);
+  std::vector<double> zero_sa(total);
+  for (std::size_t p = 0; p < count; ++p)
+    for (std::size_t m = 0; m < M; ++m) zero_sa[m] -= A(static_cast<Eigen::Index>(rows[p]), static_cast<Eigen::Index>(m));
+  std::size_t g = 0;
+  bool zero_pending = count < n;
+  const auto emit_zero = [&] {
+    u[g] = 0.0f;
+    for (std::size_t m = 0; m < M; ++m) sa[g * M + m] = zero_sa[m];
+    ++g;
+    zero_pending = false;
+  };
+  for (std::size_t p = 0; p < count; ++p) {
+    const float v = sorted[p].value;
+    if (zero_pending && v > 0.0f) emit_zero();
+    if (g == 0 || u[g - 1] != v) u[g++] = v;
+    const std::size_t gi = g - 1;
+    const auto row = static_cast<Eigen::Index>(sorted[p].row);
+    for (std::size_t m = 0; m < M; ++m) {
+      const double a = A(row, static_cast<Eigen::Index>(m));
+      sa[gi * M + m] += a;
+      sax[gi * M + m] += a * static_cast<double>(v);
+    }
+  }
+  if (zero_pending) emit_zero();
+}
+
+// Rows k = 0..G of one dimension (2M doubles each, see the header): prefix
+// sums of sax below, suffix sums of sa as slopes, shifted by h(0) (the below
+// sum at the first value >= 0: h(0) = below + 0 * slope), which goes to h0.
+void tabulate_rows(const float* u, std::size_t G, std::size_t M, const std::vector<double>& sa,
+                   const std::vector<double>& sax, double* rows, double* h0) {
+  for (std::size_t m = 0; m < M; ++m) {
+    double below = 0.0;
+    for (std::size_t k = 0; k <= G; ++k) {
+      rows[k * 2 * M + m] = below;
+      if (k < G) below += sax[k * M + m];
+    }
+    double slope = 0.0;
+    for (std::size_t k = G + 1; k-- > 0;) {
+      if (k < G) slope += sa[k * M + m];
+      rows[k * 2 * M + M + m] = slope;
+    }
+  }
+  const std::size_t k0 = static_cast<std::size_t>(std::lower_bound(u, u + G, 0.0f) - u);
+  for (std::size_t m = 0; m < M; ++m) {
+    const double z = rows[k0 * 2 * M + m];
+    h0[m] = z;
+    for (std::size_t k = 0; k <= G; ++k) rows[k * 2 * M + m] -= z;
+  }
+}
+
+}  // namespace
+
+HikSumEvaluator::HikSumEvaluator(const SparseRows& X, const RowMatrixXd& A) {
+  check_inputs(X, A);
+  dimension_ = X.cols();
+  outputs_ = static_cast<std::size_t>(A.cols());
+  const std::size_t M = outputs_;
+  const std::size_t D = dimension_;
+  const std::size_t n = X.rows();
+  const SparseRows columns = X.transposed();
+  std::vector<double> total(M, 0.0);  // sum_j A(j, m), in row order
+  for (std::size_t j = 0; j < n; ++j)
+    for (std::size_t m = 0; m < M; ++m) total[m] += A(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(m));
+  std::vector<Entry> sorted;
+  const std::vector<std::size_t> distinct = sort_columns(columns, n, sorted);
   value_start_.assign(D + 1, 0);
   row_start_.assign(D, 0);
   std::size_t rows_total = 0;
@@ -71,70 +143,15 @@ HikSumEvaluator::HikSumEvaluator(const SparseRows& X, const RowMatrixXd& A) {
   values_.assign(value_start_[D], 0.0f);
   table_.assign(rows_total * 2 * M, 0.0);
   std::vector<double> h0(D * M, 0.0);
-
   // Pass 2: group sums, prefix sums below, suffix sums of the slopes.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, D, 64), [&](const tbb::blocked_range<std::size_t>& r) {
-    std::vector<double> sa;   // per group, per output: sum of A
-    std::vector<double> sax;  // sum of A x
+    std::vector<double> sa, sax;  // per group, per output: sum of A, sum of A x
     for (std::size_t d = r.begin(); d < r.end(); ++d) {
       const std::size_t s = columns.row_start()[d];
-      const std::size_t e = columns.row_start()[d + 1];
-      const std::size_t G = distinct[d];
-      sa.assign(G * M, 0.0);
-      sax.assign(G * M, 0.0);
       float* u = values_.data() + value_start_[d];
-      const bool has_zero = (e - s < n);
-      // Sum of A over the rows that have the dimension, in row order, for
-      // the zero group's slope contribution.
-      std::vector<double> zero_sa(total);
-      for (std::size_t p = s; p < e; ++p) {
-        const auto row = static_cast<Eigen::Index>(columns.indices()[p]);
-        for (std::size_t m = 0; m < M; ++m) zero_sa[m] -= A(row, static_cast<Eigen::Index>(m));
-      }
-      // Groups in ascending value order; the zero group (values are never
-      // stored as 0 in sparse rows) goes between the negatives and positives.
-      std::size_t g = 0;
-      bool zero_pending = has_zero;
-      const auto emit_zero = [&] {
-        u[g] = 0.0f;
-        for (std::size_t m = 0; m < M; ++m) sa[g * M + m] = zero_sa[m];
-        ++g;
-        zero_pending = false;
-      };
-      for (std::size_t p = s; p < e; ++p) {
-        const float v = sorted[p].value;
-        if (zero_pending && v > 0.0f) emit_zero();
-        if (g == 0 || u[g - 1] != v) u[g++] = v;
-        const std::size_t gi = g - 1;
-        const auto row = static_cast<Eigen::Index>(sorted[p].row);
-        for (std::size_t m = 0; m < M; ++m) {
-          const double a = A(row, static_cast<Eigen::Index>(m));
-          sa[gi * M + m] += a;
-          sax[gi * M + m] += a * static_cast<double>(v);
-        }
-      }
-      if (zero_pending) emit_zero();
-      // Rows k = 0..G of this dimension.
-      double* rows = table_.data() + row_start_[d] * 2 * M;
-      for (std::size_t m = 0; m < M; ++m) {
-        double below = 0.0;
-        for (std::size_t k = 0; k <= G; ++k) {
-          rows[k * 2 * M + m] = below;
-          if (k < G) below += sax[k * M + m];
-        }
-        double slope = 0.0;
-        for (std::size_t k = G + 1; k-- > 0;) {
-          if (k < G) slope += sa[k * M + m];
-          rows[k * 2 * M + M + m] = slope;
-        }
-      }
-      // h(0) = below at the first value >= 0, minus nothing (0 * slope).
-      const std::size_t k0 = static_cast<std::size_t>(std::lower_bound(u, u + G, 0.0f) - u);
-      for (std::size_t m = 0; m < M; ++m) {
-        const double z = rows[k0 * 2 * M + m];
-        h0[d * M + m] = z;
-        for (std::size_t k = 0; k <= G; ++k) rows[k * 2 * M + m] -= z;
-      }
+      group_sums(sorted.data() + s, columns.indices().data() + s, columns.row_start()[d + 1] - s, n, A, total,
+                 distinct[d], u, sa, sax);
+      tabulate_rows(u, distinct[d], M, sa, sax, table_.data() + row_start_[d] * 2 * M, h0.data() + d * M);
     }
   });
   constant_.assign(M, 0.0);

@@ -26,8 +26,7 @@
 // counts and M = 15; measured by benchmarks/kernels/bench_kernels). A query
 // touches one 16 M-byte row per non-zero dimension: the rows are located
 // and prefetched a chunk at a time, so that their cache misses overlap
-// (about 20 us per query for that model on one core of the machine of
-// benchmarks/README.md ("HIK SVM"), 10 us when the rows are in cache).
+// (speed: benchmarks/README.md, "HIK SVM").
 // Precision: tables and sums in double; the result equals the naive sum up
 // to double rounding (relative ~1e-15 of sum_j |A(j, m)| k(x_j, q)).
 #pragma once

@@ -26,12 +26,13 @@
 // streams the rest of a row after its first line), and sums() adds it with
 // the accumulators of all outputs held in registers (13 of 16 vector
 // registers per pass, 28 of 32 with AVX-512), so each row is read once per
-// pass. Measured alternatives (docs/isa.md): a block-major layout scored a
-// batch at a time (each block's lines in L2 for the whole batch) was 2-3x
-// slower, its first touch of every line being a random access; storing the
-// rows of 16-bit bins as uint16 (72% of the rows read, half the bytes) was
-// 1.1-1.5x slower, the widening costing more than the bytes saved while
-// the hot rows fit the L3 cache.
+// pass. Why not the alternatives (both exact, both tried): a block-major
+// layout scored a batch at a time keeps each block's lines in L2 for the
+// batch, but every first touch of a line is then a random access that no
+// prefetcher anticipates, and latency dominates; storing the rows of bins
+// whose entries fit 16 bits as uint16 halves their bytes, but widening them
+// costs more instructions than the bytes saved while the rows a patch
+// touches (a few MB for 15-scene) stay in the L3 cache.
 //
 // Exactness: uint32 entries and sums; the caller keeps the sums below 2^32
 // (members x max row sum < 2^32: every entry of T_m is at most that).

@@ -1,5 +1,5 @@
 # HIK SVM comparison against LIBSVM (precomputed kernel) and cv::ml::SVM
-# (INTER) (project issue 5); the peers are optional (rows skipped when absent).
+# (INTER); the peers are optional (rows skipped when absent).
 set(_svm_libs centrist::classifiers centrist::codebook centrist::bench_compare)
 if(CENTRIST_HAVE_LIBSVM)
   list(APPEND _svm_libs centrist_peer_libsvm)

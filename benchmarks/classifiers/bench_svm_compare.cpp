@@ -1,5 +1,5 @@
-// Side-by-side comparison of the HIK SVM of the bag-of-words pipeline
-// (project issue 5): ours (classifiers/hik_svm.hpp) against LIBSVM with a
+// Side-by-side comparison of the HIK SVM of the bag-of-words pipeline:
+// ours (classifiers/hik_svm.hpp) against LIBSVM with a
 // precomputed kernel and OpenCV's cv::ml::SVM with the INTER kernel, on the
 // same data, in the same run.
 //
@@ -292,247 +292,274 @@ struct LibsvmPeer {
 };
 #endif
 
+// Everything the sections of the comparison share.
+struct Run {
+  Options opt;
+  Dataset data;
+  std::vector<bench::ComparisonRow> rows;
+  std::vector<ModelRow> models;
+  std::vector<int> pred;  // scratch: predictions of the test set
+  int mismatches = 0;     // failed exactness or bound checks
+  // Ours, for the peers' rows.
+  HikSvm ours;
+  double ours_gram = 0, ours_gram_1 = 0, ours_smo = 0, ours_train = 0, ours_train_1 = 0, ours_pred = 0,
+         table_pred = 0;
+  int threads = 1;
+  std::string shape;
+  double per_image(double seconds) const { return seconds / static_cast<double>(data.test.X.rows()); }
+  void predict_all_serially(const HikSvm& svm) {
+    const RowMatrixXf& Xt = data.test.X;
+    for (Eigen::Index i = 0; i < Xt.rows(); ++i) pred[static_cast<std::size_t>(i)] = svm.predict(Xt.row(i).data());
+  }
+};
+
+// Fast exact decision values against the naive sums on 50 test images.
+int check_exact(const HikSvm& svm, const RowMatrixXf& Xt) {
+  int mismatches = 0;
+  std::vector<double> fast(svm.tasks().size()), naive(svm.tasks().size());
+  for (Eigen::Index i = 0; i < std::min<Eigen::Index>(Xt.rows(), 50); ++i) {
+    svm.decisions(Xt.row(i).data(), fast.data());
+    svm.naive_decisions(Xt.row(i).data(), naive.data());
+    for (std::size_t t = 0; t < fast.size(); ++t)
+      if (std::abs(fast[t] - naive[t]) > 1e-5 * (1.0 + std::abs(naive[t]))) ++mismatches;
+  }
+  return mismatches;
+}
+
+// Ours: kernel matrix, SVM solves, training and prediction (exact, table, one-vs-one).
+void run_ours(Run& r) {
+  const RowMatrixXf& X = r.data.train.X;
+  const int C = r.data.num_classes;
+  const kernels::SparseRows S = kernels::SparseRows::from_dense(X);
+  RowMatrixXf K;
+  r.ours_gram = bench::min_seconds([&] { K = kernels::sparse_gram_matrix(kernels::KernelKind::hik, S); }, r.opt.reps);
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    r.ours_gram_1 = bench::min_seconds([&] { K = kernels::sparse_gram_matrix(kernels::KernelKind::hik, S); }, r.opt.reps);
+  }
+  HikSvmParams hp;
+  hp.C = r.opt.C;
+  const auto& labels = r.data.train.labels;
+  r.ours_smo = bench::min_seconds(
+      [&] { classifiers::train_dual(classifiers::KernelSource(K), labels, C, hp.C, hp.solver, hp.multiclass); },
+      r.opt.reps);
+  r.ours_train = bench::min_seconds([&] { r.ours = classifiers::train_hik_svm(X, labels, C, hp); }, r.opt.reps);
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    r.ours_train_1 = bench::min_seconds([&] { r.ours = classifiers::train_hik_svm(X, labels, C, hp); }, r.opt.reps);
+  }
+  r.ours_pred = r.per_image(bench::min_seconds([&] { r.predict_all_serially(r.ours); }, r.opt.reps));
+  const double ours_acc = accuracy(r.data.test.labels, r.pred, C);
+  r.mismatches += check_exact(r.ours, r.data.test.X);
+  HikSvm table = r.ours;
+  table.set_evaluation(classifiers::HikEvaluation::table, 32);
+  r.table_pred = r.per_image(bench::min_seconds([&] { r.predict_all_serially(table); }, r.opt.reps));
+  const double table_acc = accuracy(r.data.test.labels, r.pred, C);
+  HikSvmParams ovo = hp;
+  ovo.multiclass.strategy = classifiers::MulticlassStrategy::one_vs_one;
+  HikSvm ours_ovo;
+  const double ovo_train = bench::min_seconds([&] { ours_ovo = classifiers::train_hik_svm(X, labels, C, ovo); }, r.opt.reps);
+  const double ovo_pred = r.per_image(bench::min_seconds([&] { r.predict_all_serially(ours_ovo); }, r.opt.reps));
+  const double ovo_acc = accuracy(r.data.test.labels, r.pred, C);
+  r.models.push_back({"ours, one-vs-rest, exact prediction", r.ours_train, r.ours_pred, ours_acc});
+  r.models.push_back({"ours, one-vs-rest, table prediction (32 knots)", r.ours_train, r.table_pred, table_acc});
+  r.models.push_back({"ours, one-vs-rest, 1 thread", r.ours_train_1, r.ours_pred, ours_acc});
+  r.models.push_back({"ours, one-vs-one, exact prediction", ovo_train, ovo_pred, ovo_acc});
+}
+
+#if CENTRIST_HAVE_LIBSVM
+// LIBSVM with a precomputed kernel (our dense loop and its sparse svm_node merge).
+void run_libsvm(Run& r) {
+  const RowMatrixXf& X = r.data.train.X;
+  const RowMatrixXf& Xt = r.data.test.X;
+  svm_set_print_string_function(&quiet);
+  LibsvmPeer peer(r.data.train, r.opt.C);
+  double kernel_s = 0;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    kernel_s = bench::min_seconds(
+        [&] { peer.set_kernel(kernels::gram_matrix({kernels::KernelKind::hik}, X, kernels::GramMethod::dense)); },
+        r.opt.reps);
+  }
+  const double merge_s = bench::min_seconds([&] { peer.merge_kernel(); }, 1);
+  const double train_s = bench::min_seconds([&] { peer.train(); }, r.opt.reps);
+  std::vector<int> sv(static_cast<std::size_t>(svm_get_nr_sv(peer.model)));
+  svm_get_sv_indices(peer.model, sv.data());
+  std::vector<svm_node> row;
+  double pred_s = 0;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    pred_s = r.per_image(bench::min_seconds(
+        [&] {
+          for (Eigen::Index i = 0; i < Xt.rows(); ++i) r.pred[static_cast<std::size_t>(i)] = peer.predict(Xt.row(i).data(), X, sv, row);
+        },
+        r.opt.reps));
+  }
+  const double acc = accuracy(r.data.test.labels, r.pred, r.data.num_classes);
+  const std::string name = "LIBSVM " + std::to_string(LIBSVM_VERSION / 100) + "." + std::to_string(LIBSVM_VERSION % 100);
+  r.models.push_back({name + ", precomputed HIK (dense loop), one-vs-one", kernel_s + train_s, pred_s, acc});
+  const std::string dense = name + " precomputed kernel, dense vectorised loop, 1 thread";
+  r.rows.push_back({"HIK kernel matrix " + r.shape, r.ours_gram, dense, kernel_s});
+  r.rows.push_back({"HIK kernel matrix " + r.shape + ", ours on 1 thread", r.ours_gram_1, dense, kernel_s});
+  r.rows.push_back({"HIK kernel matrix " + r.shape, r.ours_gram, name + " precomputed kernel, sparse svm_node merge, 1 thread", merge_s});
+  r.rows.push_back({"SVM solves on the kernel matrix", r.ours_smo, name + " svm_train (precomputed)", train_s});
+  r.rows.push_back({"training: kernel + all SVMs", r.ours_train, name + " kernel (dense loop) + svm_train", kernel_s + train_s});
+  r.rows.push_back({"training: kernel + all SVMs, ours on 1 thread", r.ours_train_1, name + " kernel (dense loop) + svm_train",
+                    kernel_s + train_s});
+  r.rows.push_back({"prediction per image (exact)", r.ours_pred, name + " kernel values + svm_predict", pred_s});
+  r.rows.push_back({"prediction per image (table)", r.table_pred, name + " kernel values + svm_predict", pred_s});
+  std::cout << "LIBSVM: " << sv.size() << " support vectors (ours: " << r.ours.support_vectors().rows() << ").\n";
+}
+#endif
+
+#if CENTRIST_HAVE_OPENCV_ML
+// cv::ml::SVM with its INTER kernel.
+void run_opencv(Run& r) {
+  const RowMatrixXf& X = r.data.train.X;
+  const RowMatrixXf& Xt = r.data.test.X;
+  const auto n = X.rows();
+  const cv::Mat samples(static_cast<int>(n), static_cast<int>(X.cols()), CV_32F, const_cast<float*>(X.data()));
+  cv::Mat responses(static_cast<int>(n), 1, CV_32S);
+  for (Eigen::Index i = 0; i < n; ++i) responses.at<int>(static_cast<int>(i)) = r.data.train.labels[static_cast<std::size_t>(i)];
+  const cv::Ptr<cv::ml::TrainData> td = cv::ml::TrainData::create(samples, cv::ml::ROW_SAMPLE, responses);
+  cv::Ptr<cv::ml::SVM> svm;
+  const double train_s = bench::min_seconds(
+      [&] {
+        svm = cv::ml::SVM::create();
+        svm->setType(cv::ml::SVM::C_SVC);
+        svm->setKernel(cv::ml::SVM::INTER);
+        svm->setC(r.opt.C);
+        svm->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS, 10'000'000, 1e-3));
+        svm->train(td);
+      },
+      r.opt.opencv_reps);
+  const double pred_s = r.per_image(bench::min_seconds(
+      [&] {
+        for (Eigen::Index i = 0; i < Xt.rows(); ++i) {
+          const cv::Mat q(1, static_cast<int>(Xt.cols()), CV_32F, const_cast<float*>(Xt.row(i).data()));
+          r.pred[static_cast<std::size_t>(i)] = static_cast<int>(svm->predict(q));
+        }
+      },
+      1));
+  const double acc = accuracy(r.data.test.labels, r.pred, r.data.num_classes);
+  r.models.push_back({"cv::ml::SVM " CV_VERSION ", INTER, one-vs-one", train_s, pred_s, acc});
+  const std::string name = "cv::ml::SVM " CV_VERSION " INTER";
+  r.rows.push_back({"training: kernel + all SVMs", r.ours_train, name + " train", train_s});
+  r.rows.push_back({"training: kernel + all SVMs, ours on 1 thread", r.ours_train_1, name + " train", train_s});
+  r.rows.push_back({"prediction per image (exact)", r.ours_pred, name + " predict", pred_s});
+  std::cout << "OpenCV: " << svm->getSupportVectors().rows << " support vectors.\n";
+}
+#endif
+
+// The lookup-table approximation on real-valued features: errors against
+// the exact decision values, their bound (which must hold), speed.
+void table_approximation(Run& r) {
+  const RowMatrixXf Xn = level_normalised(r.data.train.X);
+  const RowMatrixXf Xtn = level_normalised(r.data.test.X);
+  HikSvmParams np;
+  np.C = 10.0 * r.opt.C;  // normalised kernel values are ~1: a comparable margin regime
+  const HikSvm exact = classifiers::train_hik_svm(Xn, r.data.train.labels, r.data.num_classes, np);
+  const std::vector<int> exact_pred = exact.predict_all(Xtn);
+  std::cout << "\n## Lookup-table approximation on real-valued features\n\n"
+            << "Features L1-normalised per pyramid level with SPM weights, C = " << np.C
+            << "; errors of the decision values over all " << Xtn.rows() << " test images and "
+            << exact.tasks().size() << " binary SVMs (exact mode accuracy "
+            << pct(accuracy(r.data.test.labels, exact_pred, r.data.num_classes))
+            << ").\n\n| knots | table MB | max error | mean error | max bound | mean bound | predictions changed | time per image |\n"
+            << "|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  const std::size_t T = exact.tasks().size();
+  const auto time_per_image = [&](const HikSvm& svm) {
+    return bench::min_seconds(
+               [&] {
+                 for (Eigen::Index i = 0; i < Xtn.rows(); ++i) r.pred[static_cast<std::size_t>(i)] = svm.predict(Xtn.row(i).data());
+               },
+               r.opt.reps) /
+           static_cast<double>(Xtn.rows());
+  };
+  for (int knots : {8, 16, 32, 64}) {
+    HikSvm approx = exact;
+    approx.set_evaluation(classifiers::HikEvaluation::table, knots);
+    const kernels::HikSumTable bounds(exact.evaluator(), knots);
+    std::vector<double> a(T), b(T), e(T);
+    double max_err = 0, sum_err = 0, max_bound = 0, sum_bound = 0;
+    int changed = 0;
+    for (Eigen::Index i = 0; i < Xtn.rows(); ++i) {
+      exact.decisions(Xtn.row(i).data(), a.data());
+      approx.decisions(Xtn.row(i).data(), b.data());
+      bounds.error_bound(Xtn.row(i).data(), e.data());
+      for (std::size_t t = 0; t < T; ++t) {
+        const double err = std::abs(a[t] - b[t]);
+        if (err > e[t] + 1e-9) ++r.mismatches;  // the bound must hold
+        max_err = std::max(max_err, err);
+        sum_err += err;
+        max_bound = std::max(max_bound, e[t]);
+        sum_bound += e[t];
+      }
+      changed += approx.predict(Xtn.row(i).data()) != exact_pred[static_cast<std::size_t>(i)];
+    }
+    const double per = time_per_image(approx);
+    const double cells = static_cast<double>(Xtn.rows()) * static_cast<double>(T);
+    std::cout << "| " << knots << " | " << std::setprecision(1) << approx.prediction_memory_bytes() / 1e6 << " | "
+              << std::scientific << std::setprecision(2) << max_err << " | " << sum_err / cells << " | " << max_bound
+              << " | " << sum_bound / cells << std::fixed << " | " << changed << " | " << bench::format_seconds(per)
+              << " |\n";
+  }
+  std::cout << "\nExact prediction on these features: " << bench::format_seconds(time_per_image(exact))
+            << " per image, tables " << std::setprecision(1) << exact.prediction_memory_bytes() / 1e6 << " MB.\n";
+}
+
+void print_results(const Run& r) {
+  std::cout << "\n## Ratios (ours / peer, below 1: ours is faster)\n\n";
+  bench::print_markdown(std::cout, r.rows);
+  std::cout << "\n## Models\n\n| model | training | prediction per image | mean per-class accuracy |\n|---|---|---|---|\n";
+  for (const ModelRow& m : r.models) {
+    std::cout << "| " << m.name << " | " << bench::format_seconds(m.train_s) << " | "
+              << bench::format_seconds(m.predict_s) << " | " << pct(m.accuracy) << " |\n";
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
     const bench::ComparisonArgs args = bench::parse_comparison_args(argc, argv);
     bench::print_machine(std::cout);
-    const Options opt = parse(args.rest);
-    const Dataset data = load_data(opt);
-    const RowMatrixXf& X = data.train.X;
-    const RowMatrixXf& Xt = data.test.X;
-    const int C = data.num_classes;
+    Run r;
+    r.opt = parse(args.rest);
+    r.data = load_data(r.opt);
+    const RowMatrixXf& X = r.data.train.X;
     const auto n = X.rows();
     const double nnz = static_cast<double>((X.array() != 0.0f).count()) / static_cast<double>(n);
-    const int threads = tbb::info::default_concurrency();
+    r.threads = tbb::info::default_concurrency();
+    r.shape = std::to_string(n) + "x" + std::to_string(X.cols());
+    r.pred.resize(static_cast<std::size_t>(r.data.test.X.rows()));
     std::cout << "# HIK SVM: ours vs LIBSVM (precomputed) vs cv::ml::SVM (INTER)\n\n"
-              << "Data: " << data.description << "; " << n << " training and " << Xt.rows() << " test vectors of "
-              << X.cols() << " dimensions, " << std::fixed << std::setprecision(1) << nnz
-              << " non-zeros per vector on average, " << C << " classes. C = " << opt.C
-              << ", tolerance 1e-3. Ours uses " << threads << " threads unless marked 1 thread; the peers use one.\n\n";
-
-    std::vector<bench::ComparisonRow> rows;
-    std::vector<ModelRow> models;
-    const std::string shape = std::to_string(n) + "x" + std::to_string(X.cols());
-
-    // ---- ours --------------------------------------------------------------
-    const kernels::SparseRows S = kernels::SparseRows::from_dense(X);
-    RowMatrixXf K;
-    const double ours_gram = bench::min_seconds([&] { K = kernels::sparse_gram_matrix(kernels::KernelKind::hik, S); }, opt.reps);
-    double ours_gram_1 = 0;
-    {
-      tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-      ours_gram_1 = bench::min_seconds([&] { K = kernels::sparse_gram_matrix(kernels::KernelKind::hik, S); }, opt.reps);
-    }
-    HikSvmParams hp;
-    hp.C = opt.C;
-    const auto labels = data.train.labels;
-    double ours_smo = bench::min_seconds(
-        [&] {
-          classifiers::train_dual(classifiers::KernelSource(K), labels, C, hp.C, hp.solver, hp.multiclass);
-        },
-        opt.reps);
-    HikSvm ours;
-    const double ours_train = bench::min_seconds([&] { ours = classifiers::train_hik_svm(X, labels, C, hp); }, opt.reps);
-    double ours_train_1 = 0;
-    {
-      tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-      ours_train_1 = bench::min_seconds([&] { ours = classifiers::train_hik_svm(X, labels, C, hp); }, opt.reps);
-    }
-    // Prediction, one image at a time, and the exactness check.
-    std::vector<int> pred(static_cast<std::size_t>(Xt.rows()));
-    const auto predict_all_serially = [&](const HikSvm& svm) {
-      for (Eigen::Index i = 0; i < Xt.rows(); ++i) pred[static_cast<std::size_t>(i)] = svm.predict(Xt.row(i).data());
-    };
-    const double ours_pred = bench::min_seconds([&] { predict_all_serially(ours); }, opt.reps) / static_cast<double>(Xt.rows());
-    const double ours_acc = accuracy(data.test.labels, pred, C);
-    int mismatches = 0;
-    {
-      std::vector<double> fast(ours.tasks().size()), naive(ours.tasks().size());
-      for (Eigen::Index i = 0; i < std::min<Eigen::Index>(Xt.rows(), 50); ++i) {
-        ours.decisions(Xt.row(i).data(), fast.data());
-        ours.naive_decisions(Xt.row(i).data(), naive.data());
-        for (std::size_t t = 0; t < fast.size(); ++t) {
-          if (std::abs(fast[t] - naive[t]) > 1e-5 * (1.0 + std::abs(naive[t]))) ++mismatches;
-        }
-      }
-    }
-    HikSvm table = ours;
-    table.set_evaluation(classifiers::HikEvaluation::table, 32);
-    const double table_pred = bench::min_seconds([&] { predict_all_serially(table); }, opt.reps) / static_cast<double>(Xt.rows());
-    const double table_acc = accuracy(data.test.labels, pred, C);
-    HikSvmParams ovo = hp;
-    ovo.multiclass.strategy = classifiers::MulticlassStrategy::one_vs_one;
-    HikSvm ours_ovo;
-    const double ovo_train = bench::min_seconds([&] { ours_ovo = classifiers::train_hik_svm(X, labels, C, ovo); }, opt.reps);
-    const double ovo_pred = bench::min_seconds([&] { predict_all_serially(ours_ovo); }, opt.reps) / static_cast<double>(Xt.rows());
-    const double ovo_acc = accuracy(data.test.labels, pred, C);
-    models.push_back({"ours, one-vs-rest, exact prediction", ours_train, ours_pred, ours_acc});
-    models.push_back({"ours, one-vs-rest, table prediction (32 knots)", ours_train, table_pred, table_acc});
-    models.push_back({"ours, one-vs-rest, 1 thread", ours_train_1, ours_pred, ours_acc});
-    models.push_back({"ours, one-vs-one, exact prediction", ovo_train, ovo_pred, ovo_acc});
-
-    // ---- LIBSVM ------------------------------------------------------------
+              << "Data: " << r.data.description << "; " << n << " training and " << r.data.test.X.rows()
+              << " test vectors of " << X.cols() << " dimensions, " << std::fixed << std::setprecision(1) << nnz
+              << " non-zeros per vector on average, " << r.data.num_classes << " classes. C = " << r.opt.C
+              << ", tolerance 1e-3. Ours uses " << r.threads << " threads unless marked 1 thread; the peers use one.\n\n";
+    run_ours(r);
 #if CENTRIST_HAVE_LIBSVM
-    {
-      svm_set_print_string_function(&quiet);
-      LibsvmPeer peer(data.train, opt.C);
-      double kernel_s = 0;
-      {
-        tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-        kernel_s = bench::min_seconds(
-            [&] { peer.set_kernel(kernels::gram_matrix({kernels::KernelKind::hik}, X, kernels::GramMethod::dense)); },
-            opt.reps);
-      }
-      const double merge_s = bench::min_seconds([&] { peer.merge_kernel(); }, 1);
-      const double train_s = bench::min_seconds([&] { peer.train(); }, opt.reps);
-      std::vector<int> sv(static_cast<std::size_t>(svm_get_nr_sv(peer.model)));
-      svm_get_sv_indices(peer.model, sv.data());
-      std::vector<svm_node> row;
-      double pred_s = 0;
-      {
-        tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-        pred_s = bench::min_seconds(
-                     [&] {
-                       for (Eigen::Index i = 0; i < Xt.rows(); ++i) {
-                         pred[static_cast<std::size_t>(i)] = peer.predict(Xt.row(i).data(), X, sv, row);
-                       }
-                     },
-                     opt.reps) /
-                 static_cast<double>(Xt.rows());
-      }
-      const double acc = accuracy(data.test.labels, pred, C);
-      const std::string name = "LIBSVM " + std::to_string(LIBSVM_VERSION / 100) + "." + std::to_string(LIBSVM_VERSION % 100);
-      models.push_back({name + ", precomputed HIK (dense loop), one-vs-one", kernel_s + train_s, pred_s, acc});
-      rows.push_back({"HIK kernel matrix " + shape, ours_gram, name + " precomputed kernel, dense vectorised loop, 1 thread", kernel_s});
-      rows.push_back({"HIK kernel matrix " + shape + ", ours on 1 thread", ours_gram_1,
-                      name + " precomputed kernel, dense vectorised loop, 1 thread", kernel_s});
-      rows.push_back({"HIK kernel matrix " + shape, ours_gram, name + " precomputed kernel, sparse svm_node merge, 1 thread", merge_s});
-      rows.push_back({"SVM solves on the kernel matrix", ours_smo, name + " svm_train (precomputed)", train_s});
-      rows.push_back({"training: kernel + all SVMs", ours_train, name + " kernel (dense loop) + svm_train", kernel_s + train_s});
-      rows.push_back({"training: kernel + all SVMs, ours on 1 thread", ours_train_1, name + " kernel (dense loop) + svm_train",
-                      kernel_s + train_s});
-      rows.push_back({"prediction per image (exact)", ours_pred, name + " kernel values + svm_predict", pred_s});
-      rows.push_back({"prediction per image (table)", table_pred, name + " kernel values + svm_predict", pred_s});
-      std::cout << "LIBSVM: " << sv.size() << " support vectors (ours: " << ours.support_vectors().rows() << ").\n";
-    }
+    run_libsvm(r);
 #else
     std::cout << "LIBSVM not found at configure time (apt-get install libsvm-dev): LIBSVM rows skipped.\n";
 #endif
-
-    // ---- OpenCV --------------------------------------------------------------
 #if CENTRIST_HAVE_OPENCV_ML
-    {
-      const cv::Mat samples(static_cast<int>(n), static_cast<int>(X.cols()), CV_32F, const_cast<float*>(X.data()));
-      cv::Mat responses(static_cast<int>(n), 1, CV_32S);
-      for (Eigen::Index i = 0; i < n; ++i) responses.at<int>(static_cast<int>(i)) = labels[static_cast<std::size_t>(i)];
-      const cv::Ptr<cv::ml::TrainData> td = cv::ml::TrainData::create(samples, cv::ml::ROW_SAMPLE, responses);
-      cv::Ptr<cv::ml::SVM> svm;
-      const double train_s = bench::min_seconds(
-          [&] {
-            svm = cv::ml::SVM::create();
-            svm->setType(cv::ml::SVM::C_SVC);
-            svm->setKernel(cv::ml::SVM::INTER);
-            svm->setC(opt.C);
-            svm->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS, 10'000'000, 1e-3));
-            svm->train(td);
-          },
-          opt.opencv_reps);
-      const double pred_s = bench::min_seconds(
-                                [&] {
-                                  for (Eigen::Index i = 0; i < Xt.rows(); ++i) {
-                                    const cv::Mat q(1, static_cast<int>(Xt.cols()), CV_32F, const_cast<float*>(Xt.row(i).data()));
-                                    pred[static_cast<std::size_t>(i)] = static_cast<int>(svm->predict(q));
-                                  }
-                                },
-                                1) /
-                            static_cast<double>(Xt.rows());
-      const double acc = accuracy(data.test.labels, pred, C);
-      models.push_back({"cv::ml::SVM " CV_VERSION ", INTER, one-vs-one", train_s, pred_s, acc});
-      const std::string name = "cv::ml::SVM " CV_VERSION " INTER";
-      rows.push_back({"training: kernel + all SVMs", ours_train, name + " train", train_s});
-      rows.push_back({"training: kernel + all SVMs, ours on 1 thread", ours_train_1, name + " train", train_s});
-      rows.push_back({"prediction per image (exact)", ours_pred, name + " predict", pred_s});
-      std::cout << "OpenCV: " << svm->getSupportVectors().rows << " support vectors.\n";
-    }
+    run_opencv(r);
 #else
     std::cout << "OpenCV ml not found at configure time: cv::ml::SVM rows skipped.\n";
 #endif
-
-    std::cout << "\n## Ratios (ours / peer, below 1: ours is faster)\n\n";
-    bench::print_markdown(std::cout, rows);
-    std::cout << "\n## Models\n\n| model | training | prediction per image | mean per-class accuracy |\n|---|---|---|---|\n";
-    for (const ModelRow& m : models) {
-      std::cout << "| " << m.name << " | " << bench::format_seconds(m.train_s) << " | "
-                << bench::format_seconds(m.predict_s) << " | " << pct(m.accuracy) << " |\n";
-    }
-    // ---- table approximation on real-valued features ------------------------
-    {
-      const RowMatrixXf Xn = level_normalised(X);
-      const RowMatrixXf Xtn = level_normalised(Xt);
-      HikSvmParams np = hp;
-      np.C = 10.0 * opt.C;  // normalised kernel values are ~1: a comparable margin regime
-      const HikSvm exact = classifiers::train_hik_svm(Xn, labels, C, np);
-      const std::vector<int> exact_pred = exact.predict_all(Xtn);
-      std::cout << "\n## Lookup-table approximation on real-valued features\n\n"
-                << "Features L1-normalised per pyramid level with SPM weights, C = " << np.C
-                << "; errors of the decision values over all " << Xtn.rows() << " test images and "
-                << exact.tasks().size() << " binary SVMs (exact mode accuracy " << pct(accuracy(data.test.labels, exact_pred, C))
-                << ").\n\n| knots | table MB | max error | mean error | max bound | mean bound | predictions changed | time per image |\n"
-                << "|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-      const std::size_t T = exact.tasks().size();
-      for (int knots : {8, 16, 32, 64}) {
-        HikSvm approx = exact;
-        approx.set_evaluation(classifiers::HikEvaluation::table, knots);
-        const kernels::HikSumTable bounds(exact.evaluator(), knots);
-        std::vector<double> a(T), b(T), e(T);
-        double max_err = 0, sum_err = 0, max_bound = 0, sum_bound = 0;
-        int changed = 0;
-        for (Eigen::Index i = 0; i < Xtn.rows(); ++i) {
-          exact.decisions(Xtn.row(i).data(), a.data());
-          approx.decisions(Xtn.row(i).data(), b.data());
-          bounds.error_bound(Xtn.row(i).data(), e.data());
-          for (std::size_t t = 0; t < T; ++t) {
-            const double err = std::abs(a[t] - b[t]);
-            if (err > e[t] + 1e-9) ++mismatches;  // the bound must hold
-            max_err = std::max(max_err, err);
-            sum_err += err;
-            max_bound = std::max(max_bound, e[t]);
-            sum_bound += e[t];
-          }
-          changed += approx.predict(Xtn.row(i).data()) != exact_pred[static_cast<std::size_t>(i)];
-        }
-        const double per = bench::min_seconds(
-                               [&] {
-                                 for (Eigen::Index i = 0; i < Xtn.rows(); ++i) pred[static_cast<std::size_t>(i)] = approx.predict(Xtn.row(i).data());
-                               },
-                               opt.reps) /
-                           static_cast<double>(Xtn.rows());
-        const double cells = static_cast<double>(Xtn.rows()) * static_cast<double>(T);
-        std::cout << "| " << knots << " | " << std::setprecision(1) << approx.prediction_memory_bytes() / 1e6 << " | "
-                  << std::scientific << std::setprecision(2) << max_err << " | " << sum_err / cells << " | " << max_bound
-                  << " | " << sum_bound / cells << std::fixed << " | " << changed << " | " << bench::format_seconds(per)
-                  << " |\n";
-      }
-      double exact_per = bench::min_seconds(
-                             [&] {
-                               for (Eigen::Index i = 0; i < Xtn.rows(); ++i) pred[static_cast<std::size_t>(i)] = exact.predict(Xtn.row(i).data());
-                             },
-                             opt.reps) /
-                         static_cast<double>(Xtn.rows());
-      std::cout << "\nExact prediction on these features: " << bench::format_seconds(exact_per) << " per image, tables "
-                << std::setprecision(1) << exact.prediction_memory_bytes() / 1e6 << " MB.\n";
-    }
-
-    std::cout << "\nOur kernel matrix alone: " << bench::format_seconds(ours_gram) << " (" << threads << " threads), "
-              << bench::format_seconds(ours_gram_1) << " (1 thread); SVM solves on it: " << bench::format_seconds(ours_smo)
-              << "; prediction tables " << std::setprecision(1) << ours.prediction_memory_bytes() / 1e6 << " MB ("
-              << ours.support_vectors().rows() << " support vectors).\n"
+    print_results(r);
+    table_approximation(r);
+    std::cout << "\nOur kernel matrix alone: " << bench::format_seconds(r.ours_gram) << " (" << r.threads << " threads), "
+              << bench::format_seconds(r.ours_gram_1) << " (1 thread); SVM solves on it: "
+              << bench::format_seconds(r.ours_smo) << "; prediction tables " << std::setprecision(1)
+              << r.ours.prediction_memory_bytes() / 1e6 << " MB (" << r.ours.support_vectors().rows()
+              << " support vectors).\n"
               << "Checks: fast exact vs naive decision values on 50 test images, and table errors within their bound: "
-              << mismatches << " failures.\n";
-    if (args.json) bench::write_json(*args.json, rows);
-    return mismatches == 0 ? 0 : 1;
+              << r.mismatches << " failures.\n";
+    if (args.json) bench::write_json(*args.json, r.rows);
+    return r.mismatches == 0 ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << "bench_svm_compare: " << e.what() << "\n";
     return 2;

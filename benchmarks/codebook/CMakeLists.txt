@@ -1,4 +1,4 @@
-# Codebook benchmarks (project issue 3): k-means against cv::kmeans and
+# Codebook benchmarks: k-means against cv::kmeans and
 # VLFeat (bench_kmeans_compare), nearest-codeword assignment exact / FLANN /
 # brute force / Eigen GEMM (bench_assign, Google Benchmark).
 add_library(centrist_bench_codebook_data STATIC bench_data.cpp)
@@ -18,7 +18,7 @@ endif()
 centrist_add_benchmark(bench_assign bench_assign.cpp LIBS centrist_bench_codebook_data Flann::Flann)
 
 # Bag-of-words encoding and codeword maps against a straightforward pipeline
-# and cv::BOWImgDescriptorExtractor (helper C, issue 4).
+# and cv::BOWImgDescriptorExtractor .
 centrist_add_benchmark(bench_encode_compare bench_encode_compare.cpp LIBS centrist::codebook centrist::bench_compare)
 if(TARGET opencv_features2d)
   target_link_libraries(bench_encode_compare PRIVATE opencv_features2d)

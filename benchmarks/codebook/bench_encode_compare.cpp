@@ -1,4 +1,4 @@
-// Bag-of-words encoding speed on 15-scene (project issue 4), side by side in
+// Bag-of-words encoding speed on 15-scene, side by side in
 // one run on the same images and the same K = 200 codebook:
 //
 //  1. the whole pipeline per image (JPEG decode, dense CENTRIST, exact

@@ -7,5 +7,5 @@ centrist_target_defaults(centrist_bench_images)
 centrist_add_benchmark(bench_core bench_core.cpp LIBS centrist::core centrist_bench_images)
 centrist_add_benchmark(bench_describe_compare bench_describe_compare.cpp LIBS centrist::core centrist::bench_compare)
 
-# Spatial PACT extraction speed vs JPEG decode, 1 and 2 threads (helper D, issue 6).
+# Spatial PACT extraction speed vs JPEG decode, 1 and 2 threads.
 centrist_add_benchmark(bench_pact_compare bench_pact_compare.cpp LIBS centrist::core centrist::bench_compare)

@@ -1,5 +1,5 @@
 // bench_pact_compare: spatial PACT feature extraction speed on 15-scene
-// JPEGs (project issue 6), beside JPEG decode of the same files:
+// JPEGs, beside JPEG decode of the same files:
 //   - per image on one core (fastest of R rounds; decode, the block stage
 //     core::pact_blocks alone, SpatialPact::describe, and describe with the
 //     Sobel variant alternate within a round, so noise hits them alike),
@@ -66,6 +66,82 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
+// The sample, decoded, and the two trained encoders.
+struct Sample {
+  std::vector<fs::path> files;
+  std::vector<std::vector<unsigned char>> jpeg;
+  std::vector<cv::Mat1b> images;
+  core::SpatialPact plain, sobel;
+  double train_plain = 0, train_sobel = 0;
+  std::size_t pca_images = 0, per_class_pca = 0;
+};
+
+Sample load_sample(const fs::path& root, std::size_t count) {
+  Sample s;
+  s.files = bench::scene15_sample(root, count);
+  const std::size_t n = s.files.size();
+  for (const fs::path& f : s.files) {
+    s.jpeg.push_back(bench::read_bytes(f));
+    s.images.push_back(core::decode_gray(s.jpeg.back(), f));
+  }
+  // PCA on the first images of each class of the sample (round-robin order:
+  // the first 15 k images hold k per class).
+  s.per_class_pca = std::min<std::size_t>(5, std::max<std::size_t>(1, n / 15));
+  const std::vector<cv::Mat1b> pca_images(s.images.begin(),
+                                          s.images.begin() + static_cast<std::ptrdiff_t>(std::min(n, 15 * s.per_class_pca)));
+  s.pca_images = pca_images.size();
+  core::PactParams plain_params;
+  core::PactParams sobel_params;
+  sobel_params.sobel = true;
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  s.train_plain = bench::min_seconds([&] { s.plain = core::SpatialPact::train(pca_images, plain_params); }, 1);
+  s.train_sobel = bench::min_seconds([&] { s.sobel = core::SpatialPact::train(pca_images, sobel_params); }, 1);
+  return s;
+}
+
+// Per image on one core, the fastest of `reps` rounds, the stages alternating.
+struct PerImage {
+  std::vector<double> decode, blocks, pact, pact_sobel, pixels;
+};
+
+PerImage per_image_times(const Sample& s, int reps) {
+  const std::size_t n = s.files.size();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  PerImage t{std::vector<double>(n, kInf), std::vector<double>(n, kInf), std::vector<double>(n, kInf),
+             std::vector<double>(n, kInf), std::vector<double>(n)};
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  std::vector<float> out_plain(static_cast<std::size_t>(s.plain.dimension()));
+  std::vector<float> out_sobel(static_cast<std::size_t>(s.sobel.dimension()));
+  core::PactBlocks scratch;
+  for (int rep = 0; rep < reps; ++rep) {
+    for (std::size_t i = 0; i < n; ++i) {
+      cv::Mat1b gray;
+      t.decode[i] = std::min(t.decode[i], bench::min_seconds([&] { gray = core::decode_gray(s.jpeg[i], s.files[i]); }, 1));
+      t.blocks[i] = std::min(t.blocks[i], bench::min_seconds([&] { core::pact_blocks(gray, 2, scratch); }, 1));
+      t.pact[i] = std::min(t.pact[i], bench::min_seconds([&] { s.plain.describe(gray, out_plain.data()); }, 1));
+      t.pact_sobel[i] = std::min(t.pact_sobel[i], bench::min_seconds([&] { s.sobel.describe(gray, out_sobel.data()); }, 1));
+      t.pixels[i] = static_cast<double>(gray.total());
+    }
+  }
+  return t;
+}
+
+void print_per_image(const PerImage& t, int reps) {
+  const double us = 1e6;
+  std::printf("## Spatial PACT feature extraction (%zu 15-scene images, mean %.0f pixels, L = 2, 40 components)\n\n",
+              t.pixels.size(), mean(t.pixels));
+  std::printf("Per image on one core (fastest of %d rounds per image):\n\n", reps);
+  std::cout << "| per image | decode us | blocks us | PACT us | PACT+Sobel us | PACT/decode | images/s (PACT) |\n"
+            << "|---|---:|---:|---:|---:|---:|---:|\n";
+  auto row = [&](const char* name, double d, double b, double p, double s) {
+    std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.3f | %.0f |\n", name, d * us, b * us, p * us, s * us, p / d, 1.0 / p);
+  };
+  row("mean", mean(t.decode), mean(t.blocks), mean(t.pact), mean(t.pact_sobel));
+  row("median", median(t.decode), median(t.blocks), median(t.pact), median(t.pact_sobel));
+  std::cout << "\n(blocks = core::pact_blocks alone: level images, census transforms, block histograms, "
+               "normalisation and statistics; PACT adds the 40-component projection.)\n\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -79,84 +155,27 @@ int main(int argc, char** argv) try {
     return 0;
   }
   cv::setNumThreads(1);  // no OpenCV worker threads inside decode / Sobel
-
-  const std::vector<fs::path> files = bench::scene15_sample(*root, opt.images);
-  const std::size_t n = files.size();
-  std::vector<std::vector<unsigned char>> jpeg;
-  std::vector<cv::Mat1b> images;
-  for (const fs::path& f : files) {
-    jpeg.push_back(bench::read_bytes(f));
-    images.push_back(core::decode_gray(jpeg.back(), f));
-  }
-  // PCA on the first images of each class of the sample (round-robin order:
-  // the first 15 k images hold k per class).
-  const std::size_t per_class_pca = std::min<std::size_t>(5, std::max<std::size_t>(1, n / 15));
-  const std::vector<cv::Mat1b> pca_images(images.begin(),
-                                          images.begin() + static_cast<std::ptrdiff_t>(std::min(n, 15 * per_class_pca)));
-  core::PactParams plain_params;
-  core::PactParams sobel_params;
-  sobel_params.sobel = true;
-  core::SpatialPact plain, sobel;
-  double train_plain = 0, train_sobel = 0;
-  {
-    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    train_plain = bench::min_seconds([&] { plain = core::SpatialPact::train(pca_images, plain_params); }, 1);
-    train_sobel = bench::min_seconds([&] { sobel = core::SpatialPact::train(pca_images, sobel_params); }, 1);
-  }
-
-  // Per image, one core.
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  std::vector<double> decode(n, kInf), blocks(n, kInf), pact(n, kInf), pact_sobel(n, kInf), pixels(n);
-  {
-    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    std::vector<float> out_plain(static_cast<std::size_t>(plain.dimension()));
-    std::vector<float> out_sobel(static_cast<std::size_t>(sobel.dimension()));
-    core::PactBlocks scratch;
-    for (int rep = 0; rep < opt.reps; ++rep) {
-      for (std::size_t i = 0; i < n; ++i) {
-        cv::Mat1b gray;
-        decode[i] = std::min(decode[i], bench::min_seconds([&] { gray = core::decode_gray(jpeg[i], files[i]); }, 1));
-        blocks[i] = std::min(blocks[i], bench::min_seconds([&] { core::pact_blocks(gray, 2, scratch); }, 1));
-        pact[i] = std::min(pact[i], bench::min_seconds([&] { plain.describe(gray, out_plain.data()); }, 1));
-        pact_sobel[i] = std::min(pact_sobel[i], bench::min_seconds([&] { sobel.describe(gray, out_sobel.data()); }, 1));
-        pixels[i] = static_cast<double>(gray.total());
-      }
-    }
-  }
+  const Sample s = load_sample(*root, opt.images);
+  const std::size_t n = s.files.size();
+  const PerImage t = per_image_times(s, opt.reps);
 
   // Throughput of describe_all with 1 and 2 threads (and decode, serial).
   auto throughput = [&](const core::SpatialPact& encoder, int threads) {
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     core::RowMatrixF f;
-    return bench::min_seconds([&] { f = encoder.describe_all(images); }, opt.reps);
+    return bench::min_seconds([&] { f = encoder.describe_all(s.images); }, opt.reps);
   };
-  const double all_plain_1 = throughput(plain, 1);
-  const double all_plain_2 = throughput(plain, 2);
-  const double all_sobel_1 = throughput(sobel, 1);
-  const double all_sobel_2 = throughput(sobel, 2);
+  const double all_plain_1 = throughput(s.plain, 1);
+  const double all_plain_2 = throughput(s.plain, 2);
+  const double all_sobel_1 = throughput(s.sobel, 1);
+  const double all_sobel_2 = throughput(s.sobel, 2);
   const double all_decode = bench::min_seconds(
       [&] {
-        for (std::size_t i = 0; i < n; ++i) {
-          cv::Mat1b g = core::decode_gray(jpeg[i], files[i]);
-          (void)g;
-        }
+        for (std::size_t i = 0; i < n; ++i) (void)core::decode_gray(s.jpeg[i], s.files[i]);
       },
       opt.reps);
 
-  const double us = 1e6;
-  std::printf("## Spatial PACT feature extraction (%zu 15-scene images, mean %.0f pixels, L = 2, 40 components)\n\n",
-              n, mean(pixels));
-  std::printf("Per image on one core (fastest of %d rounds per image):\n\n", opt.reps);
-  std::cout << "| per image | decode us | blocks us | PACT us | PACT+Sobel us | PACT/decode | images/s (PACT) |\n"
-            << "|---|---:|---:|---:|---:|---:|---:|\n";
-  auto row = [&](const char* name, double d, double b, double p, double s) {
-    std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.3f | %.0f |\n", name, d * us, b * us, p * us, s * us, p / d, 1.0 / p);
-  };
-  row("mean", mean(decode), mean(blocks), mean(pact), mean(pact_sobel));
-  row("median", median(decode), median(blocks), median(pact), median(pact_sobel));
-  std::cout << "\n(blocks = core::pact_blocks alone: level images, census transforms, block histograms, "
-               "normalisation and statistics; PACT adds the 40-component projection.)\n\n";
-
+  print_per_image(t, opt.reps);
   std::printf("Throughput of describe_all over the %zu decoded images (fastest of %d runs):\n\n", n, opt.reps);
   std::cout << "| encoder | 1 thread images/s | 2 threads images/s | speed-up |\n|---|---:|---:|---:|\n";
   const double dn = static_cast<double>(n);
@@ -165,21 +184,19 @@ int main(int argc, char** argv) try {
               all_sobel_1 / all_sobel_2);
   std::printf("| JPEG decode (serial loop) | %.0f | | |\n\n", dn / all_decode);
   std::printf("PCA training on %zu images (%zu per class), one thread: %.1f ms (Sobel variant: %.1f ms).\n\n",
-              pca_images.size(), per_class_pca, train_plain * 1e3, train_sobel * 1e3);
+              s.pca_images, s.per_class_pca, s.train_plain * 1e3, s.train_sobel * 1e3);
   const double per_core = dn / all_plain_1;
   std::printf("Target >= 2000 images/s per core (PACT, L = 2, excluding decode): %.0f images/s, %s.\n\n", per_core,
               per_core >= 2000 ? "met" : "NOT met");
 
-  char stage[160];
-  std::snprintf(stage, sizeof stage, "spatial PACT L=2 per image (%zu images, %.0f px)", n, mean(pixels));
-  char stage_sobel[160];
-  std::snprintf(stage_sobel, sizeof stage_sobel, "spatial PACT+Sobel L=2 per image (%zu images)", n);
-  char stage_threads[160];
-  std::snprintf(stage_threads, sizeof stage_threads, "spatial PACT describe_all, 2 threads (%zu images)", n);
   const std::vector<bench::ComparisonRow> rows = {
-      {stage, mean(pact), "JPEG decode (cv::imdecode)", mean(decode)},
-      {stage_sobel, mean(pact_sobel), "JPEG decode (cv::imdecode)", mean(decode)},
-      {stage_threads, all_plain_2, "same, 1 thread", all_plain_1},
+      {"spatial PACT L=2 per image (" + std::to_string(n) + " images, " + std::to_string(std::lround(mean(t.pixels))) +
+           " px)",
+       mean(t.pact), "JPEG decode (cv::imdecode)", mean(t.decode)},
+      {"spatial PACT+Sobel L=2 per image (" + std::to_string(n) + " images)", mean(t.pact_sobel),
+       "JPEG decode (cv::imdecode)", mean(t.decode)},
+      {"spatial PACT describe_all, 2 threads (" + std::to_string(n) + " images)", all_plain_2, "same, 1 thread",
+       all_plain_1},
   };
   bench::print_markdown(std::cout, rows);
   if (args.json) bench::write_json(*args.json, rows);

@@ -3,7 +3,7 @@
 // No standard-library templates here (core/simd.hpp says why).
 #include <cstdint>
 
-#include "core/isa/level.hpp"
+#include "core/isa_kernels.hpp"
 
 namespace centrist::core::detail::CENTRIST_ISA_NAME {
 namespace {

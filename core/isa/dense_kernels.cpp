@@ -9,7 +9,7 @@
 #include <immintrin.h>
 #endif
 
-#include "core/isa/level.hpp"
+#include "core/isa_kernels.hpp"
 
 namespace centrist::core::detail::CENTRIST_ISA_NAME {
 namespace {

@@ -1,22 +1,14 @@
 // The table of one level (compiled once per level).
-#include "core/isa/level.hpp"
+#include "core/isa_kernels.hpp"
+#include "core/simd.hpp"
 
 namespace centrist::core::detail::CENTRIST_ISA_NAME {
-namespace {
 
-IsaKernels make_table() noexcept {
-  IsaKernels t{};
-  t.level = IsaLevel::CENTRIST_ISA_NAME;
-  add_census_kernels(t);
-  add_dense_kernels(t);
-  return t;
-}
-
-}  // namespace
+void add_census_kernels(IsaKernels& table) noexcept;  // census_kernels.cpp
+void add_dense_kernels(IsaKernels& table) noexcept;   // dense_kernels.cpp
 
 const IsaKernels& level_kernels() noexcept {
-  static const IsaKernels table = make_table();  // on first use: safe from other static initialisers
-  return table;
+  return simd::level_table<IsaKernels>({add_census_kernels, add_dense_kernels});
 }
 
 }  // namespace centrist::core::detail::CENTRIST_ISA_NAME

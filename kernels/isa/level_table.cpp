@@ -1,24 +1,15 @@
 // The table of one level (compiled once per level).
-#include "core/isa.hpp"
-#include "kernels/isa/level.hpp"
+#include "core/simd.hpp"
+#include "kernels/isa_kernels.hpp"
 
 namespace centrist::kernels::detail::CENTRIST_ISA_NAME {
-namespace {
 
-IsaKernels make_table() noexcept {
-  IsaKernels t{};
-  t.level = core::IsaLevel::CENTRIST_ISA_NAME;
-  add_pair_kernels(t);
-  add_query_kernels(t);
-  add_table_kernels(t);
-  return t;
-}
-
-}  // namespace
+void add_pair_kernels(IsaKernels& table) noexcept;   // pair_kernels.cpp
+void add_query_kernels(IsaKernels& table) noexcept;  // query_kernels.cpp
+void add_table_kernels(IsaKernels& table) noexcept;  // table_kernels.cpp
 
 const IsaKernels& level_kernels() noexcept {
-  static const IsaKernels table = make_table();  // on first use: safe from other static initialisers
-  return table;
+  return simd::level_table<IsaKernels>({add_pair_kernels, add_query_kernels, add_table_kernels});
 }
 
 }  // namespace centrist::kernels::detail::CENTRIST_ISA_NAME

@@ -15,7 +15,7 @@
 #include <cstdint>
 
 #include "core/simd.hpp"
-#include "kernels/isa/level.hpp"
+#include "kernels/isa_kernels.hpp"
 #include "kernels/kernel_terms.hpp"
 
 namespace centrist::kernels::detail::CENTRIST_ISA_NAME {

@@ -26,7 +26,7 @@
 #endif
 
 #include "core/simd.hpp"
-#include "kernels/isa/level.hpp"
+#include "kernels/isa_kernels.hpp"
 
 namespace centrist::kernels::detail::CENTRIST_ISA_NAME {
 namespace {

@@ -9,7 +9,7 @@
 #include <cstdint>
 
 #include "core/simd.hpp"
-#include "kernels/isa/level.hpp"
+#include "kernels/isa_kernels.hpp"
 
 namespace centrist::kernels::detail::CENTRIST_ISA_NAME {
 namespace {

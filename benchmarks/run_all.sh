@@ -65,36 +65,36 @@ read -r -a levels <<<"${CENTRIST_BENCH_LEVELS:-$default_levels}"
 
 rm -rf "$results/json" "$results/logs"
 for level in "${levels[@]}"; do
-mkdir -p "$results/json/$level" "$results/logs/$level"
-export CENTRIST_ISA=$level
-for p in "${built[@]}"; do
-  exe=$(find "$build/benchmarks" -type f -name "$p" -perm -u+x | head -n 1)
-  if [ -z "$exe" ]; then
-    echo "run_all: skipping $p: target built but no executable found under $build/benchmarks"
-    continue
-  fi
-  echo "== $p (CENTRIST_ISA=$level)"
-  json=$results/json/$level/$p.json
-  log=$results/logs/$level/$p.md
-  status=0
-  "$exe" --json "$json" >"$log" 2>&1 || status=$?
-  if [ $status -ne 0 ] && grep -q 'unrecognized command-line flag: --json' "$log"; then
-    # A plain Google Benchmark program (no --json rows): keep its own output.
-    echo "run_all: $p does not follow the --json convention (Google Benchmark main): run for its log only, no rows"
-    rm -f "$json"
+  mkdir -p "$results/json/$level" "$results/logs/$level"
+  export CENTRIST_ISA=$level
+  for p in "${built[@]}"; do
+    exe=$(find "$build/benchmarks" -type f -name "$p" -perm -u+x | head -n 1)
+    if [ -z "$exe" ]; then
+      echo "run_all: skipping $p: target built but no executable found under $build/benchmarks"
+      continue
+    fi
+    echo "== $p (CENTRIST_ISA=$level)"
+    json=$results/json/$level/$p.json
+    log=$results/logs/$level/$p.md
     status=0
-    "$exe" --benchmark_out="$results/logs/$level/$p.gbench.json" --benchmark_out_format=json \
-      >"$log" 2>&1 || status=$?
-  fi
-  cat "$log"
-  if [ $status -ne 0 ]; then
-    echo "run_all: $p FAILED at $level (exit $status); its rows are left out"
-    rm -f "$json"
-    failed+=("$p ($level)")
-  elif [ ! -e "$json" ] && [ ! -e "$results/logs/$level/$p.gbench.json" ]; then
-    echo "run_all: $p wrote no --json file; no rows"
-  fi
-done
+    "$exe" --json "$json" >"$log" 2>&1 || status=$?
+    if [ $status -ne 0 ] && grep -q 'unrecognized command-line flag: --json' "$log"; then
+      # A plain Google Benchmark program (no --json rows): keep its own output.
+      echo "run_all: $p does not follow the --json convention (Google Benchmark main): run for its log only, no rows"
+      rm -f "$json"
+      status=0
+      "$exe" --benchmark_out="$results/logs/$level/$p.gbench.json" --benchmark_out_format=json \
+        >"$log" 2>&1 || status=$?
+    fi
+    cat "$log"
+    if [ $status -ne 0 ]; then
+      echo "run_all: $p FAILED at $level (exit $status); its rows are left out"
+      rm -f "$json"
+      failed+=("$p ($level)")
+    elif [ ! -e "$json" ] && [ ! -e "$results/logs/$level/$p.gbench.json" ]; then
+      echo "run_all: $p wrote no --json file; no rows"
+    fi
+  done
 done
 unset CENTRIST_ISA
 

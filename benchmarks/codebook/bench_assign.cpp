@@ -1,5 +1,5 @@
 // bench_assign: nearest-codeword assignment of dense CENTRIST patches of
-// 15-scene (l1/128), Google Benchmark. Items = patches.
+// 15-scene (the default preprocessing: sqrt, 128), Google Benchmark. Items = patches.
 //
 //   BM_Exact/<kernel>/K/threads      Codebook::assign of preprocessed patches, exact (sparse,
 //                                    vectorised over codewords)
@@ -14,6 +14,7 @@
 // (1000, 4000, Euclidean) made of random patches (the speed of assignment
 // does not depend on how the centres were found).
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <vector>
@@ -55,14 +56,19 @@ const codebook::Codebook& get_codebook(codebook::CodebookKernel kernel, int k) {
       kp.max_iterations = 15;
       slot = std::make_unique<codebook::Codebook>(codebook::kmeans(train, kp, codebook::PatchParams{}).codebook);
     } else {
+      // Centres on the grid k-means would use for these patches: the largest
+      // F with max row sum x max value x 2^F < 2^24 (exact float sums).
+      int frac_bits = 0;
+      while (frac_bits < 16 && std::ldexp(static_cast<double>(p.max_row_sum()) * p.max_value(), frac_bits + 1) < 16777216.0)
+        ++frac_bits;
       core::Rng rng(k);
       std::vector<std::int32_t> q(static_cast<std::size_t>(k) * kPatchDims, 0);
       std::vector<std::uint16_t> row(kPatchDims);
       for (int j = 0; j < k; ++j) {
         p.dense_row(rng.below(p.size()), row.data());
-        for (int d = 0; d < kPatchDims; ++d) q[static_cast<std::size_t>(j) * kPatchDims + static_cast<std::size_t>(d)] = row[static_cast<std::size_t>(d)] << 8;
+        for (int d = 0; d < kPatchDims; ++d) q[static_cast<std::size_t>(j) * kPatchDims + static_cast<std::size_t>(d)] = row[static_cast<std::size_t>(d)] << frac_bits;
       }
-      slot = std::make_unique<codebook::Codebook>(codebook::Codebook::euclidean(codebook::PatchParams{}, q, k, 8));
+      slot = std::make_unique<codebook::Codebook>(codebook::Codebook::euclidean(codebook::PatchParams{}, q, k, frac_bits));
     }
   }
   return *slot;

@@ -1,7 +1,7 @@
 // bench_kmeans_compare [--patches N] [--k K] [--iterations T] [--lloyd-iterations L] [--json FILE]
 //
 // k-means on N dense CENTRIST patches of 15-scene (default 200,000 x 256,
-// K = 200, l1/128 preprocessing, as codebook training sees them) from the
+// K = 200, the default sqrt/128 preprocessing, as codebook training sees them) from the
 // same k-means++ seeds, T iterations each (default 20): ours (codebook::kmeans,
 // exact integer Lloyd with group bounds) on 1 and 2 threads, cv::kmeans
 // (KMEANS_USE_INITIAL_LABELS: the labels of the seeds), VLFeat vl_kmeans
@@ -225,7 +225,7 @@ int main(int argc, char** argv) {
   }
   const std::size_t n = data.size();
   const int k = o.k;
-  std::printf("## k-means: %zu x 256 dense CENTRIST patches of 15-scene (l1/128), K = %d, %d iterations\n\n", n, k,
+  std::printf("## k-means: %zu x 256 dense CENTRIST patches of 15-scene (sqrt/128), K = %d, %d iterations\n\n", n, k,
               o.iterations);
   const std::vector<std::size_t> seeds = codebook::kmeanspp_seeds(data, k, codebook::CodebookKernel::euclidean, 1);
 

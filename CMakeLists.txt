@@ -60,7 +60,7 @@ endif()
 
 # ---- install + package config: find_package(centrist) / centrist::centrist ----
 include(CMakePackageConfigHelpers)
-set(centrist_libraries centrist_core centrist_kernels centrist_codebook centrist_classifiers centrist_model)
+set(centrist_libraries centrist_core centrist_kernels centrist_codebook centrist_classifiers centrist_pipeline)
 add_library(centrist_all INTERFACE)
 set_target_properties(centrist_all PROPERTIES EXPORT_NAME centrist)
 target_link_libraries(centrist_all INTERFACE ${centrist_libraries})

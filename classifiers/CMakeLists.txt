@@ -1,7 +1,7 @@
 # centrist::classifiers: SMO and dual coordinate descent solvers, multi-class
 # SVMs (HIK with fast prediction, any kernel, linear), 1-NN, feature scaling,
-# metrics, the AnyClassifier holder, synthetic data. Model*.{hpp,cpp} (the
-# deployable Model) are the lead's and are listed by the lead.
+# metrics, the AnyClassifier holder, synthetic data. The pipeline that joins
+# encoders and classifiers (the deployable Model) is in pipeline/.
 add_library(centrist_classifiers
   any_classifier.cpp
   classifier.cpp
@@ -25,13 +25,4 @@ target_include_directories(centrist_classifiers PUBLIC
 target_link_libraries(centrist_classifiers PUBLIC centrist::kernels centrist::core)
 centrist_target_defaults(centrist_classifiers)
 
-# centrist::model: the deployable Model and the training pipeline that joins
-# encoders (codebook/, core PACT) and classifiers (the lead's files).
-add_library(centrist_model
-  experiment.cpp
-  model.cpp
-  pipeline.cpp
-)
-add_library(centrist::model ALIAS centrist_model)
-target_link_libraries(centrist_model PUBLIC centrist::classifiers centrist::codebook centrist::core)
-centrist_target_defaults(centrist_model)
+add_subdirectory(pipeline)

@@ -4,12 +4,14 @@ add_library(centrist_core
   atomic_file.cpp
   census_transform.cpp
   centrist.cpp
+  clock.cpp
   dataset.cpp
   dense_grid.cpp
   describe.cpp
   image.cpp
   memory.cpp
   model_file.cpp
+  peak_memory.cpp
   progress.cpp
   spatial_pyramid.cpp
 )
@@ -23,7 +25,7 @@ target_link_libraries(centrist_core PUBLIC
 target_include_directories(centrist_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 centrist_target_defaults(centrist_core)
 
-# Spatial PACT (helper D): pyramid levels + block CENTRIST, zero-mean PCA, encoder.
+# Spatial PACT: pyramid levels + block CENTRIST, zero-mean PCA, encoder.
 target_sources(centrist_core PRIVATE
   pact_levels.cpp
   pca.cpp

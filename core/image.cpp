@@ -32,6 +32,12 @@ cv::Mat1b to_gray8(const cv::Mat& image) {
   return gray.isContinuous() ? gray : cv::Mat1b(gray.clone());
 }
 
+cv::Mat1b mirror_image(const cv::Mat1b& gray) {
+  cv::Mat1b mirror;
+  cv::flip(gray, mirror, 1);
+  return mirror;
+}
+
 namespace {
 
 // libjpeg decodes a JPEG cut short without an error (the missing rows come

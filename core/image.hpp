@@ -33,4 +33,7 @@ cv::Mat1b decode_gray(const std::vector<unsigned char>& bytes, const std::filesy
 /// @throws std::invalid_argument for other depths or channel counts.
 cv::Mat1b to_gray8(const cv::Mat& image);
 
+/// The left-right mirror image (what mirrored training adds to a training set).
+cv::Mat1b mirror_image(const cv::Mat1b& gray);
+
 }  // namespace centrist::core

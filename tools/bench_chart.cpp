@@ -11,6 +11,7 @@
 #include "tools/bench_report.hpp"
 
 namespace centrist::tools {
+using namespace centrist::pipeline;
 namespace {
 
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;

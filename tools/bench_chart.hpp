@@ -13,11 +13,11 @@
 
 #include <opencv2/core.hpp>
 
-#include "tools/bench_stages.hpp"
+#include "classifiers/pipeline/stage_bench.hpp"
 
 namespace centrist::tools {
 
 /// @throws std::invalid_argument when `result` has no stage.
-cv::Mat3b draw_bench_chart(const BenchResult& result, const BenchParams& params, const std::string& title);
+cv::Mat3b draw_bench_chart(const pipeline::BenchResult& result, const pipeline::BenchParams& params, const std::string& title);
 
 }  // namespace centrist::tools

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 namespace centrist::tools {
+using namespace centrist::pipeline;
 namespace {
 
 constexpr double kMiB = 1024.0 * 1024.0;

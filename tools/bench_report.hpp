@@ -19,7 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tools/bench_stages.hpp"
+#include "classifiers/pipeline/stage_bench.hpp"
 
 namespace centrist::tools {
 
@@ -39,7 +39,7 @@ double percentile(std::vector<double> values, double q);
 
 /// Speed-up of `run` against the stage's run with the fewest threads
 /// (ratio of median wall times).
-double speedup(const StageResult& stage, const StageRun& run);
+double speedup(const pipeline::StageResult& stage, const pipeline::StageRun& run);
 
 /// What the reports say about the run beyond the measurements.
 struct BenchContext {
@@ -52,11 +52,11 @@ struct BenchContext {
 
 /// The aligned table printed on the terminal (one row per stage and thread
 /// count, a header saying what was run and how memory was measured).
-std::string bench_table(const BenchResult& result, const BenchSample& sample, const BenchParams& params,
+std::string bench_table(const pipeline::BenchResult& result, const pipeline::BenchSample& sample, const pipeline::BenchParams& params,
                         const BenchContext& context);
 
 /// Every requested stage with every measurement (see docs in the file comment).
-nlohmann::json bench_json(const BenchResult& result, const BenchSample& sample, const BenchParams& params,
+nlohmann::json bench_json(const pipeline::BenchResult& result, const pipeline::BenchSample& sample, const pipeline::BenchParams& params,
                           const BenchContext& context);
 
 }  // namespace centrist::tools

@@ -18,12 +18,13 @@
 #include "core/errors.hpp"
 #include "tools/bench_chart.hpp"
 #include "tools/bench_report.hpp"
-#include "tools/bench_stages.hpp"
+#include "classifiers/pipeline/stage_bench.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/commands.hpp"
 #include "tools/terminal_progress.hpp"
 
 namespace centrist::tools {
+using namespace centrist::pipeline;
 namespace fs = std::filesystem;
 namespace {
 

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "classifiers/experiment.hpp"
+#include "classifiers/pipeline/experiment.hpp"
 #include "core/atomic_file.hpp"
 #include "core/dataset.hpp"
 #include "tools/cli_common.hpp"
@@ -20,6 +20,7 @@
 #include "tools/terminal_progress.hpp"
 
 namespace centrist::tools {
+using namespace centrist::pipeline;
 namespace fs = std::filesystem;
 namespace {
 

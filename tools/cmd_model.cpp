@@ -6,13 +6,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "classifiers/model.hpp"
+#include "classifiers/pipeline/model.hpp"
 #include "codebook/codebook.hpp"
 #include "core/model_file.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/commands.hpp"
 
 namespace centrist::tools {
+using namespace centrist::pipeline;
 namespace {
 
 struct InfoOptions {

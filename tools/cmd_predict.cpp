@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 
-#include "classifiers/model.hpp"
+#include "classifiers/pipeline/model.hpp"
 #include "core/dataset.hpp"
 #include "core/errors.hpp"
 #include "core/image.hpp"
@@ -16,6 +16,7 @@
 #include "tools/terminal_progress.hpp"
 
 namespace centrist::tools {
+using namespace centrist::pipeline;
 namespace fs = std::filesystem;
 namespace {
 

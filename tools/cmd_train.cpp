@@ -4,6 +4,9 @@
 #include <cstdio>
 
 #include "classifiers/metrics.hpp"
+#include "classifiers/pipeline/bow_features.hpp"
+#include "classifiers/pipeline/pact_features.hpp"
+#include "classifiers/pipeline/train_model.hpp"
 #include "core/dataset.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/commands.hpp"
@@ -11,6 +14,7 @@
 #include "tools/terminal_progress.hpp"
 
 namespace centrist::tools {
+using namespace centrist::pipeline;
 namespace {
 
 struct TrainOptions {

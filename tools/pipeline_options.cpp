@@ -6,6 +6,7 @@
 #include <variant>
 
 namespace centrist::tools {
+using namespace centrist::pipeline;
 
 void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
   c.add_option("--encoder", o.encoder, "bow (bag of visual words) or pact (spatial PACT)")

@@ -1,5 +1,5 @@
 // The pipeline flags that `centrist train` and `centrist experiment` share
-// (encoder, codebook, pyramid, classifier), parsed into TrainParams, so that a
+// (encoder, codebook, pyramid, classifier), parsed into pipeline::TrainParams, so that a
 // flag means the same in both.
 #pragma once
 
@@ -9,7 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "classifiers/pipeline.hpp"
+#include "classifiers/pipeline/train_params.hpp"
 
 namespace centrist::tools {
 
@@ -29,7 +29,7 @@ struct PipelineOptions {
   std::string level_weights;
   std::string assign = "exact";
   bool sobel = false;
-  bool mirror = true;       // --mirror / --no-mirror (TrainParams::mirror_training)
+  bool mirror = true;       // --mirror / --no-mirror (pipeline::TrainParams::mirror_training)
   int components = 40;
   std::string classifier;   // empty: the encoder's default
   std::string C;            // empty: the classifier's default; a number; or "auto" (cross-validation)
@@ -42,8 +42,8 @@ struct PipelineOptions {
 /// Adds the pipeline flags to `command`, bound to `options`.
 void add_pipeline_options(CLI::App& command, PipelineOptions& options);
 
-/// TrainParams from the flags. @throws std::invalid_argument for bad values.
-TrainParams to_train_params(const PipelineOptions& options);
+/// pipeline::TrainParams from the flags. @throws std::invalid_argument for bad values.
+pipeline::TrainParams to_train_params(const PipelineOptions& options);
 
 /// Adds `--svm-probability on|off` (LIBSVM's -b 1 on the kernel SVM), bound
 /// to `value` (left empty when not given). add_pipeline_options adds it.
@@ -54,7 +54,7 @@ void add_svm_probability_option(CLI::App& command, std::string& value);
 /// `require_kernel_svm`, "on" for another classifier throws; without, such
 /// configurations are left alone (experiment: the flag reaches the RBF ones).
 /// @throws std::invalid_argument for another value, or as described.
-void apply_svm_probability(TrainParams& params, const std::string& value, bool require_kernel_svm);
+void apply_svm_probability(pipeline::TrainParams& params, const std::string& value, bool require_kernel_svm);
 
 /// Validator of a `--C` value: a number in [1e-9, 1e9] or `auto`.
 CLI::Validator c_value_validator();

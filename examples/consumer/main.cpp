@@ -10,8 +10,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "classifiers/model.hpp"
-#include "classifiers/pipeline.hpp"
+#include "classifiers/pipeline/model.hpp"
+#include "classifiers/pipeline/train_model.hpp"
 
 namespace {
 
@@ -33,12 +33,12 @@ int self_test() {
     }
   }
   const centrist::core::Dataset data = centrist::core::scan_dataset(root);
-  const centrist::LoadedImages images = centrist::load_images(data, {}, centrist::core::DenseParams{});
-  centrist::TrainParams params;
+  const centrist::pipeline::LoadedImages images = centrist::pipeline::load_images(data, {}, centrist::core::DenseParams{});
+  centrist::pipeline::TrainParams params;
   params.codebook.kmeans.k = 8;
   std::vector<std::size_t> all(data.images.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-  const centrist::Model model = centrist::train_model(images, all, params, {});
+  const centrist::Model model = centrist::pipeline::train_model(images, all, params, {});
   model.save(root / "model.cnt");
   const centrist::Model loaded = centrist::Model::load(root / "model.cnt");
   int errors = 0;

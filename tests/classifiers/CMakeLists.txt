@@ -27,5 +27,4 @@ else()
   target_compile_definitions(centrist_classifiers_tests PRIVATE CENTRIST_HAVE_LIBSVM=0)
 endif()
 
-# The deployable Model and the training pipeline (centrist::model).
-centrist_add_test_suite(centrist_model_tests model_test.cpp pact_experiment_test.cpp pipeline_test.cpp LIBS centrist_model)
+add_subdirectory(pipeline)

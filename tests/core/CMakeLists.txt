@@ -1,6 +1,7 @@
 centrist_add_test_suite(centrist_core_tests
   census_transform_rows_test.cpp
   census_transform_test.cpp
+  clock_test.cpp
   dataset_test.cpp
   dense_grid_fast_path_test.cpp
   dense_grid_test.cpp

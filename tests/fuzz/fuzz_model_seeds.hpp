@@ -5,7 +5,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "classifiers/pipeline.hpp"
+#include "classifiers/pipeline/train_model.hpp"
 
 inline void write_model_seeds(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;

@@ -1,19 +1,19 @@
 # CLI tests: run the built `centrist` executable on generated datasets.
 centrist_add_test_suite(centrist_tools_tests
   codebook_cli_test.cpp
-  encode_cli_test.cpp      # helper C
-  visualize_cli_test.cpp   # helper C
-  train_predict_cli_test.cpp  # helper F
-  experiment_cli_test.cpp     # helper F
-  cv_cli_test.cpp             # helper I (--C auto)
-  bench_cli_test.cpp          # helper G
-  LIBS centrist::codebook centrist::model)
+  encode_cli_test.cpp
+  visualize_cli_test.cpp
+  train_predict_cli_test.cpp
+  experiment_cli_test.cpp
+  cv_cli_test.cpp
+  bench_cli_test.cpp
+  LIBS centrist::codebook centrist::pipeline)
 add_dependencies(centrist_tools_tests centrist)
-# Reliability (helper H): bad inputs, interrupts and failing output locations,
+# Reliability: bad inputs, interrupts and failing output locations,
 # determinism, through the CLI.
 centrist_add_test_suite(centrist_reliability_tests
   bad_input_cli_test.cpp
   determinism_cli_test.cpp
   fault_tolerance_cli_test.cpp
-  LIBS centrist::codebook centrist::model)
+  LIBS centrist::codebook centrist::pipeline)
 add_dependencies(centrist_reliability_tests centrist)

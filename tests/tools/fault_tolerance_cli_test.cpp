@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "classifiers/model.hpp"
+#include "classifiers/pipeline/model.hpp"
 #include "codebook/codebook.hpp"
 #include "codebook/feature_file.hpp"
 #include "support/test_support.hpp"

@@ -17,7 +17,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "classifiers/model.hpp"
+#include "classifiers/pipeline/model.hpp"
 #include "core/model_file.hpp"
 #include "support/test_support.hpp"
 
@@ -94,7 +94,7 @@ TEST_F(TrainedCli, TrainWritesALoadableModelAndReports) {
   EXPECT_NE(train_output_->find("trained bow model on 48 images of 4 classes"), std::string::npos) << *train_output_;
   EXPECT_NE(train_output_->find("training mean per-class accuracy"), std::string::npos) << *train_output_;
   const Model m = Model::load(model());
-  EXPECT_EQ(m.encoder(), EncoderKind::bow);
+  EXPECT_EQ(m.encoder(), pipeline::EncoderKind::bow);
   EXPECT_EQ(m.num_classes(), kClasses);
   EXPECT_EQ(m.bow()->words(), 16);
   EXPECT_EQ(m.provenance().seed, 2u);
@@ -306,7 +306,7 @@ TEST(TrainCli, PactTrainsAndPredicts) {
       << output;
   EXPECT_NE(output.find("trained pact model"), std::string::npos) << output;
   const Model m = Model::load(dir / "pact.cnt");
-  EXPECT_EQ(m.encoder(), EncoderKind::pact);
+  EXPECT_EQ(m.encoder(), pipeline::EncoderKind::pact);
   EXPECT_EQ(m.classifier().kind(), classifiers::ClassifierKind::kernel_svm);
   ASSERT_EQ(run_command(stdout_only(centrist_cmd({"predict -q --format json --model", quote(dir / "pact.cnt"),
                                                   quote(dir / "data")})),

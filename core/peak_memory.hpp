@@ -15,7 +15,7 @@
 #include <cstddef>
 #include <optional>
 
-namespace centrist::tools {
+namespace centrist::core {
 
 /// Returns freed heap memory to the system (glibc malloc_trim), then resets
 /// the high-water mark to the current resident size.
@@ -28,4 +28,4 @@ std::optional<std::size_t> peak_memory_bytes() noexcept;
 /// The current resident size (VmRSS), in bytes; nullopt when unknown.
 std::optional<std::size_t> current_memory_bytes() noexcept;
 
-}  // namespace centrist::tools
+}  // namespace centrist::core

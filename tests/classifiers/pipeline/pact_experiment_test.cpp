@@ -8,11 +8,14 @@
 
 #include <gtest/gtest.h>
 
-#include "classifiers/experiment.hpp"
-#include "classifiers/pipeline.hpp"
+#include "classifiers/pipeline/experiment.hpp"
+#include "classifiers/pipeline/bow_features.hpp"
+#include "classifiers/pipeline/feature_rows.hpp"
+#include "classifiers/pipeline/pact_features.hpp"
+#include "classifiers/pipeline/train_model.hpp"
 #include "support/test_support.hpp"
 
-namespace centrist {
+namespace centrist::pipeline {
 namespace {
 
 using classifiers::MulticlassStrategy;
@@ -98,4 +101,4 @@ TEST(IndoorOutdoor, TrainsOnTheFourteenScenesAndScoresTheirGroups) {
 }
 
 }  // namespace
-}  // namespace centrist
+}  // namespace centrist::pipeline

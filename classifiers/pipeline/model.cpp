@@ -1,4 +1,4 @@
-#include "classifiers/model.hpp"
+#include "classifiers/pipeline/model.hpp"
 
 #include <stdexcept>
 
@@ -8,6 +8,7 @@
 #include <boost/serialization/vector.hpp>
 #include <tbb/parallel_for.h>
 
+#include "classifiers/archive.hpp"
 #include "core/image.hpp"
 #include "core/pact_levels.hpp"
 
@@ -17,10 +18,8 @@ namespace boost::serialization {
 // reordered enum cannot silently change a model's meaning.
 template <class Archive, typename Enum, typename FromString>
 void enum_by_name(Archive& ar, const char* tag, Enum& value, FromString from_string) {
-  std::string name;
-  if constexpr (Archive::is_saving::value) name = to_string(value);
-  ar& make_nvp(tag, name);
-  if constexpr (Archive::is_loading::value) value = from_string(name);
+  centrist::classifiers::detail::archive_enum(
+      ar, tag, value, [](Enum e) { return to_string(e); }, from_string);
 }
 
 template <class Archive>
@@ -39,7 +38,7 @@ void serialize(Archive& ar, centrist::codebook::AssignOptions& o, const unsigned
 }
 
 template <class Archive>
-void serialize(Archive& ar, centrist::ModelProvenance& p, const unsigned int /*version*/) {
+void serialize(Archive& ar, centrist::pipeline::ModelProvenance& p, const unsigned int /*version*/) {
   ar& make_nvp("data_path", p.data_path);
   ar& make_nvp("training_images", p.training_images);
   ar& make_nvp("skipped_images", p.skipped_images);
@@ -56,15 +55,7 @@ void serialize(Archive& ar, centrist::ModelProvenance& p, const unsigned int /*v
 BOOST_CLASS_VERSION(centrist::codebook::BowParams, 0)
 BOOST_CLASS_VERSION(centrist::codebook::AssignOptions, 0)
 
-namespace centrist {
-
-std::string to_string(EncoderKind kind) { return kind == EncoderKind::bow ? "bow" : "pact"; }
-
-EncoderKind encoder_kind_from_string(std::string_view name) {
-  if (name == "bow") return EncoderKind::bow;
-  if (name == "pact") return EncoderKind::pact;
-  throw std::invalid_argument("encoder must be bow or pact, got '" + std::string(name) + "'");
-}
+namespace centrist::pipeline {
 
 Model Model::bag_of_words(codebook::BowEncoder encoder, classifiers::AnyClassifier classifier,
                           std::vector<std::string> class_names, ModelProvenance provenance) {
@@ -215,4 +206,4 @@ template void Model::serialize(boost::archive::text_iarchive&, unsigned int);
 template void Model::serialize(boost::archive::xml_oarchive&, unsigned int);
 template void Model::serialize(boost::archive::xml_iarchive&, unsigned int);
 
-}  // namespace centrist
+}  // namespace centrist::pipeline

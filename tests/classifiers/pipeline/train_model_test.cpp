@@ -11,14 +11,17 @@
 
 #include "classifiers/metrics.hpp"
 #include "classifiers/nearest_neighbor.hpp"
-#include "classifiers/pipeline.hpp"
+#include "classifiers/pipeline/bow_features.hpp"
+#include "classifiers/pipeline/feature_rows.hpp"
+#include "classifiers/pipeline/pact_features.hpp"
+#include "classifiers/pipeline/train_model.hpp"
 #include "core/dataset.hpp"
 #include "core/errors.hpp"
 #include "core/image.hpp"
 #include "core/model_file.hpp"
 #include "support/test_support.hpp"
 
-namespace centrist {
+namespace centrist::pipeline {
 namespace {
 namespace fs = std::filesystem;
 
@@ -324,14 +327,5 @@ TEST(TrainParams, InvalidNestedParamsAreRejected) {
   p.pact.components = 0;
   EXPECT_THROW(p.validate(), std::invalid_argument);
 }
-
-TEST(Pipeline, UtcTimestampIsIso8601) {
-  const std::string t = utc_timestamp();
-  ASSERT_EQ(t.size(), 20u) << t;
-  EXPECT_EQ(t[4], '-');
-  EXPECT_EQ(t[10], 'T');
-  EXPECT_EQ(t.back(), 'Z');
-}
-
 }  // namespace
-}  // namespace centrist
+}  // namespace centrist::pipeline

@@ -4,7 +4,7 @@
 // was trained. This is the public deployment API; the `centrist predict`
 // command uses exactly these calls.
 //
-//   #include "classifiers/model.hpp"
+//   #include "classifiers/pipeline/model.hpp"
 //   const centrist::Model model = centrist::Model::load("scene15.cnt");
 //   const centrist::Prediction p = model.predict(cv::imread("beach.jpg"));
 //   std::cout << p.class_name << " " << p.score << "\n";
@@ -38,19 +38,15 @@
 #include <opencv2/core.hpp>
 
 #include "classifiers/any_classifier.hpp"
+#include "classifiers/pipeline/encoder_kind.hpp"
 #include "codebook/bow_encoder.hpp"
 #include "core/model_file.hpp"
 #include "core/spatial_pact.hpp"
 
-namespace centrist {
+namespace centrist::pipeline {
 
 /// The model-file kind of a saved Model.
 inline constexpr std::string_view kModelKind = "model";
-
-enum class EncoderKind { bow, pact };
-std::string to_string(EncoderKind kind);
-/// @throws std::invalid_argument for a name other than bow, pact.
-EncoderKind encoder_kind_from_string(std::string_view name);
 
 /// How a model was made: shown by `centrist model info`, kept for
 /// reproducibility.
@@ -131,7 +127,14 @@ class Model {
   ModelProvenance provenance_;
 };
 
+}  // namespace centrist::pipeline
+
+namespace centrist {
+// The deployment API's short names: centrist::Model, centrist::Prediction.
+using pipeline::Model;
+using pipeline::ModelProvenance;
+using pipeline::Prediction;
 }  // namespace centrist
 
-BOOST_CLASS_VERSION(centrist::ModelProvenance, 0)
-BOOST_CLASS_VERSION(centrist::Model, 0)
+BOOST_CLASS_VERSION(centrist::pipeline::ModelProvenance, 0)
+BOOST_CLASS_VERSION(centrist::pipeline::Model, 0)

@@ -1,4 +1,4 @@
-#include "tools/peak_memory.hpp"
+#include "core/peak_memory.hpp"
 
 #include <cstdio>
 #include <cstring>
@@ -7,7 +7,7 @@
 #include <malloc.h>
 #endif
 
-namespace centrist::tools {
+namespace centrist::core {
 namespace {
 
 // The value of a "Key:   1234 kB" line of /proc/self/status, in bytes.
@@ -48,4 +48,4 @@ std::optional<std::size_t> peak_memory_bytes() noexcept { return status_field("V
 
 std::optional<std::size_t> current_memory_bytes() noexcept { return status_field("VmRSS"); }
 
-}  // namespace centrist::tools
+}  // namespace centrist::core

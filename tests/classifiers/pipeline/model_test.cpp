@@ -11,15 +11,18 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
-#include "classifiers/model.hpp"
-#include "classifiers/pipeline.hpp"
+#include "classifiers/pipeline/model.hpp"
+#include "classifiers/pipeline/bow_features.hpp"
+#include "classifiers/pipeline/feature_rows.hpp"
+#include "classifiers/pipeline/pact_features.hpp"
+#include "classifiers/pipeline/train_model.hpp"
 #include "core/dataset.hpp"
 #include "core/errors.hpp"
 #include "core/image.hpp"
 #include "core/model_file.hpp"
 #include "support/test_support.hpp"
 
-namespace centrist {
+namespace centrist::pipeline {
 namespace {
 namespace fs = std::filesystem;
 
@@ -303,4 +306,4 @@ TEST(ModelEnums, EncoderNamesRoundTrip) {
 }
 
 }  // namespace
-}  // namespace centrist
+}  // namespace centrist::pipeline

@@ -1,4 +1,4 @@
-#include "tools/bench_stages.hpp"
+#include "classifiers/pipeline/stage_bench.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -23,11 +23,12 @@
 #include "core/errors.hpp"
 #include "core/image.hpp"
 #include "core/pact_levels.hpp"
+#include "core/clock.hpp"
+#include "core/peak_memory.hpp"
 #include "core/random.hpp"
 #include "core/spatial_pact.hpp"
-#include "tools/peak_memory.hpp"
 
-namespace centrist::tools {
+namespace centrist::pipeline {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using kernels::RowMatrixXf;
@@ -36,7 +37,6 @@ namespace {
 
 constexpr std::string_view kStageNames[] = {"decode", "describe", "codebook", "encode", "train", "predict", "pact"};
 
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 std::string trim(std::string_view s) {
   const auto first = s.find_first_not_of(" \t");
@@ -90,7 +90,7 @@ void for_each_image(std::size_t n, std::vector<double>* latencies, Progress& can
       cancel.advance(0);
       const auto start = Clock::now();
       f(i);
-      local[i] = seconds_since(start);
+      local[i] = core::seconds_since(start);
     }
   });
   if (latencies) latencies->insert(latencies->end(), local.begin(), local.end());
@@ -417,7 +417,7 @@ BenchResult run_bench(const BenchSample& sample, const BenchParams& params, Prog
   BenchResult result;
   const auto prepare_start = Clock::now();
   const Prepared in = prepare(sample, params, result, progress);
-  result.prepare_seconds = seconds_since(prepare_start);
+  result.prepare_seconds = core::seconds_since(prepare_start);
   result.memory_reset = true;
 
   for (const BenchStage stage : params.stages) {
@@ -441,19 +441,19 @@ BenchResult run_bench(const BenchSample& sample, const BenchParams& params, Prog
     }
     for (int r = 0; r < params.repeat; ++r) {
       for (StageRun& run : sr.runs) {
-        const bool reset = reset_peak_memory();
+        const bool reset = core::reset_peak_memory();
         result.memory_reset = result.memory_reset && reset;
-        const std::optional<std::size_t> start_bytes = current_memory_bytes();
+        const std::optional<std::size_t> start_bytes = core::current_memory_bytes();
         double seconds = 0.0;
         {
           const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                                           static_cast<std::size_t>(run.threads));
           const auto start = Clock::now();
           run_stage(stage, sample, params, in, sr, sr.per_image ? &run.latencies : nullptr, cancel);
-          seconds = seconds_since(start);
+          seconds = core::seconds_since(start);
         }
         run.seconds.push_back(seconds);
-        if (const auto peak = peak_memory_bytes()) {
+        if (const auto peak = core::peak_memory_bytes()) {
           run.peak_bytes = std::max(run.peak_bytes.value_or(0), *peak);
           if (reset && start_bytes) {
             const std::size_t growth = *peak > *start_bytes ? *peak - *start_bytes : 0;
@@ -479,4 +479,4 @@ BenchResult run_bench(const BenchSample& sample, const BenchParams& params, Prog
   return result;
 }
 
-}  // namespace centrist::tools
+}  // namespace centrist::pipeline

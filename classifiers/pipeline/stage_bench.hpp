@@ -51,7 +51,7 @@
 #include "core/dataset.hpp"
 #include "core/progress.hpp"
 
-namespace centrist::tools {
+namespace centrist::pipeline {
 
 enum class BenchStage { decode, describe, codebook, encode, train, predict, pact };
 
@@ -145,4 +145,4 @@ struct BenchResult {
 ///         for the codebook (fewer patches than words).
 BenchResult run_bench(const BenchSample& sample, const BenchParams& params, Progress& progress = no_progress());
 
-}  // namespace centrist::tools
+}  // namespace centrist::pipeline

@@ -22,29 +22,10 @@
 #include <vector>
 
 #include "classifiers/metrics.hpp"
-#include "classifiers/pipeline.hpp"
+#include "classifiers/pipeline/experiment_configs.hpp"
+#include "classifiers/pipeline/loaded_images.hpp"
 
-namespace centrist {
-
-/// One row of the results table.
-struct ExperimentConfig {
-  std::string name;         ///< short id, e.g. "bow-hik"
-  std::string description;  ///< what it is, e.g. "BoW, HIK codebook K=200, HIK SVM"
-  TrainParams params;
-  /// Indoor/outdoor (SPEC 5): 15-scene without `industrial`, 5 indoor vs 9
-  /// outdoor classes on the same splits. The SVM is trained on the 14 scene
-  /// classes and each prediction is scored by its scene's group (better than
-  /// a two-class SVM in every trial: docs/pact-accuracy.md).
-  bool indoor_outdoor = false;
-  double paper_rate = 0.0;  ///< published mean per-class accuracy (%), 0 if none
-};
-
-/// The configurations of the paper's 15-scene table: `which` is "bow",
-/// "pact", "all", or a comma-separated list of names (bow-euclidean,
-/// bow-hik, pact-rbf, pact-linear, pact-1nn, pact-l0, pact-sobel,
-/// indoor-outdoor).
-/// @throws std::invalid_argument for an unknown name.
-std::vector<ExperimentConfig> standard_configs(const std::string& which);
+namespace centrist::pipeline {
 
 struct ExperimentParams {
   int splits = 5;                      ///< SPEC 5: 5 random splits
@@ -87,8 +68,4 @@ struct ExperimentResult {
 ExperimentResult run_experiment(const LoadedImages& images, const std::vector<ExperimentConfig>& configs,
                                 const ExperimentParams& params, Progress& progress = no_progress());
 
-/// Indoor (0) / outdoor (1) label of a 15-scene class name, -1 for
-/// `industrial` and unknown names.
-int indoor_outdoor_label(const std::string& class_name);
-
-}  // namespace centrist
+}  // namespace centrist::pipeline

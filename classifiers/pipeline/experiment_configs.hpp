@@ -1,0 +1,39 @@
+// The configurations of the paper's 15-scene table (Wu & Rehg, Table 2;
+// SPEC 6), each a name, a description, the training parameters and the
+// published rate, for `centrist experiment --configs`.
+//
+//   std::vector<ExperimentConfig> configs = standard_configs("bow,pact-sobel");
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "classifiers/pipeline/train_params.hpp"
+
+namespace centrist::pipeline {
+
+/// One row of the results table.
+struct ExperimentConfig {
+  std::string name;         ///< short id, e.g. "bow-hik"
+  std::string description;  ///< what it is, e.g. "BoW, HIK codebook K=200, HIK SVM"
+  TrainParams params;
+  /// Indoor/outdoor (SPEC 5): 15-scene without `industrial`, 5 indoor vs 9
+  /// outdoor classes on the same splits. The SVM is trained on the 14 scene
+  /// classes and each prediction is scored by its scene's group (better than
+  /// a two-class SVM in every trial: docs/pact-accuracy.md).
+  bool indoor_outdoor = false;
+  double paper_rate = 0.0;  ///< published mean per-class accuracy on 15-scene (%), 0 if none
+};
+
+/// The configurations of the paper's 15-scene table: `which` is "bow",
+/// "pact", "all", or a comma-separated list of names (bow-euclidean,
+/// bow-hik, pact-rbf, pact-linear, pact-1nn, pact-l0, pact-sobel,
+/// indoor-outdoor).
+/// @throws std::invalid_argument for an unknown name.
+std::vector<ExperimentConfig> standard_configs(const std::string& which);
+
+/// Indoor (0) / outdoor (1) label of a 15-scene class name, -1 for
+/// `industrial` and unknown names.
+int indoor_outdoor_label(const std::string& class_name);
+
+}  // namespace centrist::pipeline

@@ -1,0 +1,72 @@
+// The images of a dataset, decoded and described once, for every step of
+// `train` and every split and configuration of `experiment`.
+//
+//   LoadedImages images = load_images(data, load_options_for(params), dense, progress);
+//   for (const std::string& f : images.failures) warn(f);     // unreadable images, named
+//
+// Memory: the packed descriptors (~0.65 GB for 15-scene, twice that with
+// the mirror images), the gray images when PACT is used (~0.3 GB).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "classifiers/pipeline/train_params.hpp"
+#include "codebook/cache_packed_descriptors.hpp"
+#include "core/dataset.hpp"
+#include "core/dense_grid.hpp"
+#include "core/image.hpp"
+#include "core/progress.hpp"
+
+namespace centrist::pipeline {
+
+struct LoadOptions {
+  bool descriptors = true;  ///< dense CENTRIST (bag of words)
+  bool gray = false;        ///< the gray images (spatial PACT)
+  /// Also describe every image's left-right mirror image
+  /// (LoadedImages::mirrored_descriptors; with `descriptors` only), for
+  /// TrainParams::mirror_training with bag of words. Doubles the
+  /// descriptors' memory and describe time. On by default, as
+  /// mirror_training is.
+  bool mirrored = true;
+  /// Images smaller than this are unusable (reported, left out).
+  int min_side = core::kMinImageSide;
+};
+
+/// What `train` / `experiment` must load for `params` (one encoder), with
+/// the smallest usable image side of that encoder.
+LoadOptions load_options_for(const TrainParams& params);
+
+struct LoadedImages {
+  core::Dataset data;
+  /// usable[i]: image i of data.images was read (and described).
+  std::vector<bool> usable;
+  /// One line per unusable image: file and problem.
+  std::vector<std::string> failures;
+  core::DenseParams dense;
+  /// Descriptors of the usable images; packed_index[i] is image i's index
+  /// in `descriptors` (only valid when usable[i]).
+  codebook::PackedDescriptors descriptors;
+  std::vector<std::size_t> packed_index;
+  /// Descriptors of the mirror images (same packing as `descriptors`), when
+  /// loaded with LoadOptions::mirrored; empty otherwise.
+  codebook::PackedDescriptors mirrored_descriptors;
+  /// Gray images (empty Mat for unusable ones), when asked for.
+  std::vector<cv::Mat1b> gray;
+  std::size_t usable_count() const;
+  /// The usable subset of `indices`.
+  std::vector<std::size_t> usable_only(const std::vector<std::size_t>& indices) const;
+  /// packed_index of each of `images` (usable images only): their indices in `descriptors`.
+  std::vector<std::size_t> packed_rows(const std::vector<std::size_t>& images) const;
+};
+
+/// Loads and describes every image of `data` in parallel. Unreadable images
+/// are recorded in `failures`, not thrown.
+/// @throws InputError naming the class folder when a class has no usable image.
+LoadedImages load_images(const core::Dataset& data, const LoadOptions& options, const core::DenseParams& dense,
+                         Progress& progress = no_progress());
+
+}  // namespace centrist::pipeline

@@ -1,0 +1,76 @@
+#include "classifiers/pipeline/train_model.hpp"
+
+#include <chrono>
+#include <optional>
+
+#include "classifiers/metrics.hpp"
+#include "classifiers/pipeline/bow_features.hpp"
+#include "classifiers/pipeline/feature_rows.hpp"
+#include "classifiers/pipeline/pact_features.hpp"
+#include "core/clock.hpp"
+#include "core/random.hpp"
+
+namespace centrist::pipeline {
+
+Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& train_all, const TrainParams& params,
+                  ModelProvenance provenance, Progress& progress, classifiers::CvResult* cv) {
+  params.validate();
+  const std::vector<std::size_t> train = loaded.usable_only(train_all);
+  std::vector<int> labels;
+  labels.reserve(train.size());
+  for (std::size_t i : train) labels.push_back(loaded.data.images[i].label);
+  const int classes = static_cast<int>(loaded.data.class_names.size());
+  provenance.training_images = train.size();
+  provenance.skipped_images = train_all.size() - train.size();
+  provenance.seed = params.seed;
+  provenance.library_version = core::library_version();
+  provenance.created = core::utc_timestamp();
+
+  auto t = std::chrono::steady_clock::now();
+  RowMatrixXf X;
+  RowMatrixXf X_mirrored;  // rows in the order of X (with mirror_training)
+  std::optional<codebook::BowEncoder> bow;
+  core::SpatialPact pact;
+  if (params.encoder == EncoderKind::bow) {
+    codebook::CodebookTrainingParams cp = params.codebook;
+    cp.sample.seed = core::derive_seed(params.seed, 1);
+    cp.kmeans.seed = core::derive_seed(params.seed, 2);
+    cp.sample.dense = loaded.dense;
+    codebook::Codebook words = train_codebook_on(loaded, train, cp, progress);
+    provenance.stage_seconds["codebook"] = core::seconds_since(t);
+    t = std::chrono::steady_clock::now();
+    bow.emplace(words, params.bow, params.assign);
+    X = bow_features(*bow, loaded, train, progress);
+    if (params.mirror_training) X_mirrored = mirrored_bow_features(*bow, loaded, train, progress);
+  } else {
+    pact = train_pact_on(loaded, train, params.pact, progress);
+    provenance.stage_seconds["pca"] = core::seconds_since(t);
+    t = std::chrono::steady_clock::now();
+    X = pact_features(pact, loaded, train, progress);
+    if (params.mirror_training) X_mirrored = mirrored_pact_features(pact, loaded, train, progress);
+  }
+  provenance.stage_seconds["encode"] = core::seconds_since(t);
+  t = std::chrono::steady_clock::now();
+
+  // Cross-validation on the originals: with the mirror images in the folds,
+  // an image's mirror would sit on the other side of the split.
+  const classifiers::ClassifierParams cp = resolve_classifier_params(params, X, labels, classes, params.seed, cv, progress);
+  if (params.auto_C) {
+    provenance.stage_seconds["cross-validation"] = core::seconds_since(t);
+    t = std::chrono::steady_clock::now();
+  }
+  classifiers::AnyClassifier classifier =
+      params.mirror_training
+          ? classifiers::AnyClassifier::train(cp, stack_rows(X, X_mirrored), twice(labels), classes, progress)
+          : classifiers::AnyClassifier::train(cp, X, labels, classes, progress);
+  provenance.stage_seconds["classifier"] = core::seconds_since(t);
+  const std::vector<int> predicted = classifier.get().predict_all(X);
+  provenance.training_accuracy = classifiers::ConfusionMatrix(labels, predicted, classes).mean_per_class_accuracy();
+
+  if (params.encoder == EncoderKind::bow) {
+    return Model::bag_of_words(std::move(*bow), std::move(classifier), loaded.data.class_names, std::move(provenance));
+  }
+  return Model::spatial_pact(std::move(pact), std::move(classifier), loaded.data.class_names, std::move(provenance));
+}
+
+}  // namespace centrist::pipeline

@@ -1,0 +1,66 @@
+#include "classifiers/pipeline/train_params.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "core/random.hpp"
+
+namespace centrist::pipeline {
+
+std::string to_string(EncoderKind kind) { return kind == EncoderKind::bow ? "bow" : "pact"; }
+
+EncoderKind encoder_kind_from_string(std::string_view name) {
+  if (name == "bow") return EncoderKind::bow;
+  if (name == "pact") return EncoderKind::pact;
+  throw std::invalid_argument("encoder must be bow or pact, got '" + std::string(name) + "'");
+}
+
+classifiers::ClassifierParams default_classifier(EncoderKind encoder) {
+  if (encoder == EncoderKind::bow) return classifiers::default_params(classifiers::ClassifierKind::hik_svm);
+  // PACT: the paper's RBF SVM is LIBSVM's C-SVC, whose multi-class scheme is
+  // one-vs-one (Wu & Rehg's (C, gamma) = (8, 2^-7) were chosen with it), with
+  // probability output, as the paper recommends its (C, gamma) "for RBF
+  // kernels with probability output" (LIBSVM -b 1). Evidence for both in
+  // docs/pact-accuracy.md.
+  classifiers::KernelSvmParams svm;
+  svm.multiclass.strategy = classifiers::MulticlassStrategy::one_vs_one;
+  svm.probability = true;
+  return svm;
+}
+
+void TrainParams::validate() const {
+  codebook.validate();
+  bow.validate();
+  assign.validate();
+  pact.validate();
+  if (classifier) classifiers::validate(*classifier);
+  cv.validate();
+  if (auto_C && classifiers::kind_of(classifier_params()) == classifiers::ClassifierKind::nearest_neighbor) {
+    throw std::invalid_argument("TrainParams: automatic C with the nearest-neighbour classifier, which has no C");
+  }
+}
+
+classifiers::ClassifierParams TrainParams::classifier_params(std::size_t dimension) const {
+  classifiers::ClassifierParams p = classifier ? *classifier : default_classifier(encoder);
+  if (auto* svm = std::get_if<classifiers::KernelSvmParams>(&p);
+      svm && rbf_gamma_per_dimension && dimension > 0 && svm->kernel.kind == kernels::KernelKind::rbf) {
+    svm->kernel.gamma = 0x1p-7 * 1302.0 / static_cast<double>(dimension);
+  }
+  return p;
+}
+
+classifiers::ClassifierParams resolve_classifier_params(const TrainParams& params, const RowsRef& X,
+                                                        const std::vector<int>& labels, int num_classes,
+                                                        std::uint64_t seed, classifiers::CvResult* cv,
+                                                        Progress& progress) {
+  classifiers::ClassifierParams p = params.classifier_params(static_cast<std::size_t>(X.cols()));
+  if (!params.auto_C) return p;
+  classifiers::CvParams cvp = params.cv;
+  cvp.seed = core::derive_seed(seed, 3);
+  classifiers::CvResult r = classifiers::cross_validate(p, X, labels, num_classes, cvp, progress);
+  p = r.chosen;
+  if (cv) *cv = std::move(r);
+  return p;
+}
+
+}  // namespace centrist::pipeline

@@ -1,0 +1,80 @@
+// Everything `centrist train` (and each configuration of `centrist
+// experiment`) can be told, with the paper's defaults and our measured
+// choices where the paper leaves room, and how the classifier's parameters
+// follow from them.
+//
+//   TrainParams params;                       // bag of words, K = 200, HIK SVM
+//   params.encoder = EncoderKind::pact;       // spatial PACT, RBF SVM (8, 2^-7)
+//   params.validate();
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "classifiers/any_classifier.hpp"
+#include "classifiers/cross_validation.hpp"
+#include "classifiers/pipeline/encoder_kind.hpp"
+#include "codebook/bow_encoder.hpp"
+#include "codebook/train_codebook.hpp"
+#include "core/progress.hpp"
+#include "core/spatial_pact.hpp"
+#include "kernels/matrix.hpp"
+
+namespace centrist::pipeline {
+
+using kernels::RowMatrixXf;
+using kernels::RowsRef;
+
+struct TrainParams {
+  EncoderKind encoder = EncoderKind::bow;
+  codebook::CodebookTrainingParams codebook;  ///< 16x16 / 8 px patches, 1/4 sampled, K = 200
+  codebook::BowParams bow;                    ///< level 2 pyramid (31 blocks)
+  codebook::AssignOptions assign;             ///< exact nearest codeword
+  core::PactParams pact;                      ///< L = 2, 40 components
+  /// The classifier; unset: HIK SVM (one-vs-rest) for bag of words, RBF SVM
+  /// (8, 2^-7, one-vs-one as LIBSVM, the paper's tool) for PACT.
+  std::optional<classifiers::ClassifierParams> classifier;
+  std::uint64_t seed = 0;
+  /// Train the classifier on every training image and on its left-right
+  /// mirror image (scene categories do not change under a horizontal flip,
+  /// so this doubles the training set for free). The encoder (codebook
+  /// sample, PCA images) still sees the originals only, and cross-validation
+  /// (auto_C) runs on the originals so that an image and its mirror are
+  /// never on both sides of a fold. Not in the paper; the evidence is in
+  /// docs/experiments.md. Bag of words needs LoadOptions::mirrored.
+  bool mirror_training = true;
+  /// RBF only: scale gamma with the feature length, gamma = 2^-7 * 1302 / d.
+  /// The paper's 2^-7 was chosen for the 1302-dimensional L = 2 PACT vector;
+  /// on [-1, 1]-scaled features ||x - y||^2 grows with d, so the same gamma
+  /// is far too wide for L = 0 (42 dims) and too narrow with Sobel (2604)
+  /// (docs/pact.md). Off when --gamma is given.
+  bool rbf_gamma_per_dimension = true;
+  /// Choose the classifier's C (and, for the RBF SVM, gamma around the rule
+  /// above) by cross-validation on the training features before the final
+  /// training (classifiers/cross_validation.hpp; `--C auto`). Off: the fixed
+  /// defaults. The folds' seed is derived from `seed` (cv.seed is not used).
+  bool auto_C = false;
+  classifiers::CvParams cv;  ///< 5 folds, the classifier's default grid
+  /// @throws std::invalid_argument for invalid nested params, or auto_C with
+  ///         the nearest-neighbour classifier (no C).
+  void validate() const;
+  /// The classifier parameters for features of `dimension` values (0: as set).
+  classifiers::ClassifierParams classifier_params(std::size_t dimension = 0) const;
+};
+
+/// The default classifier of an encoder (see TrainParams::classifier).
+classifiers::ClassifierParams default_classifier(EncoderKind encoder);
+
+/// The classifier parameters for the training features X (labels 0..num_classes-1):
+/// params.classifier_params(X.cols()), then, when params.auto_C, the
+/// cross-validated choice with folds from derive_seed(seed, 3) (`cv`, when
+/// not null, receives the table). `seed`: the run's seed (params.seed for
+/// one model, the split's seed in an experiment).
+classifiers::ClassifierParams resolve_classifier_params(const TrainParams& params, const RowsRef& X,
+                                                        const std::vector<int>& labels, int num_classes,
+                                                        std::uint64_t seed, classifiers::CvResult* cv = nullptr,
+                                                        Progress& progress = no_progress());
+
+}  // namespace centrist::pipeline

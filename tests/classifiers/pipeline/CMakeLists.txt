@@ -1,0 +1,6 @@
+# The deployable Model, the training pipeline and the experiment protocol (centrist::pipeline).
+centrist_add_test_suite(centrist_pipeline_tests
+  model_test.cpp
+  pact_experiment_test.cpp
+  train_model_test.cpp
+  LIBS centrist::pipeline)

@@ -152,6 +152,11 @@ void Model::save(const std::filesystem::path& file, core::ArchiveFormat archive)
   core::save_object(file, kModelKind, *this, archive);
 }
 
+std::string Model::to_bytes(core::ArchiveFormat archive) const {
+  if (empty()) throw std::logic_error("Model::to_bytes: empty model");
+  return core::pack_model_file(kModelKind, archive, core::serialize_to_string(*this, archive));
+}
+
 Model Model::load(const std::filesystem::path& file) { return from_bytes(core::read_whole_file(file), file); }
 
 Model Model::from_bytes(const std::string& bytes, const std::filesystem::path& file) {

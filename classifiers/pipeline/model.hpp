@@ -90,6 +90,9 @@ class Model {
   /// Writes atomically (temporary file + rename).
   /// @throws std::logic_error for an empty model; InputError when the file cannot be written.
   void save(const std::filesystem::path& file, core::ArchiveFormat archive = core::ArchiveFormat::binary) const;
+  /// The bytes save() would write (for pickling, network transfer); from_bytes reads them back.
+  /// @throws std::logic_error for an empty model.
+  std::string to_bytes(core::ArchiveFormat archive = core::ArchiveFormat::binary) const;
 
   bool empty() const noexcept { return class_names_.empty(); }
   EncoderKind encoder() const noexcept { return encoder_; }

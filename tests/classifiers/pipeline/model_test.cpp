@@ -147,6 +147,16 @@ TEST_P(ModelRoundTrip, SaveLoadSaveGivesIdenticalBytesAndScores) {
   }
 }
 
+TEST_P(ModelRoundTrip, BytesInMemoryAreTheFileBytes) {
+  const Model& m = model();
+  m.save(file("-bytes.cnt"));
+  const std::string bytes = m.to_bytes();
+  EXPECT_EQ(bytes, core::read_whole_file(file("-bytes.cnt")));
+  const Model back = Model::from_bytes(bytes, "in-memory");
+  for (const cv::Mat& image : fixture().probe_images) EXPECT_EQ(back.predict(image).scores, m.predict(image).scores);
+  EXPECT_THROW((void)Model().to_bytes(), std::logic_error);
+}
+
 TEST_P(ModelRoundTrip, TextAndXmlArchivesRoundTripExactly) {
   const Model& m = model();
   m.save(file("-ref.cnt"));

@@ -287,6 +287,11 @@ Codebook Codebook::hik(const PatchParams& params, const PatchSet& patches, const
   return cb;
 }
 
+void Codebook::set_resolution(const core::WorkingResolution& resolution) {
+  resolution.validate();
+  resolution_ = resolution;
+}
+
 void Codebook::set_dense_params(const core::DenseParams& params) {
   params.validate();
   dense_params_ = params;
@@ -446,7 +451,7 @@ void Codebook::save(const std::filesystem::path& file, core::ArchiveFormat forma
 Codebook Codebook::load(const std::filesystem::path& file) { return core::load_object<Codebook>(file, "codebook"); }
 
 template <class Archive>
-void Codebook::serialize(Archive& ar, unsigned int /*version*/) {
+void Codebook::serialize(Archive& ar, unsigned int version) {
   using boost::serialization::make_nvp;
   std::string kernel = to_string(kernel_);
   std::string normalization = to_string(patch_params_.normalization);
@@ -470,7 +475,9 @@ void Codebook::serialize(Archive& ar, unsigned int /*version*/) {
   ar& make_nvp("hik_bins", hik_bins_);
   ar& make_nvp("hik_values", hik_values_);
   ar& make_nvp("hik_counts", hik_counts_);
+  if (version >= 1) ar& make_nvp("working_resolution", resolution_.side);
   if constexpr (Archive::is_loading::value) {
+    resolution_.validate();
     kernel_ = codebook_kernel_from_string(kernel);
     patch_params_.normalization = patch_normalization_from_string(normalization);
     patch_params_.validate();

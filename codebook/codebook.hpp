@@ -50,6 +50,7 @@
 #include "codebook/patch_set.hpp"
 #include "core/dense_grid.hpp"
 #include "core/model_file.hpp"
+#include "core/working_resolution.hpp"
 
 namespace centrist::codebook {
 
@@ -129,6 +130,12 @@ class Codebook {
   /// the same); default DenseParams unless set_dense_params was called.
   const core::DenseParams& dense_params() const noexcept { return dense_params_; }
   void set_dense_params(const core::DenseParams& params);
+  /// The working resolution its training images were described at (images
+  /// to encode or map with it are brought to the same); native unless set,
+  /// and for files of version 0.
+  const core::WorkingResolution& resolution() const noexcept { return resolution_; }
+  /// @throws std::invalid_argument for an invalid resolution.
+  void set_resolution(const core::WorkingResolution& resolution);
   const TrainingInfo& training_info() const noexcept { return info_; }
   void set_training_info(const TrainingInfo& info) { info_ = info; }
 
@@ -188,6 +195,7 @@ class Codebook {
   CodebookKernel kernel_ = CodebookKernel::euclidean;
   PatchParams patch_params_;
   core::DenseParams dense_params_;
+  core::WorkingResolution resolution_;
   TrainingInfo info_;
   int k_ = 0;
   std::vector<float> centres_;            // K x 256
@@ -206,4 +214,5 @@ class Codebook {
 
 }  // namespace centrist::codebook
 
-BOOST_CLASS_VERSION(centrist::codebook::Codebook, 0)
+// 1: the working resolution.
+BOOST_CLASS_VERSION(centrist::codebook::Codebook, 1)

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -12,7 +13,6 @@
 #include <tbb/parallel_for.h>
 
 #include "core/atomic_file.hpp"
-#include "core/census_transform.hpp"
 #include "core/errors.hpp"
 #include "core/image.hpp"
 
@@ -91,7 +91,8 @@ bool read_file(const fs::path& file, std::string& bytes) {
 std::string DescriptorKey::to_string() const {
   std::ostringstream s;
   s << "path=" << path << "\nsize=" << file_size << "\nmtime_ns=" << mtime_ns << "\npatch=" << params.patch_size
-    << "\nstep=" << params.step << "\ndescriptor_version=" << descriptor_version << "\n";
+    << "\nstep=" << params.step << "\nworking_resolution=" << resolution.side
+    << "\ndescriptor_version=" << descriptor_version << "\n";
   return std::move(s).str();
 }
 
@@ -104,7 +105,8 @@ std::uint64_t DescriptorKey::hash() const {
   return h;
 }
 
-DescriptorKey descriptor_key(const fs::path& file, const core::DenseParams& params) {
+DescriptorKey descriptor_key(const fs::path& file, const core::DenseParams& params,
+                             const core::WorkingResolution& resolution) {
   std::error_code ec;
   const fs::path absolute = fs::absolute(file, ec).lexically_normal();
   if (ec) throw InputError(file, "cannot resolve path (" + ec.message() + ")");
@@ -119,6 +121,7 @@ DescriptorKey descriptor_key(const fs::path& file, const core::DenseParams& para
   if (ec) throw InputError(file, "cannot read modification time (" + ec.message() + ")");
   key.mtime_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(mtime.time_since_epoch()).count();
   key.params = params;
+  key.resolution = resolution;
   return key;
 }
 
@@ -201,77 +204,83 @@ fs::path DescriptorCache::file_for(const DescriptorKey& key) const {
   return directory_ / name;
 }
 
-DescribedSet DescriptorCache::describe(const std::vector<fs::path>& files, const core::DenseParams& params,
-                                       Progress& progress) {
-  params.validate();
-  const std::size_t n = files.size();
-  std::vector<std::shared_ptr<const PackedDescriptors>> found(n);
-  std::vector<std::string> errors(n);
-  std::vector<DescriptorKey> keys(n);
-  std::vector<char> have_key(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    try {
-      keys[i] = descriptor_key(files[i], params);
-      have_key[i] = 1;
-    } catch (const InputError& e) {
-      errors[i] = e.what();
-    }
-  }
-  std::vector<std::size_t> misses;
+// One describe() call's bookkeeping, per input file.
+struct DescriptorCache::Lookup {
+  std::vector<DescriptorKey> keys;
+  std::vector<std::shared_ptr<const PackedDescriptors>> found;
+  std::vector<std::optional<core::ImageFailure>> failed;
+  std::vector<std::size_t> misses;  // files with a key but no memory entry
+  std::vector<char> from_disk, written;
   std::size_t memory_hits = 0;
-  {
-    std::lock_guard lock(mutex_);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!have_key[i]) continue;
-      const auto it = memory_.find(keys[i]);
-      if (it != memory_.end()) {
-        found[i] = it->second;
-        ++memory_hits;
-      } else {
-        misses.push_back(i);
+  explicit Lookup(std::size_t n) : keys(n), found(n), failed(n), from_disk(n, 0), written(n, 0) {}
+};
+
+namespace {
+
+bool read_cache_file(const fs::path& file, const DescriptorKey& key, std::shared_ptr<const PackedDescriptors>& out) {
+  std::string bytes;
+  if (file.empty() || !read_file(file, bytes)) return false;
+  out = decode_cache_entry(bytes, key);
+  return out != nullptr;
+}
+
+}  // namespace
+
+DescribedSet DescriptorCache::describe(const std::vector<fs::path>& files, const core::ImageParams& image,
+                                       const core::DenseParams& params, Progress& progress) {
+  params.validate();
+  image.validate();
+  Lookup look(files.size());
+  // Keys first: a file that cannot even be examined is a failure like an unreadable one.
+  const std::vector<core::ImageFailure> unkeyed = core::for_each_input(files.size(), "examining images", [&](std::size_t i) {
+    look.keys[i] = descriptor_key(files[i], params, image.resolution);
+  });
+  for (const auto& f : unkeyed) look.failed[f.index] = f;
+  find_in_memory(look);
+  const std::vector<core::ImageFailure> unreadable = core::for_each_input(look.misses.size(), "describing images", [&](std::size_t m) {
+    const std::size_t i = look.misses[m];
+    const fs::path cache_file = directory_.empty() ? fs::path() : file_for(look.keys[i]);
+    if (read_cache_file(cache_file, look.keys[i], look.found[i])) {
+      look.from_disk[i] = 1;
+      return;
+    }
+    auto packed = std::make_shared<PackedDescriptors>();
+    packed->append(core::dense_centrist(core::read_image(files[i], image), params));
+    look.found[i] = packed;
+    if (!cache_file.empty()) {
+      try {
+        core::write_file_atomically(cache_file, encode_cache_entry(look.keys[i], *packed));
+        look.written[i] = 1;
+      } catch (const InputError&) {
+        // A read-only or full cache folder only costs speed.
       }
+    }
+  }, progress);
+  for (core::ImageFailure f : unreadable) {
+    f.index = look.misses[f.index];
+    look.failed[f.index] = std::move(f);
+  }
+  return assemble(look);
+}
+
+void DescriptorCache::find_in_memory(Lookup& look) const {
+  std::lock_guard lock(mutex_);
+  for (std::size_t i = 0; i < look.keys.size(); ++i) {
+    if (look.failed[i]) continue;
+    const auto it = memory_.find(look.keys[i]);
+    if (it != memory_.end()) {
+      look.found[i] = it->second;
+      ++look.memory_hits;
+    } else {
+      look.misses.push_back(i);
     }
   }
+}
 
-  ProgressTask task(progress, "describing images", n);
-  task.advance(n - misses.size());
-  std::vector<char> from_disk(n, 0), written(n, 0);
-  const int min_side = params.patch_size + 2 * core::kCensusBorder;
-  tbb::parallel_for(std::size_t{0}, misses.size(), [&](std::size_t m) {
-    const std::size_t i = misses[m];
-    const fs::path cache_file = directory_.empty() ? fs::path() : file_for(keys[i]);
-    if (!cache_file.empty()) {
-      std::string bytes;
-      if (read_file(cache_file, bytes)) {
-        if (auto entry = decode_cache_entry(bytes, keys[i])) {
-          found[i] = std::move(entry);
-          from_disk[i] = 1;
-        }
-      }
-    }
-    if (!found[i]) {
-      try {
-        auto packed = std::make_shared<PackedDescriptors>();
-        packed->append(core::dense_centrist(core::load_gray(files[i], min_side), params));
-        found[i] = packed;
-        if (!cache_file.empty()) {
-          try {
-            core::write_file_atomically(cache_file, encode_cache_entry(keys[i], *packed));
-            written[i] = 1;
-          } catch (const InputError&) {
-            // A read-only or full cache folder only costs speed.
-          }
-        }
-      } catch (const InputError& e) {
-        errors[i] = e.what();
-      }
-    }
-    task.advance();
-  });
-
+DescribedSet DescriptorCache::assemble(Lookup& look) {
   DescribedSet set;
   std::size_t patches = 0, entries = 0, images = 0;
-  for (const auto& p : found) {
+  for (const auto& p : look.found) {
     if (!p) continue;
     ++images;
     patches += p->patch_count();
@@ -280,24 +289,24 @@ DescribedSet DescriptorCache::describe(const std::vector<fs::path>& files, const
   set.descriptors.reserve(images, patches, entries);
   set.file_index.reserve(images);
   CacheStats delta;
-  delta.memory_hits = memory_hits;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (found[i]) {
-      set.descriptors.append(*found[i]);
+  delta.memory_hits = look.memory_hits;
+  for (std::size_t i = 0; i < look.found.size(); ++i) {
+    if (look.found[i]) {
+      set.descriptors.append(*look.found[i]);
       set.file_index.push_back(i);
     } else {
-      set.failures.push_back({i, std::move(errors[i])});
+      set.failures.push_back(std::move(*look.failed[i]));
       ++delta.failures;
     }
-    delta.disk_hits += static_cast<std::size_t>(from_disk[i]);
-    delta.disk_writes += static_cast<std::size_t>(written[i]);
+    delta.disk_hits += static_cast<std::size_t>(look.from_disk[i]);
+    delta.disk_writes += static_cast<std::size_t>(look.written[i]);
   }
-  for (const std::size_t m : misses) delta.computed += (found[m] && !from_disk[m]) ? 1 : 0;
+  for (const std::size_t m : look.misses) delta.computed += (look.found[m] && !look.from_disk[m]) ? 1 : 0;
 
   std::lock_guard lock(mutex_);
   if (keep_in_memory_) {
-    for (std::size_t m : misses) {
-      if (found[m]) memory_.emplace(keys[m], found[m]);
+    for (std::size_t m : look.misses) {
+      if (look.found[m]) memory_.emplace(look.keys[m], look.found[m]);
     }
   }
   stats_.memory_hits += delta.memory_hits;

@@ -34,7 +34,7 @@
 #include <vector>
 
 #include "codebook/cache_packed_descriptors.hpp"
-#include "core/describe.hpp"
+#include "core/image_input.hpp"
 #include "core/dense_grid.hpp"
 #include "core/progress.hpp"
 
@@ -43,13 +43,14 @@ namespace centrist::codebook {
 /// Version of the descriptor definition (core/dense_grid.hpp). Bump it when
 /// the descriptors computed for the same image and parameters change, so
 /// that old cache files are recomputed.
-inline constexpr std::uint32_t kDescriptorVersion = 1;
+inline constexpr std::uint32_t kDescriptorVersion = 2;
 
 struct DescriptorKey {
   std::string path;             ///< absolute, lexically normal
   std::uintmax_t file_size = 0;
   std::int64_t mtime_ns = 0;    ///< last write time, ns since the file clock's epoch
   core::DenseParams params;
+  core::WorkingResolution resolution;  ///< the images are described at it
   std::uint32_t descriptor_version = kDescriptorVersion;
 
   bool operator==(const DescriptorKey&) const = default;
@@ -61,7 +62,8 @@ struct DescriptorKey {
 
 /// Key of an image file now.
 /// @throws InputError naming the file when it does not exist or cannot be examined.
-DescriptorKey descriptor_key(const std::filesystem::path& file, const core::DenseParams& params);
+DescriptorKey descriptor_key(const std::filesystem::path& file, const core::DenseParams& params,
+                             const core::WorkingResolution& resolution = {});
 
 struct DescribedSet {
   PackedDescriptors descriptors;            ///< one image per file that could be described, input order
@@ -88,14 +90,14 @@ class DescriptorCache {
   /// @throws InputError naming the folder when it cannot be created.
   explicit DescriptorCache(std::filesystem::path directory, bool keep_in_memory = true);
 
-  /// Descriptors of `files` (loaded as gray with core::load_gray, described
-  /// with core::dense_centrist). Images that cannot be read are reported in
+  /// Descriptors of `files` (read with core::read_image at `image`'s
+  /// working resolution, described with core::dense_centrist). Images that cannot be read are reported in
   /// `failures`, not thrown; Cancelled from `progress` propagates. A cache
   /// file that cannot be written is not an error (the result is complete
   /// anyway); it is counted as no disk write.
   /// @throws std::invalid_argument for invalid params.
-  DescribedSet describe(const std::vector<std::filesystem::path>& files, const core::DenseParams& params,
-                        Progress& progress = no_progress());
+  DescribedSet describe(const std::vector<std::filesystem::path>& files, const core::ImageParams& image,
+                        const core::DenseParams& params, Progress& progress = no_progress());
 
   const std::filesystem::path& directory() const noexcept { return directory_; }
   /// Counters since construction (or reset_stats).
@@ -108,6 +110,9 @@ class DescriptorCache {
   std::filesystem::path file_for(const DescriptorKey& key) const;
 
  private:
+  struct Lookup;  // one describe() call's bookkeeping (descriptor_cache.cpp)
+  void find_in_memory(Lookup& look) const;
+  DescribedSet assemble(Lookup& look);
   struct KeyHash {
     std::size_t operator()(const DescriptorKey& k) const noexcept { return static_cast<std::size_t>(k.hash()); }
   };

@@ -59,38 +59,34 @@ PatchSet concatenate_patch_sets(std::vector<PatchSet>& parts) {
 }
 
 PatchSet sample_patches(const std::vector<std::filesystem::path>& files, const PatchSampleParams& params,
-                        Progress& progress) {
+                        const core::WorkingResolution& resolution, Progress& progress,
+                        std::vector<core::ImageFailure>* failures) {
   params.validate();
   std::vector<PatchSet> per_image(files.size());
-  std::vector<std::exception_ptr> errors(files.size());
-  const int min_side = params.dense.patch_size + 2;
-  {
-    ProgressTask task(progress, "describing images", files.size());
-    tbb::parallel_for(std::size_t{0}, files.size(), [&](std::size_t f) {
-      try {
-        const core::DenseDescriptors d = core::dense_centrist(core::load_gray(files[f], min_side), params.dense);
-        per_image[f] = sample_image_patches(d, params, f);
-      } catch (const InputError&) {
-        errors[f] = std::current_exception();
-      }
-      task.advance();
-    });
-  }
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);  // the first unreadable file, whatever the threads did
+  const core::ImageParams image{resolution, core::min_image_side(params.dense)};
+  std::vector<core::ImageFailure> failed =
+      core::for_each_image(files, image, "describing images", [&](std::size_t f, const cv::Mat1b& gray) {
+        per_image[f] = sample_image_patches(core::dense_centrist(gray, params.dense), params, f);
+      }, progress);
+  if (!failed.empty() && failures == nullptr) throw InputError(files[failed.front().index], failed.front().problem);
+  if (failures) *failures = std::move(failed);
   return concatenate_patch_sets(per_image);
 }
 
 KMeansResult train_codebook(const std::vector<std::filesystem::path>& files, const CodebookTrainingParams& params,
-                            Progress& progress) {
+                            const core::ResolutionChoice& resolution, Progress& progress,
+                            std::vector<core::ImageFailure>* failures) {
   params.validate();
-  const PatchSet patches = sample_patches(files, params.sample, progress);
+  resolution.validate();
+  const core::WorkingResolution working = resolution.resolve(files);
+  const PatchSet patches = sample_patches(files, params.sample, working, progress, failures);
   if (patches.size() < static_cast<std::size_t>(params.kmeans.k))
     throw std::invalid_argument("train_codebook: the images gave " + std::to_string(patches.size()) +
                                 " usable patches, fewer than the " + std::to_string(params.kmeans.k) +
                                 " codewords asked for");
   KMeansResult r = kmeans(patches, params.kmeans, params.sample.patch, progress);
   r.codebook.set_dense_params(params.sample.dense);
+  r.codebook.set_resolution(working);
   return r;
 }
 

@@ -22,6 +22,7 @@
 #include "codebook/kmeans.hpp"
 #include "codebook/patch_set.hpp"
 #include "core/dense_grid.hpp"
+#include "core/image_input.hpp"
 #include "core/progress.hpp"
 
 namespace centrist::codebook {
@@ -50,16 +51,21 @@ PatchSet sample_image_patches(const core::DenseDescriptors& d, const PatchSample
 /// The patch sets one after another (the parts are emptied).
 PatchSet concatenate_patch_sets(std::vector<PatchSet>& parts);
 
-/// Describes `files` and returns the sampled, preprocessed patches (in file
-/// order). @throws InputError naming the first file that cannot be read.
+/// Reads `files` at the working resolution `resolution` (core::read_image)
+/// and returns the sampled, preprocessed patches (in file order).
+/// @param failures receives the files that cannot be used (ascending); when
+///        null, the first of them is thrown as an InputError instead.
 PatchSet sample_patches(const std::vector<std::filesystem::path>& files, const PatchSampleParams& params,
-                        Progress& progress = no_progress());
+                        const core::WorkingResolution& resolution = {}, Progress& progress = no_progress(),
+                        std::vector<core::ImageFailure>* failures = nullptr);
 
-/// sample_patches then kmeans; the codebook records the dense grid and the
-/// preprocessing used.
-/// @throws InputError for unreadable images; std::invalid_argument when the
-///         images give fewer patches than clusters.
+/// sample_patches at resolution.resolve(files), then kmeans; the codebook
+/// records the working resolution, the dense grid and the preprocessing.
+/// @throws InputError for unreadable images (unless `failures` collects
+///         them); std::invalid_argument when the images give fewer patches
+///         than clusters.
 KMeansResult train_codebook(const std::vector<std::filesystem::path>& files, const CodebookTrainingParams& params,
-                            Progress& progress = no_progress());
+                            const core::ResolutionChoice& resolution = {}, Progress& progress = no_progress(),
+                            std::vector<core::ImageFailure>* failures = nullptr);
 
 }  // namespace centrist::codebook

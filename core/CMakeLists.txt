@@ -9,11 +9,13 @@ add_library(centrist_core
   dense_grid.cpp
   describe.cpp
   image.cpp
+  image_input.cpp
   memory.cpp
   model_file.cpp
   peak_memory.cpp
   progress.cpp
   spatial_pyramid.cpp
+  working_resolution.cpp
 )
 add_library(centrist::core ALIAS centrist_core)
 target_include_directories(centrist_core PUBLIC

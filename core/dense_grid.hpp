@@ -29,6 +29,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/census_transform.hpp"
 #include "core/centrist.hpp"
 
 namespace centrist::core {
@@ -54,6 +55,9 @@ struct DenseDescriptors {
   std::size_t count() const noexcept { return centres.size(); }
   const std::uint16_t* row(std::size_t i) const noexcept { return histograms.data() + i * kCentristBins; }
 };
+
+/// Smallest image side with one patch: the patch plus the census border on each side.
+inline int min_image_side(const DenseParams& params) noexcept { return params.patch_size + 2 * kCensusBorder; }
 
 /// Number of patch positions along a side of `image_side` pixels (0 when
 /// the image is too small for one patch).

@@ -13,11 +13,14 @@ namespace centrist {
 class InputError : public std::runtime_error {
  public:
   InputError(const std::filesystem::path& file, const std::string& problem)
-      : std::runtime_error(file.string() + ": " + problem), file_(file) {}
+      : std::runtime_error(file.string() + ": " + problem), file_(file), problem_(problem) {}
   const std::filesystem::path& file() const noexcept { return file_; }
+  /// The message without the file name.
+  const std::string& problem() const noexcept { return problem_; }
 
  private:
   std::filesystem::path file_;
+  std::string problem_;
 };
 
 /// A model/codebook file that is truncated, corrupt, of another kind or

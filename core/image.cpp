@@ -1,5 +1,6 @@
 #include "core/image.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -57,45 +58,79 @@ bool is_truncated_jpeg(const std::vector<unsigned char>& b) {
   return sos && (!eoi || last_eoi < last_sos);
 }
 
-}  // namespace
-
-cv::Mat1b decode_gray(const std::vector<unsigned char>& bytes, const std::filesystem::path& name,
-                      int min_side) {
-  if (bytes.empty()) throw InputError(name, "empty file (0 bytes)");
-  if (is_truncated_jpeg(bytes))
-    throw InputError(name, "truncated JPEG (" + std::to_string(bytes.size()) + " bytes, no end-of-image marker)");
-  cv::Mat decoded;
-  try {
-    // IMREAD_UNCHANGED keeps 16-bit and alpha so that to_gray8 converts them
-    // the same way for every format.
-    decoded = cv::imdecode(bytes, cv::IMREAD_UNCHANGED | cv::IMREAD_IGNORE_ORIENTATION);
-  } catch (const cv::Exception& e) {
-    throw InputError(name, std::string("cannot decode image (") + e.what() + ")");
+// Size from a JPEG's start-of-frame marker (any SOFn but DHT, JPG, DAC) or
+// a PNG's IHDR chunk; {0, 0} when the header does not say.
+cv::Size header_size(const std::vector<unsigned char>& b) {
+  const auto be16 = [&](std::size_t i) { return (b[i] << 8) | b[i + 1]; };
+  const auto be32 = [&](std::size_t i) { return static_cast<int>((be16(i) << 16) | be16(i + 2)); };
+  static const unsigned char png[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  if (b.size() >= 24 && std::equal(std::begin(png), std::end(png), b.begin()) && b[12] == 'I' && b[15] == 'R') {
+    return {be32(16), be32(20)};
   }
-  if (decoded.empty()) throw InputError(name, "not a decodable image (unknown format or truncated data)");
-  cv::Mat1b gray;
-  try {
-    gray = to_gray8(decoded);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(name, e.what());
+  if (b.size() < 4 || b[0] != 0xFF || b[1] != 0xD8) return {};
+  for (std::size_t i = 2; i + 9 < b.size();) {
+    if (b[i] != 0xFF) return {};
+    const int marker = b[i + 1];
+    if (marker == 0xFF) { ++i; continue; }  // fill byte
+    const bool frame = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
+    if (frame) return {be16(i + 7), be16(i + 5)};
+    if (marker == 0xD9 || marker == 0xDA) return {};  // end of image or scan data before a frame
+    i += 2 + static_cast<std::size_t>(be16(i + 2));
   }
-  if (gray.cols < min_side || gray.rows < min_side) {
-    throw InputError(name, "image is " + std::to_string(gray.cols) + "x" + std::to_string(gray.rows) +
-                               ", smaller than the minimum " + std::to_string(min_side) + "x" +
-                               std::to_string(min_side) + " (one patch plus the census border)");
-  }
-  return gray;
+  return {};
 }
 
-cv::Mat1b load_gray(const std::filesystem::path& file, int min_side) {
+std::vector<unsigned char> read_file_bytes(const std::filesystem::path& file, std::size_t limit) {
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) throw InputError(file, "no such file");
   if (std::filesystem::is_directory(file, ec)) throw InputError(file, "is a directory, not an image");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file, "cannot open for reading (permission denied?)");
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<unsigned char> bytes;
+  if (limit == 0) {
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  } else {
+    bytes.resize(limit);
+    in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(limit));
+    bytes.resize(static_cast<std::size_t>(in.gcount()));
+  }
   if (in.bad()) throw InputError(file, "read error");
-  return decode_gray(bytes, file, min_side);
+  return bytes;
+}
+
+}  // namespace
+
+cv::Size read_image_size(const std::filesystem::path& file) {
+  // JPEG headers (EXIF with a thumbnail, ICC profiles) stay well below 256 KB.
+  const cv::Size s = header_size(read_file_bytes(file, std::size_t{256} << 10));
+  if (s.width > 0 && s.height > 0) return s;
+  return load_gray(file).size();
+}
+
+cv::Mat1b decode_gray(const std::vector<unsigned char>& bytes, const std::filesystem::path& name) {
+  if (bytes.empty()) throw InputError(name, "empty file (0 bytes)");
+  if (is_truncated_jpeg(bytes))
+    throw InputError(name, "truncated JPEG (" + std::to_string(bytes.size()) + " bytes, no end-of-image marker)");
+  cv::Mat decoded;
+  try {
+    // ANYDEPTH | ANYCOLOR keeps 16-bit and colour so that to_gray8 converts
+    // them the same way for every format, and (unlike IMREAD_UNCHANGED, which
+    // also keeps alpha) lets OpenCV apply the EXIF orientation. Alpha only
+    // ever mattered as a channel to drop.
+    decoded = cv::imdecode(bytes, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+  } catch (const cv::Exception& e) {
+    throw InputError(name, std::string("cannot decode image (") + e.what() + ")");
+  }
+  if (decoded.empty()) throw InputError(name, "not a decodable image (unknown format or truncated data)");
+  try {
+    return to_gray8(decoded);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(name, e.what());
+  }
+}
+
+cv::Mat1b load_gray(const std::filesystem::path& file) {
+  return decode_gray(read_file_bytes(file, 0), file);
 }
 
 }  // namespace centrist::core

@@ -4,8 +4,26 @@
 
 #include <tbb/info.h>
 
+#include "core/image_input.hpp"
+
 namespace centrist::tools {
 namespace fs = std::filesystem;
+
+void add_image_size_option(CLI::App& c, std::string& value) {
+  c.add_option("--image-size", value,
+               "working resolution: every image is resized so that sqrt(width x height) is this many pixels "
+               "before it is described, here and wherever the model is used; auto: the median of the training "
+               "images; native: no resizing")
+      ->check([](const std::string& v) {
+        try {
+          (void)core::ResolutionChoice::parse(v);
+          return std::string();
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+      })
+      ->capture_default_str();
+}
 
 void add_common_options(CLI::App& command, CommonOptions& options) {
   command.add_option("--threads", options.threads, "worker threads (0: all cores); results do not depend on it")

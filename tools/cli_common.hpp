@@ -20,6 +20,10 @@ struct CommonOptions {
 /// Adds --threads and --quiet to a subcommand.
 void add_common_options(CLI::App& command, CommonOptions& options);
 
+/// Adds `--image-size auto|native|N` (the working resolution of
+/// core/working_resolution.hpp: auto, the training images' median), bound to `value`.
+void add_image_size_option(CLI::App& command, std::string& value);
+
 /// Limits TBB to the requested number of threads for the scope's lifetime.
 class ThreadLimit {
  public:

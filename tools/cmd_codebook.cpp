@@ -22,6 +22,7 @@ struct CodebookOptions {
   std::string archive = "binary";
   std::size_t train_per_class = 0;
   codebook::CodebookTrainingParams params;
+  std::string image_size = "auto";
   CommonOptions common;
 };
 
@@ -50,14 +51,18 @@ int run_codebook(CodebookOptions& o) {
                  files.size(), root.string().c_str(), p.sample.dense.patch_size, p.sample.dense.patch_size,
                  p.sample.dense.step, p.sample.fraction, p.kmeans.k, o.kernel.c_str());
   const auto start = std::chrono::steady_clock::now();
-  const codebook::KMeansResult r = codebook::train_codebook(files, p, progress);
+  std::vector<core::ImageFailure> failures;
+  const codebook::KMeansResult r =
+      codebook::train_codebook(files, p, core::ResolutionChoice::parse(o.image_size), progress, &failures);
+  // Skipped images are warnings: printed even with --quiet, and exit code 3.
+  for (const auto& f : failures) std::fprintf(stderr, "centrist: skipped %s\n", f.message.c_str());
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.codebook.save(o.out, archive);
   if (!o.common.quiet)
     std::fprintf(stderr, "codebook: %zu patches, %d iterations%s, objective %.6g, %.2f s; wrote %s\n",
                  static_cast<std::size_t>(r.codebook.training_info().patches), r.iterations(),
                  r.converged ? "" : " (cap reached)", r.objective(), seconds, o.out.c_str());
-  return 0;
+  return failures.empty() ? 0 : 3;
 }
 
 }  // namespace
@@ -90,6 +95,7 @@ void add_codebook_command(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--archive", o->archive, "file encoding: binary, text or xml (for inspection)")
       ->capture_default_str()->check(CLI::IsMember({"binary", "text", "xml"}));
+  add_image_size_option(*cmd, o->image_size);
   add_common_options(*cmd, o->common);
   cmd->callback([o] {
     const int code = run_codebook(*o);

@@ -21,6 +21,7 @@ struct DescribeOptions {
   core::DenseParams dense;
   std::size_t limit = 0;
   std::string format = "table";
+  std::string image_size = "auto";
   CommonOptions common;
 };
 
@@ -41,7 +42,8 @@ int run_describe(const DescribeOptions& o) {
     }
   }
   const auto start = std::chrono::steady_clock::now();
-  const core::BatchDescriptors batch = core::describe_files(files, o.dense, progress);
+  const core::ImageParams image{core::ResolutionChoice::parse(o.image_size).resolve(files), core::min_image_side(o.dense)};
+  const core::BatchDescriptors batch = core::describe_files(files, image, o.dense, progress);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   // Statistics per class: images, patches, mean size, share of nearly
@@ -116,6 +118,7 @@ void add_describe_command(CLI::App& app) {
   cmd->add_option("--step", options->dense.step, "grid step in pixels")->capture_default_str()->check(CLI::Range(1, 1024));
   cmd->add_option("--limit", options->limit, "at most this many images per class (0: all)")->capture_default_str();
   cmd->add_option("--format", options->format, "table or json")->check(CLI::IsMember({"table", "json"}))->capture_default_str();
+  add_image_size_option(*cmd, options->image_size);
   add_common_options(*cmd, options->common);
   cmd->callback([options] {
     const int code = run_describe(*options);

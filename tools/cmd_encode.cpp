@@ -59,7 +59,8 @@ int run_encode(EncodeOptions o) {
 
   const auto start = std::chrono::steady_clock::now();
   codebook::DescriptorCache cache = o.cache.empty() ? codebook::DescriptorCache() : codebook::DescriptorCache(o.cache, false);
-  const codebook::DescribedSet described = cache.describe(files, book.dense_params(), progress);
+  const core::ImageParams image{book.resolution(), core::min_image_side(book.dense_params())};
+  const codebook::DescribedSet described = cache.describe(files, image, book.dense_params(), progress);
   codebook::FeatureTable table;
   table.features = encoder.encode_all(described.descriptors, progress);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -43,12 +43,14 @@ struct ExperimentOptions {
   std::string svm_probability;  // --svm-probability on|off: the kernel SVM configurations
   double kmeans_tolerance = -1;  // < 0: the library default
   bool mirror = true;            // --no-mirror: train on the originals only
+  std::string image_size = "auto";
   CommonOptions common;
 };
 
 void apply_overrides(const ExperimentOptions& o, std::vector<ExperimentConfig>& configs) {
   for (auto& c : configs) apply_svm_probability(c.params, o.svm_probability, false);
   for (auto& c : configs) c.params.mirror_training = o.mirror;
+  for (auto& c : configs) c.params.resolution = core::ResolutionChoice::parse(o.image_size);
   for (auto& c : configs) {
     if (c.params.encoder != EncoderKind::bow) continue;
     auto& p = c.params;
@@ -107,11 +109,11 @@ std::string percent(double v) {
 }
 
 nlohmann::json report_json(const ExperimentResult& r, const ExperimentOptions& o, const fs::path& root,
-                           const LoadedImages& images, double total_seconds) {
+                           std::size_t images, double total_seconds) {
   nlohmann::json j;
   j["data"] = root.string();
-  j["images"] = images.data.images.size();
-  j["unusable_images"] = images.failures;
+  j["images"] = images;
+  j["unusable_images"] = r.failures;
   j["splits"] = r.params.splits;
   j["train_per_class"] = r.params.train_per_class;
   j["seed"] = r.params.seed;
@@ -147,6 +149,7 @@ nlohmann::json report_json(const ExperimentResult& r, const ExperimentOptions& o
       cj["settings"]["block_stats"] = p.pact.block_stats;
     }
     cj["settings"]["mirror_training"] = p.mirror_training;
+    cj["settings"]["image_size"] = p.resolution.to_string();
     const classifiers::ClassifierParams classifier = p.classifier_params();
     cj["settings"]["classifier"] = to_string(classifiers::kind_of(classifier));
     if (const auto* svm = std::get_if<classifiers::KernelSvmParams>(&classifier)) {
@@ -166,6 +169,7 @@ nlohmann::json report_json(const ExperimentResult& r, const ExperimentOptions& o
     for (const auto& s : c.splits) {
       const Eigen::VectorXd per_class = s.confusion.per_class_accuracy();
       nlohmann::json sj{{"seed", s.seed},
+                        {"working_resolution", s.resolution.side},
                         {"mean_per_class_accuracy", s.mean_per_class_accuracy},
                         {"overall_accuracy", s.overall_accuracy},
                         {"per_class_accuracy", std::vector<double>(per_class.data(), per_class.data() + per_class.size())},
@@ -241,21 +245,9 @@ int run_experiment_command(ExperimentOptions o) {
   fs::create_directories(o.out, ec);
   if (ec) throw InputError(o.out, "cannot create output folder (" + ec.message() + ")");
 
-  // What every configuration needs, together (load_options_for each one).
-  LoadOptions load;
-  load.descriptors = load.mirrored = load.gray = false;
-  load.min_side = 0;
-  for (const auto& c : configs) {
-    const LoadOptions one = load_options_for(c.params);
-    load.descriptors = load.descriptors || one.descriptors;
-    load.mirrored = load.mirrored || (one.descriptors && one.mirrored);
-    load.gray = load.gray || one.gray;
-    load.min_side = std::max(load.min_side, one.min_side);
-  }
-  const LoadedImages images = load_images(data, load, core::DenseParams{}, progress);
+  const ExperimentResult result = run_experiment(data, configs, params, progress);
   // Skipped images are warnings: printed even with --quiet, and exit code 3.
-  for (const auto& f : images.failures) std::fprintf(stderr, "centrist: skipped %s\n", f.c_str());
-  const ExperimentResult result = run_experiment(images, configs, params, progress);
+  for (const auto& f : result.failures) std::fprintf(stderr, "centrist: skipped %s\n", f.c_str());
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::printf("\n%-16s %-58s %8s %6s %8s %7s\n", "configuration", "description", "mean %", "std", "overall", "paper");
@@ -274,7 +266,7 @@ int run_experiment_command(ExperimentOptions o) {
     if (!c.config.indoor_outdoor && (!best || c.mean() > best->mean())) best = &c;
   if (!best) best = &result.configs.front();
   const fs::path out(o.out);
-  core::write_file_atomically(out / "report.json", report_json(result, o, root, images, total).dump(2) + "\n");
+  core::write_file_atomically(out / "report.json", report_json(result, o, root, data.images.size(), total).dump(2) + "\n");
   core::write_file_atomically(out / "report.md", report_markdown(result, root, total, best->config.name));
   const classifiers::ConfusionMatrix cm = best->total_confusion();
   cv::Mat1d counts(cm.num_classes(), cm.num_classes());
@@ -288,7 +280,7 @@ int run_experiment_command(ExperimentOptions o) {
   core::write_file_atomically(out / "confusion.png", std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
   core::write_file_atomically(out / "confusion.csv", confusion_matrix_csv(counts, best->class_names));
   std::printf("wrote %s/{report.json,report.md,confusion.png,confusion.csv}\n", o.out.c_str());
-  return images.failures.empty() ? 0 : 3;
+  return result.failures.empty() ? 0 : 3;
 }
 
 }  // namespace
@@ -322,6 +314,7 @@ void add_experiment_command(CLI::App& app) {
   cmd->add_option("--kmeans-tolerance", o->kmeans_tolerance,
                   "override: stop k-means when the objective decreases by less than this fraction (bow)")
       ->check(CLI::Range(0.0, 1.0));
+  add_image_size_option(*cmd, o->image_size);
   cmd->add_flag("--mirror,!--no-mirror", o->mirror,
                 "also train every classifier on the left-right mirror images of the training images (default on)");
   add_common_options(*cmd, o->common);

@@ -10,7 +10,6 @@
 #include "classifiers/pipeline/model.hpp"
 #include "core/dataset.hpp"
 #include "core/errors.hpp"
-#include "core/image.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/commands.hpp"
 #include "tools/terminal_progress.hpp"
@@ -68,7 +67,7 @@ int run_predict(const PredictOptions& o) {
     ProgressTask task(progress, "predicting", files.size());
     tbb::parallel_for(std::size_t{0}, files.size(), [&](std::size_t i) {
       try {
-        predictions[i] = model.predict(core::load_gray(files[i], model.min_image_side()));
+        predictions[i] = model.predict_file(files[i]);
       } catch (const InputError& e) {
         errors[i] = e.what();
       }

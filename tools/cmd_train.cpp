@@ -51,7 +51,9 @@ int run_train(const TrainOptions& o) {
   } else {
     for (std::size_t i = 0; i < data.images.size(); ++i) train.push_back(i);
   }
-  const LoadedImages images = load_images(data, load_options_for(params), params.codebook.sample.dense, progress);
+  const core::WorkingResolution resolution = training_resolution(params, data, train);
+  const LoadedImages images =
+      load_images(data, load_options_for(params, resolution), params.codebook.sample.dense, progress);
   // Skipped images are warnings: printed even with --quiet, and exit code 3.
   for (const auto& failure : images.failures) std::fprintf(stderr, "centrist: skipped %s\n", failure.c_str());
 

@@ -12,7 +12,7 @@
 #include "codebook/codeword_map_render.hpp"
 #include "core/census_transform.hpp"
 #include "core/errors.hpp"
-#include "core/image.hpp"
+#include "core/image_input.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/commands.hpp"
 #include "tools/draw_sheet.hpp"
@@ -58,7 +58,8 @@ std::string unique_stem(const fs::path& image, std::set<std::string>& used) {
 void visualize_one(const fs::path& image, const fs::path& out_dir, const std::string& stem,
                    const codebook::CodewordMapper& mapper, const VisualizeOptions& o) {
   const codebook::Codebook& book = mapper.codebook();
-  const cv::Mat1b gray = core::load_gray(image, mapper.window() + 2 * core::kCensusBorder);
+  const cv::Mat1b gray =
+      core::read_image(image, core::ImageParams{book.resolution(), mapper.window() + 2 * core::kCensusBorder});
   codebook::CodewordMapStats stats;
   const cv::Mat1i words = mapper.map(gray, &stats);
   const cv::Mat3b map = codebook::render_codeword_map(words);

@@ -49,6 +49,7 @@ void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
   c.add_option("--cv-folds", o.cv_folds, "folds of the cross-validation of --C auto")->check(CLI::Range(2, 100))->capture_default_str();
   c.add_option("--gamma", o.gamma, "RBF gamma (default 2^-7 * 1302 / feature length, on [-1, 1]-scaled features)")->check(CLI::Range(1e-12, 1e6));
   add_svm_probability_option(c, o.svm_probability);
+  add_image_size_option(c, o.image_size);
   c.add_option("--seed", o.seed, "random seed (splits, patch sample, k-means)")->capture_default_str();
 }
 
@@ -108,6 +109,7 @@ TrainParams to_train_params(const PipelineOptions& o) {
   p.pact.levels = o.levels;
   p.pact.sobel = o.sobel;
   p.pact.components = o.components;
+  p.resolution = core::ResolutionChoice::parse(o.image_size);
 
   const std::optional<double> c_value = o.C.empty() ? std::optional<double>(0.0) : parse_c_value(o.C);
   p.auto_C = !c_value.has_value();

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "classifiers/pipeline/train_params.hpp"
+#include "tools/cli_common.hpp"
 
 namespace centrist::tools {
 
@@ -36,8 +37,10 @@ struct PipelineOptions {
   int cv_folds = 5;         // folds of --C auto
   double gamma = 0;         // 0: the default (RBF only)
   std::string svm_probability;  // empty: the classifier's default; "on" or "off"
+  std::string image_size = "auto";  // --image-size: auto, native or a side in pixels
   std::uint64_t seed = 0;
 };
+
 
 /// Adds the pipeline flags to `command`, bound to `options`.
 void add_pipeline_options(CLI::App& command, PipelineOptions& options);

@@ -13,6 +13,7 @@ codebook::Codebook train_codebook_on(const LoadedImages& loaded, const std::vect
   codebook::KMeansResult result =
       codebook::train_codebook_packed(loaded.descriptors, loaded.packed_rows(images), params, progress);
   result.codebook.set_dense_params(params.sample.dense);
+  result.codebook.set_resolution(loaded.image.resolution);
   return std::move(result.codebook);
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numeric>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -255,43 +257,120 @@ classifiers::ConfusionMatrix ConfigResult::total_confusion() const {
   return total;
 }
 
-ExperimentResult run_experiment(const LoadedImages& images, const std::vector<ExperimentConfig>& configs,
-                                const ExperimentParams& params, Progress& progress) {
+namespace {
+
+// Runs every configuration on split s of `images` into result (slot s of
+// each configuration's splits).
+void run_split(const LoadedImages& images, const std::vector<ExperimentConfig>& configs,
+               const std::map<int, PactBlockCache>& pact_caches, const ExperimentParams& params, int s,
+               ExperimentResult& result, Progress& progress) {
+  const auto& data = images.data;
+  const std::uint64_t seed = result.split_seeds[static_cast<std::size_t>(s)];
+  const core::Split split = core::random_split(data, params.train_per_class, seed);
+  const std::vector<std::size_t> train = images.usable_only(split.train);
+  const std::vector<std::size_t> test = images.usable_only(split.test);
+  std::map<std::string, std::shared_ptr<const SplitFeatures>> features;  // by encoder_key
+  for (std::size_t ci = 0; ci < configs.size(); ++ci) {
+    const ExperimentConfig& config = configs[ci];
+    progress.note("split " + std::to_string(s + 1) + "/" + std::to_string(params.splits) + ": " + config.name);
+    SplitResult& sr = result.configs[ci].splits[static_cast<std::size_t>(s)];
+    sr.seed = seed;
+    sr.resolution = images.image.resolution;
+    auto& shared = features[encoder_key(config.params)];
+    if (!shared) {
+      shared = std::make_shared<const SplitFeatures>(
+          compute_features(images, pact_caches, train, config.params, seed, progress));
+      sr.stage_seconds = shared->seconds;
+    }
+    const ConfigLabels labels(config, data.class_names);
+    const SplitRows rows = split_rows(images, *shared, labels, config.params.mirror_training, train, test);
+    train_and_test(config, *shared, labels, rows, sr, progress);
+    for (const auto& [stage, sec] : sr.stage_seconds) result.stage_seconds[stage] += sec;
+    progress.note("  " + config.name + ": mean per-class accuracy " +
+                  std::to_string(100.0 * sr.mean_per_class_accuracy).substr(0, 5) + "%");
+  }
+}
+
+// The result skeleton: one slot per configuration and split, and the split seeds.
+ExperimentResult start_experiment(const core::Dataset& data, const std::vector<ExperimentConfig>& configs,
+                                  const ExperimentParams& params) {
   params.validate();
   for (const auto& c : configs) c.params.validate();
-  const auto& data = images.data;
   ExperimentResult result;
   result.params = params;
   result.configs = empty_results(configs, data.class_names);
+  for (auto& c : result.configs) c.splits.resize(static_cast<std::size_t>(params.splits));
+  for (int s = 0; s < params.splits; ++s) {
+    result.split_seeds.push_back(core::derive_seed(params.seed, static_cast<std::uint64_t>(s)));
+  }
+  return result;
+}
+
+// Runs the splits `splits` on images loaded at one working resolution.
+void run_splits(const LoadedImages& images, const std::vector<ExperimentConfig>& configs, const std::vector<int>& splits,
+                ExperimentResult& result, Progress& progress) {
   const auto t_blocks = Clock::now();
   const std::map<int, PactBlockCache> pact_caches = pact_block_caches(images, configs, progress);
-  if (!pact_caches.empty()) result.stage_seconds["pact blocks"] = core::seconds_since(t_blocks);
-  for (int s = 0; s < params.splits; ++s) {
-    const std::uint64_t seed = core::derive_seed(params.seed, static_cast<std::uint64_t>(s));
-    result.split_seeds.push_back(seed);
-    const core::Split split = core::random_split(data, params.train_per_class, seed);
-    const std::vector<std::size_t> train = images.usable_only(split.train);
-    const std::vector<std::size_t> test = images.usable_only(split.test);
-    std::map<std::string, std::shared_ptr<const SplitFeatures>> features;  // by encoder_key
-    for (std::size_t ci = 0; ci < configs.size(); ++ci) {
-      const ExperimentConfig& config = configs[ci];
-      progress.note("split " + std::to_string(s + 1) + "/" + std::to_string(params.splits) + ": " + config.name);
-      SplitResult sr;
-      sr.seed = seed;
-      auto& shared = features[encoder_key(config.params)];
-      if (!shared) {
-        shared = std::make_shared<const SplitFeatures>(
-            compute_features(images, pact_caches, train, config.params, seed, progress));
-        sr.stage_seconds = shared->seconds;
-      }
-      const ConfigLabels labels(config, data.class_names);
-      const SplitRows rows = split_rows(images, *shared, labels, config.params.mirror_training, train, test);
-      train_and_test(config, *shared, labels, rows, sr, progress);
-      for (const auto& [stage, sec] : sr.stage_seconds) result.stage_seconds[stage] += sec;
-      progress.note("  " + config.name + ": mean per-class accuracy " +
-                    std::to_string(100.0 * sr.mean_per_class_accuracy).substr(0, 5) + "%");
-      result.configs[ci].splits.push_back(std::move(sr));
+  if (!pact_caches.empty()) result.stage_seconds["pact blocks"] += core::seconds_since(t_blocks);
+  for (int s : splits) run_split(images, configs, pact_caches, result.params, s, result, progress);
+}
+
+}  // namespace
+
+ExperimentResult run_experiment(const LoadedImages& images, const std::vector<ExperimentConfig>& configs,
+                                const ExperimentParams& params, Progress& progress) {
+  ExperimentResult result = start_experiment(images.data, configs, params);
+  std::vector<int> all(static_cast<std::size_t>(params.splits));
+  std::iota(all.begin(), all.end(), 0);
+  run_splits(images, configs, all, result, progress);
+  result.failures = images.failures;
+  return result;
+}
+
+LoadOptions experiment_load_options(const std::vector<ExperimentConfig>& configs,
+                                    const core::WorkingResolution& resolution) {
+  LoadOptions load;
+  load.descriptors = load.mirrored = load.gray = false;
+  load.image.resolution = resolution;
+  for (const auto& c : configs) {
+    const LoadOptions one = load_options_for(c.params, resolution);
+    load.descriptors = load.descriptors || one.descriptors;
+    load.mirrored = load.mirrored || (one.descriptors && one.mirrored);
+    load.gray = load.gray || one.gray;
+    load.image.min_side = std::max(load.image.min_side, one.image.min_side);
+  }
+  return load;
+}
+
+ExperimentResult run_experiment(const core::Dataset& data, const std::vector<ExperimentConfig>& configs,
+                                const ExperimentParams& params, Progress& progress) {
+  if (configs.empty()) throw std::invalid_argument("run_experiment: no configuration");
+  const core::ResolutionChoice& choice = configs.front().params.resolution;
+  for (const auto& c : configs) {
+    if (!(c.params.resolution == choice)) {
+      throw std::invalid_argument("run_experiment: the configurations choose the working resolution differently (" +
+                                  choice.to_string() + ", " + c.params.resolution.to_string() + ")");
     }
+  }
+  ExperimentResult result = start_experiment(data, configs, params);
+  // Each split's resolution comes from its own training images; the splits
+  // that agree (all of them on 15-scene) share one loading of the images.
+  std::map<int, std::vector<int>> splits_at;  // working side -> splits
+  std::vector<int> order;                     // sides in order of first use
+  for (int s = 0; s < params.splits; ++s) {
+    const core::Split split = core::random_split(data, params.train_per_class, result.split_seeds[static_cast<std::size_t>(s)]);
+    const int side = training_resolution(configs.front().params, data, split.train).side;
+    if (splits_at[side].empty()) order.push_back(side);
+    splits_at[side].push_back(s);
+  }
+  std::set<std::string> failures;
+  for (int side : order) {
+    const LoadedImages images =
+        load_images(data, experiment_load_options(configs, core::WorkingResolution{side}), core::DenseParams{}, progress);
+    for (const auto& f : images.failures) {
+      if (failures.insert(f).second) result.failures.push_back(f);
+    }
+    run_splits(images, configs, splits_at[side], result, progress);
   }
   return result;
 }

@@ -36,6 +36,7 @@ struct ExperimentParams {
 
 struct SplitResult {
   std::uint64_t seed = 0;
+  core::WorkingResolution resolution;  ///< the images of this split were described at it
   double mean_per_class_accuracy = 0.0;  ///< in [0, 1]
   double overall_accuracy = 0.0;
   classifiers::ConfusionMatrix confusion{1};
@@ -60,12 +61,29 @@ struct ExperimentResult {
   std::vector<std::uint64_t> split_seeds;
   std::vector<ConfigResult> configs;
   std::map<std::string, double> stage_seconds;  ///< summed over splits and configurations
+  std::vector<std::string> failures;            ///< images that could not be used (file and problem)
 };
 
-/// Runs every configuration on every split. Cancelled from `progress` propagates.
+/// Runs every configuration on every split of images already loaded (at
+/// one working resolution). Cancelled from `progress` propagates.
 /// @throws std::invalid_argument when the dataset cannot be split as asked
 ///         or indoor/outdoor is asked on a dataset without the 15-scene classes.
 ExperimentResult run_experiment(const LoadedImages& images, const std::vector<ExperimentConfig>& configs,
                                 const ExperimentParams& params, Progress& progress = no_progress());
+
+/// The experiment on a dataset, as `centrist experiment` runs it: each
+/// split's working resolution is chosen from its own training images
+/// (TrainParams::resolution, which every configuration must share), and the
+/// images are loaded and described once per distinct resolution (once on
+/// 15-scene, whose splits all choose 256 px).
+/// @throws std::invalid_argument as above, or for configurations that
+///         choose the resolution differently; InputError for a class without
+///         a usable image.
+ExperimentResult run_experiment(const core::Dataset& data, const std::vector<ExperimentConfig>& configs,
+                                const ExperimentParams& params, Progress& progress = no_progress());
+
+/// What every configuration needs, together (load_options_for of each), at `resolution`.
+LoadOptions experiment_load_options(const std::vector<ExperimentConfig>& configs,
+                                    const core::WorkingResolution& resolution);
 
 }  // namespace centrist::pipeline

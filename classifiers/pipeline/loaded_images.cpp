@@ -1,21 +1,31 @@
 #include "classifiers/pipeline/loaded_images.hpp"
 
 #include <algorithm>
-
-#include <tbb/parallel_for.h>
+#include <functional>
+#include <stdexcept>
 
 #include "core/errors.hpp"
-#include "core/image.hpp"
+#include "core/pact_levels.hpp"
 
 namespace centrist::pipeline {
 
-LoadOptions load_options_for(const TrainParams& params) {
+LoadOptions load_options_for(const TrainParams& params, const core::WorkingResolution& resolution) {
   LoadOptions load;
   load.descriptors = params.encoder == EncoderKind::bow;
   load.mirrored = load.descriptors && params.mirror_training;
   load.gray = params.encoder == EncoderKind::pact;
-  load.min_side = load.gray ? core::pact_min_image_side(params.pact.levels) : 18;
+  load.image.resolution = resolution;
+  load.image.min_side = load.gray ? core::pact_min_image_side(params.pact.levels)
+                                  : core::min_image_side(params.codebook.sample.dense);
   return load;
+}
+
+core::WorkingResolution training_resolution(const TrainParams& params, const core::Dataset& data,
+                                            const std::vector<std::size_t>& train) {
+  std::vector<std::filesystem::path> files;
+  files.reserve(train.size());
+  for (std::size_t i : train) files.push_back(data.images.at(i).path);
+  return params.resolution.resolve(files);
 }
 
 std::size_t LoadedImages::usable_count() const {
@@ -37,74 +47,120 @@ std::vector<std::size_t> LoadedImages::usable_only(const std::vector<std::size_t
   return out;
 }
 
-LoadedImages load_images(const core::Dataset& data, const LoadOptions& options, const core::DenseParams& dense,
-                         Progress& progress) {
-  dense.validate();
-  const std::size_t n = data.images.size();
-  LoadedImages loaded;
-  loaded.data = data;
-  loaded.dense = dense;
-  loaded.usable.assign(n, false);
-  loaded.packed_index.assign(n, 0);
-  if (options.gray) loaded.gray.resize(n);
-  const bool mirrored = options.descriptors && options.mirrored;
-  std::vector<codebook::PackedDescriptors> packed(options.descriptors ? n : 0);
-  std::vector<codebook::PackedDescriptors> mirrored_packed(mirrored ? n : 0);
-  std::vector<std::string> errors(n);
-  const int min_side = std::max(options.min_side, dense.patch_size + 2);
-  {
-    ProgressTask task(progress, "loading images", n);
-    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
-      try {
-        cv::Mat1b gray = core::load_gray(data.images[i].path, min_side);
-        if (options.descriptors) packed[i].append(core::dense_centrist(gray, dense));
-        if (mirrored) mirrored_packed[i].append(core::dense_centrist(core::mirror_image(gray), dense));
-        if (options.gray) loaded.gray[i] = std::move(gray);
-      } catch (const InputError& e) {
-        errors[i] = e.what();
-      }
-      task.advance();
-    });
+namespace {
+
+// Describes image i (already at the working resolution) into the per-image stores.
+struct ImageSink {
+  const LoadOptions& options;
+  const core::DenseParams& dense;
+  LoadedImages& loaded;
+  std::vector<codebook::PackedDescriptors> packed, mirrored;
+
+  ImageSink(const LoadOptions& o, const core::DenseParams& d, LoadedImages& l, std::size_t n)
+      : options(o), dense(d), loaded(l), packed(o.descriptors ? n : 0),
+        mirrored(o.descriptors && o.mirrored ? n : 0) {
+    if (options.gray) loaded.gray.resize(n);
   }
-  // One allocation for the whole store: growing it image by image copied
-  // the ~660 MB of 15-scene several times over (a fifth of a BoW run's
-  // loading time went to memmove and page faults).
-  const auto reserve_for = [n](codebook::PackedDescriptors& store, const std::vector<codebook::PackedDescriptors>& parts) {
-    std::size_t patches = 0;
-    std::size_t entries = 0;
-    for (const auto& p : parts) {
-      patches += p.patch_count();
-      entries += p.entries().size();
-    }
-    store.reserve(n, patches, entries);
-  };
-  if (options.descriptors) reserve_for(loaded.descriptors, packed);
-  if (mirrored) reserve_for(loaded.mirrored_descriptors, mirrored_packed);
+  void operator()(std::size_t i, const cv::Mat1b& gray) {
+    if (options.descriptors) packed[i].append(core::dense_centrist(gray, dense));
+    if (!mirrored.empty()) mirrored[i].append(core::dense_centrist(core::mirror_image(gray), dense));
+    if (options.gray) loaded.gray[i] = gray;
+  }
+};
+
+// One allocation for a whole store: growing it image by image copied the
+// ~660 MB of 15-scene several times over.
+void gather(codebook::PackedDescriptors& store, std::vector<codebook::PackedDescriptors>& parts,
+            const std::vector<bool>& usable) {
+  std::size_t patches = 0, entries = 0;
+  for (const auto& p : parts) {
+    patches += p.patch_count();
+    entries += p.entries().size();
+  }
+  store.reserve(parts.size(), patches, entries);
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (!usable[i]) continue;
+    store.append(parts[i]);
+    parts[i] = codebook::PackedDescriptors();
+  }
+}
+
+// Marks the usable images, numbers them in the packed stores and checks
+// that every class kept one.
+void finish(LoadedImages& loaded, ImageSink& sink, const std::vector<core::ImageFailure>& failures) {
+  const core::Dataset& data = loaded.data;
+  loaded.usable.assign(data.images.size(), true);
+  for (const auto& f : failures) {
+    loaded.usable[f.index] = false;
+    loaded.failures.push_back(f.message);
+  }
+  loaded.packed_index.assign(data.images.size(), 0);
   std::vector<std::size_t> usable_per_class(data.class_names.size(), 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!errors[i].empty()) {
-      loaded.failures.push_back(std::move(errors[i]));
-      continue;
-    }
-    loaded.usable[i] = true;
+  for (std::size_t i = 0, next = 0; i < data.images.size(); ++i) {
+    if (!loaded.usable[i]) continue;
+    loaded.packed_index[i] = next++;
     ++usable_per_class[static_cast<std::size_t>(data.images[i].label)];
-    if (options.descriptors) {
-      loaded.packed_index[i] = loaded.descriptors.image_count();
-      loaded.descriptors.append(packed[i]);
-      packed[i] = codebook::PackedDescriptors();
-    }
-    if (mirrored) {
-      loaded.mirrored_descriptors.append(mirrored_packed[i]);
-      mirrored_packed[i] = codebook::PackedDescriptors();
-    }
   }
+  if (sink.options.descriptors) gather(loaded.descriptors, sink.packed, loaded.usable);
+  if (!sink.mirrored.empty()) gather(loaded.mirrored_descriptors, sink.mirrored, loaded.usable);
   for (std::size_t c = 0; c < usable_per_class.size(); ++c) {
     if (usable_per_class[c] == 0) {
       throw InputError(data.root / data.class_names[c], "class has no readable image (" +
                                                             std::to_string(data.class_counts()[c]) +
-                                                            " files, none could be used)");
+                                                            " images, none could be used)");
     }
   }
+}
+
+// The images as they will be read: the descriptors need one patch per image
+// whatever the options ask.
+LoadedImages start_loading(const core::Dataset& data, LoadOptions& options, const core::DenseParams& dense) {
+  dense.validate();
+  if (options.descriptors) options.image.min_side = std::max(options.image.min_side, core::min_image_side(dense));
+  options.image.validate();
+  LoadedImages loaded;
+  loaded.data = data;
+  loaded.image = options.image;
+  loaded.dense = dense;
+  return loaded;
+}
+
+}  // namespace
+
+LoadedImages load_images(const core::Dataset& data, LoadOptions options, const core::DenseParams& dense,
+                         Progress& progress) {
+  LoadedImages loaded = start_loading(data, options, dense);
+  std::vector<std::filesystem::path> files;
+  files.reserve(data.images.size());
+  for (const auto& im : data.images) files.push_back(im.path);
+  ImageSink sink(options, dense, loaded, files.size());
+  const auto failures = core::for_each_image(files, options.image, "loading images", std::ref(sink), progress);
+  finish(loaded, sink, failures);
+  return loaded;
+}
+
+LoadedImages load_images(const std::vector<cv::Mat>& images, const std::vector<int>& labels,
+                         std::vector<std::string> class_names, LoadOptions options,
+                         const core::DenseParams& dense, Progress& progress) {
+  if (images.size() != labels.size()) {
+    throw std::invalid_argument("load_images: " + std::to_string(images.size()) + " images but " +
+                                std::to_string(labels.size()) + " labels");
+  }
+  core::Dataset data;
+  data.class_names = std::move(class_names);
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    if (labels[i] < 0 || static_cast<std::size_t>(labels[i]) >= data.class_names.size()) {
+      throw std::invalid_argument("load_images: label " + std::to_string(labels[i]) + " of image " + std::to_string(i) +
+                                  " is not in [0, " + std::to_string(data.class_names.size()) + ")");
+    }
+    data.images.push_back({"image " + std::to_string(i), labels[i]});
+  }
+  LoadedImages loaded = start_loading(data, options, dense);
+  ImageSink sink(options, dense, loaded, images.size());
+  const auto failures = core::for_each_input(images.size(), "loading images", [&](std::size_t i) {
+    sink(i, core::prepare_image(images[i], options.image, data.images[i].path));
+  }, progress);
+  finish(loaded, sink, failures);
   return loaded;
 }
 

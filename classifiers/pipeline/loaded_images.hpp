@@ -18,7 +18,7 @@
 #include "codebook/cache_packed_descriptors.hpp"
 #include "core/dataset.hpp"
 #include "core/dense_grid.hpp"
-#include "core/image.hpp"
+#include "core/image_input.hpp"
 #include "core/progress.hpp"
 
 namespace centrist::pipeline {
@@ -32,13 +32,19 @@ struct LoadOptions {
   /// descriptors' memory and describe time. On by default, as
   /// mirror_training is.
   bool mirrored = true;
-  /// Images smaller than this are unusable (reported, left out).
-  int min_side = core::kMinImageSide;
+  /// How every image is read: the working resolution (native unless set)
+  /// and the smallest usable side (smaller images are reported, left out).
+  core::ImageParams image;
 };
 
 /// What `train` / `experiment` must load for `params` (one encoder), with
-/// the smallest usable image side of that encoder.
-LoadOptions load_options_for(const TrainParams& params);
+/// the smallest usable image side of that encoder, at `resolution`.
+LoadOptions load_options_for(const TrainParams& params, const core::WorkingResolution& resolution = {});
+
+/// The working resolution of the training images `train` (indices into
+/// data.images) under params.resolution (their median size by default).
+core::WorkingResolution training_resolution(const TrainParams& params, const core::Dataset& data,
+                                            const std::vector<std::size_t>& train);
 
 struct LoadedImages {
   core::Dataset data;
@@ -46,6 +52,7 @@ struct LoadedImages {
   std::vector<bool> usable;
   /// One line per unusable image: file and problem.
   std::vector<std::string> failures;
+  core::ImageParams image;  ///< as the images were read (resolution, smallest side)
   core::DenseParams dense;
   /// Descriptors of the usable images; packed_index[i] is image i's index
   /// in `descriptors` (only valid when usable[i]).
@@ -63,10 +70,19 @@ struct LoadedImages {
   std::vector<std::size_t> packed_rows(const std::vector<std::size_t>& images) const;
 };
 
-/// Loads and describes every image of `data` in parallel. Unreadable images
-/// are recorded in `failures`, not thrown.
+/// Loads and describes every image of `data` in parallel (core::read_image
+/// with options.image). Unreadable images are recorded in `failures`, not thrown.
 /// @throws InputError naming the class folder when a class has no usable image.
-LoadedImages load_images(const core::Dataset& data, const LoadOptions& options, const core::DenseParams& dense,
+LoadedImages load_images(const core::Dataset& data, LoadOptions options, const core::DenseParams& dense,
                          Progress& progress = no_progress());
+
+/// The same for decoded images in memory (any type core::prepare_image takes),
+/// image i of class labels[i] (0 .. class_names.size() - 1); in the result's
+/// dataset, image i is named "image <i>" (data.root is empty).
+/// @throws std::invalid_argument when sizes differ or a label is out of range;
+///         InputError as above.
+LoadedImages load_images(const std::vector<cv::Mat>& images, const std::vector<int>& labels,
+                         std::vector<std::string> class_names, LoadOptions options,
+                         const core::DenseParams& dense, Progress& progress = no_progress());
 
 }  // namespace centrist::pipeline

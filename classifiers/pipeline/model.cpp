@@ -1,5 +1,6 @@
 #include "classifiers/pipeline/model.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include <boost/serialization/map.hpp>
@@ -61,6 +62,7 @@ Model Model::bag_of_words(codebook::BowEncoder encoder, classifiers::AnyClassifi
                           std::vector<std::string> class_names, ModelProvenance provenance) {
   Model m;
   m.encoder_ = EncoderKind::bow;
+  m.resolution_ = encoder.codebook().resolution();
   m.bow_.emplace(std::move(encoder));
   m.classifier_ = std::move(classifier);
   m.class_names_ = std::move(class_names);
@@ -70,8 +72,10 @@ Model Model::bag_of_words(codebook::BowEncoder encoder, classifiers::AnyClassifi
 }
 
 Model Model::spatial_pact(core::SpatialPact encoder, classifiers::AnyClassifier classifier,
-                          std::vector<std::string> class_names, ModelProvenance provenance) {
+                          std::vector<std::string> class_names, ModelProvenance provenance,
+                          core::WorkingResolution resolution) {
   Model m;
+  m.resolution_ = resolution;
   m.encoder_ = EncoderKind::pact;
   m.pact_ = std::move(encoder);
   m.classifier_ = std::move(classifier);
@@ -91,6 +95,10 @@ void Model::check_consistent() const {
   }
   if (encoder_ == EncoderKind::bow && !bow_) throw std::invalid_argument("Model: bag-of-words model without codebook");
   if (encoder_ == EncoderKind::pact && !pact_.trained()) throw std::invalid_argument("Model: PACT model without basis");
+  if (bow_ && bow_->codebook().resolution() != resolution_) {
+    throw std::invalid_argument("Model: working resolution " + std::to_string(resolution_.side) +
+                                " px differs from its codebook's " + std::to_string(bow_->codebook().resolution().side));
+  }
   if (static_cast<std::size_t>(c.dimension()) != feature_dimension()) {
     throw std::invalid_argument("Model: classifier expects " + std::to_string(c.dimension()) +
                                 "-dimensional features, the encoder gives " + std::to_string(feature_dimension()) +
@@ -107,20 +115,20 @@ std::size_t Model::feature_dimension() const {
 
 int Model::min_image_side() const {
   if (encoder_ == EncoderKind::pact) return core::pact_min_image_side(pact_.params().levels);
-  const int patch = bow_ ? bow_->codebook().dense_params().patch_size : core::DenseParams{}.patch_size;
-  return patch + 2 * 1;
+  return core::min_image_side(bow_ ? bow_->codebook().dense_params() : core::DenseParams{});
+}
+
+core::ImageParams Model::image_params() const { return {resolution_, min_image_side()}; }
+
+std::vector<float> Model::features_prepared(const cv::Mat1b& gray) const {
+  if (empty()) throw std::logic_error("Model::features: empty model");
+  if (encoder_ == EncoderKind::bow) return bow_->encode_image(gray);
+  return pact_.describe(gray);
 }
 
 std::vector<float> Model::features(const cv::Mat& image) const {
   if (empty()) throw std::logic_error("Model::features: empty model");
-  const cv::Mat1b gray = core::to_gray8(image);
-  if (gray.cols < min_image_side() || gray.rows < min_image_side()) {
-    throw std::invalid_argument("Model: image " + std::to_string(gray.cols) + "x" + std::to_string(gray.rows) +
-                                " is smaller than the " + std::to_string(min_image_side()) +
-                                " pixels per side this model needs");
-  }
-  if (encoder_ == EncoderKind::bow) return bow_->encode_image(gray);
-  return pact_.describe(gray);
+  return features_prepared(core::prepare_image(image, image_params(), "image"));
 }
 
 Prediction Model::predict_features(const float* features) const {
@@ -138,6 +146,12 @@ Prediction Model::predict_features(const float* features) const {
 
 Prediction Model::predict(const cv::Mat& image) const {
   const std::vector<float> f = features(image);
+  return predict_features(f.data());
+}
+
+Prediction Model::predict_file(const std::filesystem::path& file) const {
+  if (empty()) throw std::logic_error("Model::predict: empty model");
+  const std::vector<float> f = features_prepared(core::read_image(file, image_params()));
   return predict_features(f.data());
 }
 
@@ -178,7 +192,7 @@ Model Model::from_bytes(const std::string& bytes, const std::filesystem::path& f
 }
 
 template <class Archive>
-void Model::serialize(Archive& ar, unsigned int /*version*/) {
+void Model::serialize(Archive& ar, unsigned int version) {
   using boost::serialization::make_nvp;
   std::string encoder = to_string(encoder_);
   ar& make_nvp("encoder", encoder);
@@ -202,6 +216,8 @@ void Model::serialize(Archive& ar, unsigned int /*version*/) {
   }
   ar& make_nvp("classifier", classifier_);
   ar& make_nvp("provenance", provenance_);
+  if (version >= 1) ar& make_nvp("working_resolution", resolution_.side);
+  if constexpr (Archive::is_loading::value) resolution_.validate();
 }
 
 template void Model::serialize(boost::archive::binary_oarchive&, unsigned int);

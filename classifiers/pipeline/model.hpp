@@ -11,9 +11,12 @@
 //   auto many = model.predict(images);          // parallel over images (TBB)
 //
 // Any image OpenCV holds is accepted (8/16-bit or float, gray, colour or
-// alpha): it is converted to 8-bit gray first (core::to_gray8). Images
-// smaller than the encoder needs (one 16x16 patch plus the census border for
-// bag of words; pact_min_image_side for PACT) throw std::invalid_argument.
+// alpha), at any size: it goes through core::prepare_image with the model's
+// image_params(), the same path its training images took: 8-bit gray, then
+// the model's working resolution (resolution()). Images that cannot be used
+// (empty, unsupported type, smaller than the encoder needs) throw InputError.
+// Files (predict_file) are read with core::read_image, which also applies
+// their EXIF orientation.
 //
 // File: core/model_file.hpp container of kind "model" (magic, format
 // version, CRC-checked payload) holding a Boost archive of the Model
@@ -40,6 +43,7 @@
 #include "classifiers/any_classifier.hpp"
 #include "classifiers/pipeline/encoder_kind.hpp"
 #include "codebook/bow_encoder.hpp"
+#include "core/image_input.hpp"
 #include "core/model_file.hpp"
 #include "core/spatial_pact.hpp"
 
@@ -78,9 +82,12 @@ class Model {
   /// A bag-of-words model. @throws std::invalid_argument when the parts do not fit.
   static Model bag_of_words(codebook::BowEncoder encoder, classifiers::AnyClassifier classifier,
                             std::vector<std::string> class_names, ModelProvenance provenance);
-  /// A spatial PACT model. @throws std::invalid_argument when the parts do not fit.
+  /// The working resolution is the codebook's (Codebook::resolution()).
+  /// A spatial PACT model whose images are described at `resolution`.
+  /// @throws std::invalid_argument when the parts do not fit.
   static Model spatial_pact(core::SpatialPact encoder, classifiers::AnyClassifier classifier,
-                            std::vector<std::string> class_names, ModelProvenance provenance);
+                            std::vector<std::string> class_names, ModelProvenance provenance,
+                            core::WorkingResolution resolution = {});
 
   /// @throws ModelFileError naming the file when it is missing, truncated,
   ///         corrupt, of another kind, from a newer version, or inconsistent.
@@ -105,12 +112,21 @@ class Model {
   const codebook::BowEncoder* bow() const noexcept { return bow_ ? &*bow_ : nullptr; }
   /// The PACT encoder (nullptr for a bag-of-words model).
   const core::SpatialPact* pact() const noexcept { return pact_.trained() ? &pact_ : nullptr; }
-  /// Smallest image side the encoder accepts.
+  /// Smallest image side the encoder accepts (at the working resolution).
   int min_image_side() const;
+  /// The working resolution images are brought to (native for files of version 0).
+  const core::WorkingResolution& resolution() const noexcept { return resolution_; }
+  /// How every image is read for this model: the working resolution and the smallest side.
+  core::ImageParams image_params() const;
 
-  /// Feature vector of one image (converted to 8-bit gray first).
+  /// Feature vector of one image (prepared as image_params() says).
   std::vector<float> features(const cv::Mat& image) const;
+  /// Feature vector of an image already prepared (8-bit gray at the working resolution).
+  std::vector<float> features_prepared(const cv::Mat1b& gray) const;
   Prediction predict(const cv::Mat& image) const;
+  /// Reads the file (core::read_image, EXIF orientation applied) and predicts it.
+  /// @throws InputError naming the file.
+  Prediction predict_file(const std::filesystem::path& file) const;
   /// Predictions of many images, in parallel; the same as predict() on each.
   std::vector<Prediction> predict(const std::vector<cv::Mat>& images) const;
   /// Prediction from a feature vector of feature_dimension() floats.
@@ -128,6 +144,7 @@ class Model {
   core::SpatialPact pact_;
   classifiers::AnyClassifier classifier_;
   ModelProvenance provenance_;
+  core::WorkingResolution resolution_;
 };
 
 }  // namespace centrist::pipeline
@@ -140,4 +157,5 @@ using pipeline::Prediction;
 }  // namespace centrist
 
 BOOST_CLASS_VERSION(centrist::pipeline::ModelProvenance, 0)
-BOOST_CLASS_VERSION(centrist::pipeline::Model, 0)
+// 1: the working resolution.
+BOOST_CLASS_VERSION(centrist::pipeline::Model, 1)

@@ -21,7 +21,7 @@
 #include "codebook/cache_sample_patches.hpp"
 #include "core/dense_grid.hpp"
 #include "core/errors.hpp"
-#include "core/image.hpp"
+#include "core/image_input.hpp"
 #include "core/pact_levels.hpp"
 #include "core/clock.hpp"
 #include "core/peak_memory.hpp"
@@ -143,7 +143,7 @@ Prepared prepare(const BenchSample& sample, const BenchParams& params, BenchResu
     in.gray.resize(n);
     ProgressTask task(progress, "bench: decoding the sample", n);
     tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
-      in.gray[i] = core::decode_gray(sample.bytes[i], sample.files[i], sample.min_side);
+      in.gray[i] = core::prepare_image(core::decode_gray(sample.bytes[i], sample.files[i]), sample.image, sample.files[i]);
       task.advance();
     });
   }
@@ -207,7 +207,7 @@ void run_stage(BenchStage stage, const BenchSample& sample, const BenchParams& p
   switch (stage) {
     case BenchStage::decode:
       for_each_image(n, latencies, cancel, [&](std::size_t i) {
-        const cv::Mat1b g = core::decode_gray(sample.bytes[i], sample.files[i], sample.min_side);
+        const cv::Mat1b g = core::prepare_image(core::decode_gray(sample.bytes[i], sample.files[i]), sample.image, sample.files[i]);
         (void)g;
       });
       break;
@@ -281,7 +281,7 @@ const std::vector<BenchStage>& all_bench_stages() {
 
 std::string describe_stage(BenchStage stage) {
   switch (stage) {
-    case BenchStage::decode: return "core::decode_gray of the file bytes (in memory)";
+    case BenchStage::decode: return "core::decode_gray + prepare_image (working resolution) of the file bytes (in memory)";
     case BenchStage::describe: return "core::dense_centrist, 16x16 patches every 8 px";
     case BenchStage::codebook: return "codebook::train_codebook_packed on the training images (sample + k-means)";
     case BenchStage::encode: return "codebook::BowEncoder, level-2 pyramid (unpack, assign, pyramid)";
@@ -350,8 +350,8 @@ BenchSample load_bench_sample(const core::Dataset& data, const BenchParams& para
   BenchSample sample;
   sample.root = data.root;
   sample.class_names = data.class_names;
-  sample.min_side = params.needs(BenchStage::pact) ? std::max(core::kMinImageSide, core::pact_min_image_side(2))
-                                                   : core::kMinImageSide;
+  sample.image.min_side = params.needs(BenchStage::pact) ? std::max(core::kMinImageSide, core::pact_min_image_side(2))
+                                                         : core::kMinImageSide;
   // Round-robin candidates: image r of every class, then image r + 1...
   std::vector<std::vector<std::size_t>> by_class(data.class_names.size());
   for (std::size_t i = 0; i < data.images.size(); ++i)
@@ -373,7 +373,7 @@ BenchSample load_bench_sample(const core::Dataset& data, const BenchParams& para
       const fs::path& file = data.images[candidates[first + k]].path;
       try {
         bytes[k] = read_file_bytes(file);
-        (void)core::decode_gray(bytes[k], file, sample.min_side);
+        (void)core::prepare_image(core::decode_gray(bytes[k], file), sample.image, file);
       } catch (const InputError& e) {
         problems[k] = e.what();
       }
@@ -392,6 +392,8 @@ BenchSample load_bench_sample(const core::Dataset& data, const BenchParams& para
     }
   }
   if (sample.files.empty()) throw InputError(data.root, "no usable image in the dataset");
+  // The stages describe images as a model trained on the sample would: at its median size.
+  sample.image.resolution = core::median_resolution(sample.files);
 
   std::vector<std::size_t> seen(data.class_names.size(), 0);
   for (std::size_t i = 0; i < sample.files.size(); ++i) {

@@ -12,7 +12,7 @@
 // Stages and what one run of each measures (the inputs are prepared once,
 // untimed, before the runs; files are read into memory first, so no stage
 // measures the disk):
-//   decode    core::decode_gray of every sample image's file bytes
+//   decode    core::decode_gray + core::prepare_image (working resolution) of every sample image's file bytes
 //   describe  core::dense_centrist of every decoded image
 //   codebook  codebook::train_codebook_packed on the training half
 //             (patch sample + k-means, the CLI's default HIK codebook)
@@ -49,6 +49,7 @@
 #include <vector>
 
 #include "core/dataset.hpp"
+#include "core/image_input.hpp"
 #include "core/progress.hpp"
 
 namespace centrist::pipeline {
@@ -100,7 +101,7 @@ struct BenchSample {
   std::vector<std::size_t> test;
   /// Files left out (unreadable, not decodable or too small), with the problem.
   std::vector<std::string> skipped;
-  int min_side = 18;                            ///< smallest usable side (larger with pact)
+  core::ImageParams image;  ///< how the stages read the images: the sample's median resolution, the smallest usable side
   std::size_t total_bytes() const;
 };
 

@@ -70,7 +70,8 @@ Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& tr
   if (params.encoder == EncoderKind::bow) {
     return Model::bag_of_words(std::move(*bow), std::move(classifier), loaded.data.class_names, std::move(provenance));
   }
-  return Model::spatial_pact(std::move(pact), std::move(classifier), loaded.data.class_names, std::move(provenance));
+  return Model::spatial_pact(std::move(pact), std::move(classifier), loaded.data.class_names, std::move(provenance),
+                            loaded.image.resolution);
 }
 
 }  // namespace centrist::pipeline

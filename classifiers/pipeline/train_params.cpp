@@ -33,6 +33,7 @@ void TrainParams::validate() const {
   bow.validate();
   assign.validate();
   pact.validate();
+  resolution.validate();
   if (classifier) classifiers::validate(*classifier);
   cv.validate();
   if (auto_C && classifiers::kind_of(classifier_params()) == classifiers::ClassifierKind::nearest_neighbor) {

@@ -18,6 +18,7 @@
 #include "classifiers/pipeline/encoder_kind.hpp"
 #include "codebook/bow_encoder.hpp"
 #include "codebook/train_codebook.hpp"
+#include "core/image_input.hpp"
 #include "core/progress.hpp"
 #include "core/spatial_pact.hpp"
 #include "kernels/matrix.hpp"
@@ -37,6 +38,10 @@ struct TrainParams {
   /// (8, 2^-7, one-vs-one as LIBSVM, the paper's tool) for PACT.
   std::optional<classifiers::ClassifierParams> classifier;
   std::uint64_t seed = 0;
+  /// The working resolution every image is brought to (training images,
+  /// and later the images the model predicts): by default the median size
+  /// of the training images (core/working_resolution.hpp). Stored in the model.
+  core::ResolutionChoice resolution;
   /// Train the classifier on every training image and on its left-right
   /// mirror image (scene categories do not change under a horizontal flip,
   /// so this doubles the training set for free). The encoder (codebook

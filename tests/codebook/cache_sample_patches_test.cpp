@@ -28,7 +28,7 @@ TEST(CacheSamplePatches, SameSampleAndCodebookAsFromTheFiles) {
   std::vector<fs::path> files;
   for (const auto& im : data.images) files.push_back(im.path);
   DescriptorCache cache;
-  const DescribedSet all = cache.describe(files, core::DenseParams{});
+  const DescribedSet all = cache.describe(files, {}, core::DenseParams{});
   ASSERT_EQ(all.descriptors.image_count(), files.size());
 
   // A "training split": some images, not in file order.
@@ -46,7 +46,7 @@ TEST(CacheSamplePatches, SameSampleAndCodebookAsFromTheFiles) {
   EXPECT_TRUE(same_patches(sample_packed_patches(all.descriptors, train, params.sample),
                            sample_patches(train_files, params.sample)));
   const KMeansResult packed = train_codebook_packed(all.descriptors, train, params);
-  const KMeansResult from_files = train_codebook(train_files, params);
+  const KMeansResult from_files = train_codebook(train_files, params, core::ResolutionChoice::parse("native"));
   EXPECT_EQ(packed.labels, from_files.labels);
   EXPECT_EQ(packed.codebook.quantised_centres(), from_files.codebook.quantised_centres());
   EXPECT_EQ(packed.codebook.dense_params(), params.sample.dense);
@@ -58,7 +58,7 @@ TEST(CacheSamplePatches, RejectsOtherGridsAndBadIndices) {
   std::vector<fs::path> files;
   for (const auto& im : core::scan_dataset(dir / "data").images) files.push_back(im.path);
   DescriptorCache cache;
-  const DescribedSet fine = cache.describe(files, core::DenseParams{16, 4});
+  const DescribedSet fine = cache.describe(files, {}, core::DenseParams{16, 4});
   PatchSampleParams params;  // 16 every 8
   EXPECT_THROW(sample_packed_patches(fine.descriptors, {0, 1}, params), std::invalid_argument);
   params.dense.step = 4;

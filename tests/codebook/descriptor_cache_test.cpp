@@ -48,7 +48,7 @@ TEST(DescriptorCache, EncodingWithTheCacheEqualsEncodingWithout) {
   const BowEncoder encoder(cb);
 
   DescriptorCache cache(dir / "cache");
-  const DescribedSet first = cache.describe(files, cb.dense_params());
+  const DescribedSet first = cache.describe(files, {}, cb.dense_params());
   ASSERT_EQ(first.descriptors.image_count(), files.size());
   EXPECT_TRUE(first.failures.empty());
   const RowMatrixXf cached = encoder.encode_all(first.descriptors);
@@ -61,11 +61,11 @@ TEST(DescriptorCache, EncodingWithTheCacheEqualsEncodingWithout) {
   EXPECT_EQ(cache.stats().disk_writes, files.size());
 
   // Again: from memory. A fresh cache on the same folder: from disk.
-  const DescribedSet second = cache.describe(files, cb.dense_params());
+  const DescribedSet second = cache.describe(files, {}, cb.dense_params());
   EXPECT_EQ(cache.stats().memory_hits, files.size());
   EXPECT_TRUE(second.descriptors == first.descriptors);
   DescriptorCache fresh(dir / "cache");
-  const DescribedSet third = fresh.describe(files, cb.dense_params());
+  const DescribedSet third = fresh.describe(files, {}, cb.dense_params());
   EXPECT_EQ(fresh.stats().disk_hits, files.size());
   EXPECT_EQ(fresh.stats().computed, 0u);
   EXPECT_TRUE(third.descriptors == first.descriptors);
@@ -77,9 +77,9 @@ TEST(DescriptorCache, ChangingADescriptorParameterInvalidatesIt) {
   centrist::testing::write_synthetic_dataset(dir / "data", 2, 3, 70, 90);
   const auto files = dataset_files(dir / "data");
   DescriptorCache cache(dir / "cache");
-  const DescribedSet coarse = cache.describe(files, core::DenseParams{16, 8});
+  const DescribedSet coarse = cache.describe(files, {}, core::DenseParams{16, 8});
   cache.reset_stats();
-  const DescribedSet fine = cache.describe(files, core::DenseParams{16, 4});
+  const DescribedSet fine = cache.describe(files, {}, core::DenseParams{16, 4});
   EXPECT_EQ(cache.stats().memory_hits, 0u);
   EXPECT_EQ(cache.stats().disk_hits, 0u);
   EXPECT_EQ(cache.stats().computed, files.size());
@@ -90,8 +90,8 @@ TEST(DescriptorCache, ChangingADescriptorParameterInvalidatesIt) {
   }
   // A fresh cache on disk holds both parameter sets side by side.
   DescriptorCache fresh(dir / "cache");
-  fresh.describe(files, core::DenseParams{16, 8});
-  fresh.describe(files, core::DenseParams{16, 4});
+  fresh.describe(files, {}, core::DenseParams{16, 8});
+  fresh.describe(files, {}, core::DenseParams{16, 4});
   EXPECT_EQ(fresh.stats().disk_hits, 2 * files.size());
 }
 
@@ -100,11 +100,11 @@ TEST(DescriptorCache, AnEditedImageIsDescribedAgain) {
   const fs::path file = dir / "img.png";
   cv::imwrite(file.string(), centrist::testing::synthetic_scene(0, 64, 64, 1));
   DescriptorCache cache(dir / "cache");
-  const auto before = cache.describe({file}, {});
+  const auto before = cache.describe({file}, {}, {});
   cv::imwrite(file.string(), centrist::testing::synthetic_scene(2, 64, 64, 2));
   fs::last_write_time(file, fs::last_write_time(file) + std::chrono::seconds(3));  // coarse clocks
   cache.reset_stats();
-  const auto after = cache.describe({file}, {});
+  const auto after = cache.describe({file}, {}, {});
   EXPECT_EQ(cache.stats().computed, 1u);
   EXPECT_FALSE(after.descriptors == before.descriptors);
   EXPECT_EQ(after.descriptors.unpack(0).histograms, core::dense_centrist(core::load_gray(file)).histograms);
@@ -116,7 +116,7 @@ TEST(DescriptorCache, DamagedCacheFilesAreRecomputed) {
   cv::imwrite(file.string(), centrist::testing::synthetic_scene(3, 70, 60, 5));
   {
     DescriptorCache cache(dir / "cache");
-    cache.describe({file}, {});
+    cache.describe({file}, {}, {});
   }
   DescriptorCache probe(dir / "cache");
   const fs::path entry = probe.file_for(descriptor_key(file, {}));
@@ -126,13 +126,13 @@ TEST(DescriptorCache, DamagedCacheFilesAreRecomputed) {
     f.seekp(200);
     f.put('\x5a');
   }
-  const auto set = probe.describe({file}, {});
+  const auto set = probe.describe({file}, {}, {});
   EXPECT_EQ(probe.stats().disk_hits, 0u);
   EXPECT_EQ(probe.stats().computed, 1u);
   EXPECT_EQ(set.descriptors.unpack(0).histograms, core::dense_centrist(core::load_gray(file)).histograms);
   // The bad entry was replaced by a good one.
   DescriptorCache again(dir / "cache");
-  again.describe({file}, {});
+  again.describe({file}, {}, {});
   EXPECT_EQ(again.stats().disk_hits, 1u);
   // An entry written for another key is never served.
   const std::string bytes = encode_cache_entry(descriptor_key(file, {16, 4}), set.descriptors);
@@ -150,7 +150,7 @@ TEST(DescriptorCache, UnreadableImagesAreReportedNotThrown) {
   std::ofstream(bad) << "not an image";
   cv::imwrite(tiny.string(), centrist::testing::random_image(10, 10, 1));
   DescriptorCache cache;  // memory only
-  const auto set = cache.describe({bad, good, dir / "missing.png", tiny}, {});
+  const auto set = cache.describe({bad, good, dir / "missing.png", tiny}, {}, {});
   ASSERT_EQ(set.descriptors.image_count(), 1u);
   EXPECT_EQ(set.file_index, std::vector<std::size_t>{1});
   ASSERT_EQ(set.failures.size(), 3u);

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/errors.hpp"
+#include "core/image_input.hpp"
 #include "support/test_support.hpp"
 
 namespace centrist::core {
@@ -14,7 +15,7 @@ namespace fs = std::filesystem;
 
 std::string error_of(const fs::path& p) {
   try {
-    load_gray(p);
+    read_image(p, ImageParams{});
   } catch (const InputError& e) {
     return e.what();
   }

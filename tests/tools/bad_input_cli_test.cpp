@@ -130,12 +130,9 @@ TEST_F(BadInputCli, EveryCommandNamesABadImageAndItsProblem) {
   std::string predict = centrist({"predict -q --model", quote(*dir_ / "model.cnt")});
   for (const auto& f : files) predict += " " + f;
   expect_every_file_named(predict, 3);
-  // codebook needs every image of its sample: it fails on the first bad one
-  // (in file order) and writes nothing.
-  std::string first = names_and_problems[0];
-  for (const auto& w : names_and_problems) first = std::min(first, w);
-  EXPECT_RUN(centrist({"codebook -q --words 8 --data", quote(d), "--out", quote(out / "w.cnt")}), 1, first);
-  EXPECT_FALSE(fs::exists(out / "w.cnt"));
+  // codebook skips them as train does, and writes a whole codebook of the others.
+  expect_every_file_named(centrist({"codebook -q --words 8 --data", quote(d), "--out", quote(out / "w.cnt")}), 3);
+  EXPECT_TRUE(fs::exists(out / "w.cnt"));
   EXPECT_FALSE(testing::cli::has_temporary_file(out));
 }
 

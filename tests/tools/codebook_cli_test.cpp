@@ -74,9 +74,11 @@ TEST(CodebookCli, UnreadableImageFailsNamingIt) {
   std::string output;
   const int code =
       run_command(codebook_cmd({"-q --data", quote(dir / "data"), "--out", quote(dir / "x.cnt"), "--words 4"}), &output);
-  EXPECT_EQ(code, 1) << output;
+  // As train does: the image is skipped, named even with -q, exit status 3, a whole codebook.
+  EXPECT_EQ(code, 3) << output;
   EXPECT_NE(output.find("broken.png"), std::string::npos) << output;
-  EXPECT_FALSE(fs::exists(dir / "x.cnt"));
+  EXPECT_NE(output.find("not a decodable image"), std::string::npos) << output;
+  EXPECT_TRUE(fs::exists(dir / "x.cnt"));
 }
 
 TEST(CodebookCli, HelpDocumentsEveryOption) {

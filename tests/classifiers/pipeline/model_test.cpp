@@ -72,7 +72,7 @@ struct Fixture {
     LoadOptions options;
     options.descriptors = true;
     options.gray = true;
-    options.min_side = core::pact_min_image_side(2);
+    options.image.min_side = core::pact_min_image_side(2);
     loaded = load_images(data, options, core::DenseParams{});
     std::vector<std::size_t> all;
     for (std::size_t i = 0; i < data.images.size(); ++i) all.push_back(i);
@@ -284,13 +284,14 @@ TEST(ModelFile, EmptyModelCannotBeSavedOrUsed) {
   EXPECT_THROW((void)empty.predict(fixture().probe_images[0]), std::logic_error);
 }
 
-TEST(ModelPredict, TooSmallImageIsAnInvalidArgument) {
+TEST(ModelPredict, TooSmallOrEmptyImageIsAnInputError) {
   for (const Model& m : fixture().models) {
     const int side = m.min_image_side();
-    EXPECT_THROW((void)m.predict(testing::random_image(side - 1, 200, 1)), std::invalid_argument);
-    EXPECT_THROW((void)m.predict(testing::random_image(200, side - 1, 1)), std::invalid_argument);
+    EXPECT_THROW((void)m.predict(testing::random_image(side - 1, 200, 1)), InputError);
+    EXPECT_THROW((void)m.predict(testing::random_image(200, side - 1, 1)), InputError);
     EXPECT_NO_THROW((void)m.predict(testing::random_image(side, side, 1)));
-    EXPECT_THROW((void)m.predict(cv::Mat()), std::invalid_argument);
+    EXPECT_THROW((void)m.predict(cv::Mat()), InputError);
+    EXPECT_THROW((void)m.predict(cv::Mat(40, 40, CV_64F, cv::Scalar(0))), InputError);
   }
 }
 

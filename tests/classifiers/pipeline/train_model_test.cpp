@@ -40,7 +40,7 @@ LoadOptions both() {
   LoadOptions o;
   o.descriptors = true;
   o.gray = true;
-  o.min_side = core::pact_min_image_side(2);
+  o.image.min_side = core::pact_min_image_side(2);
   return o;
 }
 
@@ -129,7 +129,7 @@ TEST(LoadImages, TooSmallImagesAreUnusable) {
   EXPECT_NE(loaded.failures[0].find("tiny.png"), std::string::npos) << loaded.failures[0];
   // A larger minimum leaves out the 18 px image too.
   LoadOptions o = both();
-  o.min_side = 19;
+  o.image.min_side = 19;
   EXPECT_EQ(load_images(data, o, core::DenseParams{}).usable_count(), 6u);
 }
 

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <fstream>
+#include <map>
 #include <stdexcept>
+#include <string>
 
 #include "core/errors.hpp"
 #include "core/random.hpp"
@@ -86,6 +89,39 @@ Split random_split(const Dataset& data, std::size_t train_per_class, std::uint64
     split.train.insert(split.train.end(), members.begin(), members.begin() + static_cast<long>(train_per_class));
     split.test.insert(split.test.end(), members.begin() + static_cast<long>(train_per_class), members.end());
   }
+  std::sort(split.train.begin(), split.train.end());
+  std::sort(split.test.begin(), split.test.end());
+  return split;
+}
+
+Split read_split_file(const Dataset& data, const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file, "cannot open the split file");
+  std::map<std::string, std::size_t> index;  // "class/file" -> image
+  for (std::size_t i = 0; i < data.images.size(); ++i) {
+    const auto& im = data.images[i];
+    index[data.class_names[static_cast<std::size_t>(im.label)] + "/" + im.path.filename().string()] = i;
+  }
+  Split split;
+  std::vector<bool> listed(data.images.size(), false);
+  std::string line;
+  for (std::size_t number = 1; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    const std::size_t space = line.find(' ');
+    const std::string side = line.substr(0, space);
+    const std::string name = space == std::string::npos ? std::string() : line.substr(space + 1);
+    const std::string where = "line " + std::to_string(number) + ": ";
+    if ((side != "train" && side != "test") || name.empty()) {
+      throw InputError(file, where + "expected 'train <class>/<file>' or 'test <class>/<file>', got '" + line + "'");
+    }
+    const auto it = index.find(name);
+    if (it == index.end()) throw InputError(file, where + "'" + name + "' is not an image of " + data.root.string());
+    if (listed[it->second]) throw InputError(file, where + "'" + name + "' is listed twice");
+    listed[it->second] = true;
+    (side == "train" ? split.train : split.test).push_back(it->second);
+  }
+  if (in.bad()) throw InputError(file, "read error");
   std::sort(split.train.begin(), split.train.end());
   std::sort(split.test.begin(), split.test.end());
   return split;

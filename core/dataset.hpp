@@ -52,6 +52,15 @@ struct Split {
 ///         train_per_class images (it would have nothing to test on).
 Split random_split(const Dataset& data, std::size_t train_per_class, std::uint64_t seed);
 
+/// A split listed in a text file, one image per line: `train <class>/<file>`
+/// or `test <class>/<file>` (paths relative to data.root, '/' separated;
+/// blank lines and lines starting with '#' are skipped), as the fixed
+/// 15-scene split of ../shared/datasets/scene15-fixed-split.txt. Images of
+/// the dataset the file does not list belong to neither side.
+/// @throws InputError naming the file and line for an unreadable file, a
+///         malformed line, an image the dataset does not have, or one listed twice.
+Split read_split_file(const Dataset& data, const std::filesystem::path& file);
+
 /// The first `per_class` images (by file name) of each class, ascending:
 /// PACT trains its PCA on these (SPEC 3). Classes with fewer give all theirs.
 std::vector<std::size_t> first_per_class(const Dataset& data, std::size_t per_class);

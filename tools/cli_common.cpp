@@ -9,6 +9,14 @@
 namespace centrist::tools {
 namespace fs = std::filesystem;
 
+void add_mirror_flags(CLI::App& c, bool& mirror) {
+  // Two flags rather than CLI11's "--mirror,!--no-mirror", whose help shows a stray "{false}".
+  c.add_flag_callback("--mirror", [&mirror] { mirror = true; },
+                      "also train the classifier on the left-right mirror image of every training image (default; "
+                      "not in the paper: docs/experiments.md)");
+  c.add_flag_callback("--no-mirror", [&mirror] { mirror = false; }, "train on the original training images only");
+}
+
 void add_image_size_option(CLI::App& c, std::string& value) {
   c.add_option("--image-size", value,
                "working resolution: every image is resized so that sqrt(width x height) is this many pixels "

@@ -20,6 +20,10 @@ struct CommonOptions {
 /// Adds --threads and --quiet to a subcommand.
 void add_common_options(CLI::App& command, CommonOptions& options);
 
+/// Adds `--mirror` (the default) and `--no-mirror`, bound to `mirror`:
+/// whether classifiers also train on the training images' mirror images.
+void add_mirror_flags(CLI::App& command, bool& mirror);
+
 /// Adds `--image-size auto|native|N` (the working resolution of
 /// core/working_resolution.hpp: auto, the training images' median), bound to `value`.
 void add_image_size_option(CLI::App& command, std::string& value);

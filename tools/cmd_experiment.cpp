@@ -315,8 +315,7 @@ void add_experiment_command(CLI::App& app) {
                   "override: stop k-means when the objective decreases by less than this fraction (bow)")
       ->check(CLI::Range(0.0, 1.0));
   add_image_size_option(*cmd, o->image_size);
-  cmd->add_flag("--mirror,!--no-mirror", o->mirror,
-                "also train every classifier on the left-right mirror images of the training images (default on)");
+  add_mirror_flags(*cmd, o->mirror);
   add_common_options(*cmd, o->common);
   cmd->callback([o] {
     const int code = run_experiment_command(*o);

@@ -11,6 +11,30 @@
 #include "tools/commands.hpp"
 #include "tools/terminal_progress.hpp"
 
+namespace {
+
+// Usage errors exit with status 2, as Unix tools do (CLI11 has a code per
+// error kind); --help and --version exit 0. Unexpected arguments are
+// named as unknown options of the command that got them.
+int usage_error(const CLI::App& app, const CLI::ParseError& e) {
+  if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+  std::string command = "centrist";
+  for (const CLI::App* sub : app.get_subcommands()) command += " " + sub->get_name();
+  if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
+    const std::string what = e.what();
+    const std::string args = what.substr(what.find(": ") == std::string::npos ? 0 : what.find(": ") + 2);
+    const bool option = !args.empty() && args[0] == '-';
+    std::fprintf(stderr, "%s: %s %s\n", command.c_str(), option ? "unknown option" : "unexpected argument",
+                 args.c_str());
+  } else {
+    std::fprintf(stderr, "%s: %s\n", command.c_str(), e.what());
+  }
+  std::fprintf(stderr, "Run '%s --help' for the options.\n", command.c_str());
+  return 2;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace centrist::tools;
   // Keep freed large blocks in the heap for reuse. By default glibc returns
@@ -34,11 +58,23 @@ int main(int argc, char** argv) {
   add_experiment_command(app);
   add_bench_command(app);
 
+  // No command, or one that does not exist: the list of commands.
+  const auto is_command = [&app](const char* name) {
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      if (sub->get_name() == name) return true;
+    }
+    return false;
+  };
+  if (argc == 1 || (argv[1][0] != '-' && !is_command(argv[1]))) {
+    if (argc > 1) std::fprintf(stderr, "centrist: unknown command '%s'\n\n", argv[1]);
+    std::fputs(app.help().c_str(), stderr);
+    return 2;
+  }
   install_interrupt_handlers();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);  // usage errors: exit code 2 (CLI11's own codes), help: 0
+    return usage_error(app, e);
   } catch (const centrist::Cancelled&) {
     std::fprintf(stderr, "\ncentrist: interrupted; no partial output was written\n");
     return 130;

@@ -35,9 +35,7 @@ void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
   c.add_option("--assign", o.assign, "nearest-codeword search: exact or flann (approximate, for large K)")
       ->check(CLI::IsMember({"exact", "flann"}))->capture_default_str();
   c.add_flag("--sobel", o.sobel, "pact: also describe the Sobel magnitude image (paper: +1.9 points)");
-  c.add_flag("--mirror,!--no-mirror", o.mirror,
-             "also train the classifier on the left-right mirror image of every training image (default on; "
-             "15-scene: +1.5 points for PACT, +0.7 for bag of words)");
+  add_mirror_flags(c, o.mirror);
   c.add_option("--components", o.components, "pact: PCA components per block")->check(CLI::Range(1, 253))->capture_default_str();
   c.add_option("--classifier", o.classifier,
                "hik-svm, kernel-svm (RBF), linear-svm or 1nn (default: hik-svm for bow, kernel-svm for pact)")

@@ -93,6 +93,47 @@ TEST(Split, TooFewImagesIsAnError) {
   EXPECT_THROW(random_split(fake_dataset({5, 100}), 5, 1), std::invalid_argument);
 }
 
+TEST(Split, ReadFromAFileByClassAndName) {
+  testing::ScratchDir dir("dataset-split-file");
+  touch(dir / "a/1.jpg");
+  touch(dir / "a/2.jpg");
+  touch(dir / "b/3.jpg");
+  touch(dir / "b/4.jpg");
+  const Dataset d = scan_dataset(dir.path());
+  std::ofstream(dir / "split.txt") << "# fixed split\ntest b/4.jpg\ntrain a/2.jpg\r\n\ntrain b/3.jpg\n";
+  const Split s = read_split_file(d, dir / "split.txt");
+  EXPECT_EQ(s.train, (std::vector<std::size_t>{1, 2}));
+  EXPECT_EQ(s.test, (std::vector<std::size_t>{3}));
+  const auto error_of = [&](const std::string& text) {
+    std::ofstream(dir / "bad.txt") << text;
+    try {
+      (void)read_split_file(d, dir / "bad.txt");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of("train a/1.jpg\nvalidate a/2.jpg\n").find("line 2"), std::string::npos);
+  EXPECT_NE(error_of("train a/9.jpg\n").find("'a/9.jpg' is not an image"), std::string::npos);
+  EXPECT_NE(error_of("train a/1.jpg\ntest a/1.jpg\n").find("listed twice"), std::string::npos);
+  EXPECT_NE(error_of("train\n").find("bad.txt"), std::string::npos);
+  EXPECT_THROW((void)read_split_file(d, dir / "missing.txt"), InputError);
+}
+
+TEST(Split, TheFixedSceneSplitHasOneHundredTrainingImagesPerClass) {
+  const auto root = testing::scene15_dir();
+  if (!root) GTEST_SKIP() << "15-scene not found (set CENTRIST_SCENE15)";
+  const fs::path file = root->parent_path() / "scene15-fixed-split.txt";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " not found";
+  const Dataset d = scan_dataset(*root);
+  const Split s = read_split_file(d, file);
+  EXPECT_EQ(s.train.size(), 1500u);
+  EXPECT_EQ(s.train.size() + s.test.size(), d.images.size());
+  std::vector<std::size_t> per_class(d.class_names.size(), 0);
+  for (std::size_t i : s.train) ++per_class[static_cast<std::size_t>(d.images[i].label)];
+  for (std::size_t n : per_class) EXPECT_EQ(n, 100u);
+}
+
 TEST(Split, FirstPerClass) {
   const Dataset d = fake_dataset({3, 5});
   EXPECT_EQ(first_per_class(d, 2), (std::vector<std::size_t>{0, 1, 3, 4}));

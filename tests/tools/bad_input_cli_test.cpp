@@ -268,11 +268,16 @@ TEST_F(BadInputCli, OptionsOutOfRangeNameTheOption) {
       {"experiment " + d + " " + o + " --splits 0", "--splits"},
       {"train " + d + " " + o + " --words many", "--words"},
   };
-  for (const Case& c : cases) EXPECT_RUN(centrist({c.args}), 105, c.option);
+  // Usage errors exit with status 2, as Unix tools do, naming the command and the option.
+  for (const Case& c : cases) EXPECT_RUN(centrist({c.args}), 2, c.option);
   EXPECT_FALSE(fs::exists(*dir_ / "range.out"));
   // Unknown options and missing required ones are usage errors too.
-  EXPECT_RUN(centrist({"train", d, o, "--no-such-option"}), 109, "--no-such-option");
-  EXPECT_RUN(centrist({"train", d}), 106, "--out");
+  EXPECT_RUN(centrist({"train", d, o, "--no-such-option"}), 2, "centrist train: unknown option --no-such-option");
+  EXPECT_RUN(centrist({"train", d}), 2, "--out");
+  EXPECT_RUN(centrist({"train", d, o, "stray"}), 2, "unexpected argument stray");
+  // No command, or an unknown one: the list of commands.
+  EXPECT_RUN(centrist({"frobnicate"}), 2, "unknown command 'frobnicate'");
+  EXPECT_RUN(testing::centrist_command("", {}), 2, "experiment");
 }
 
 }  // namespace

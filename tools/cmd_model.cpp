@@ -21,9 +21,15 @@ struct InfoOptions {
   std::string format = "table";
 };
 
+nlohmann::json resolution_json(const core::WorkingResolution& r) {
+  return r.native() ? nlohmann::json("native (images described at the size they come)")
+                    : nlohmann::json(std::to_string(r.side) + " px (sqrt of width x height)");
+}
+
 nlohmann::json codebook_json(const codebook::Codebook& c) {
   const auto& p = c.patch_params();
   return {{"words", c.size()},
+          {"working_resolution", resolution_json(c.resolution())},
           {"kernel", to_string(c.kernel())},
           {"patch_size", c.dense_params().patch_size},
           {"step", c.dense_params().step},
@@ -45,6 +51,7 @@ nlohmann::json pact_json(const core::SpatialPact& p) {
 nlohmann::json model_json(const Model& m) {
   nlohmann::json j;
   j["encoder"] = to_string(m.encoder());
+  j["working_resolution"] = resolution_json(m.resolution());
   if (const auto* bow = m.bow()) {
     j["codebook"] = codebook_json(bow->codebook());
     j["pyramid"] = {{"levels", bow->params().levels},
@@ -55,6 +62,8 @@ nlohmann::json model_json(const Model& m) {
   if (const auto* pact = m.pact()) j["pact"] = pact_json(*pact);
   j["feature_dimension"] = m.feature_dimension();
   j["classifier"] = to_string(m.classifier().kind());
+  const auto* svm = m.classifier().get_if<classifiers::KernelSvm>();
+  j["probability_output"] = svm != nullptr && svm->params().probability;
   j["classes"] = m.class_names();
   const auto& p = m.provenance();
   j["provenance"] = {{"data", p.data_path},
@@ -65,6 +74,8 @@ nlohmann::json model_json(const Model& m) {
                      {"library_version", p.library_version},
                      {"created", p.created},
                      {"training_mean_per_class_accuracy", p.training_accuracy},
+                     {"mirror_training", p.mirror_training},
+                     {"image_size", p.image_size},
                      {"stage_seconds", p.stage_seconds}};
   return j;
 }

@@ -39,7 +39,7 @@ void serialize(Archive& ar, centrist::codebook::AssignOptions& o, const unsigned
 }
 
 template <class Archive>
-void serialize(Archive& ar, centrist::pipeline::ModelProvenance& p, const unsigned int /*version*/) {
+void serialize(Archive& ar, centrist::pipeline::ModelProvenance& p, const unsigned int version) {
   ar& make_nvp("data_path", p.data_path);
   ar& make_nvp("training_images", p.training_images);
   ar& make_nvp("skipped_images", p.skipped_images);
@@ -49,6 +49,10 @@ void serialize(Archive& ar, centrist::pipeline::ModelProvenance& p, const unsign
   ar& make_nvp("created", p.created);
   ar& make_nvp("training_accuracy", p.training_accuracy);
   ar& make_nvp("stage_seconds", p.stage_seconds);
+  if (version >= 1) {
+    ar& make_nvp("mirror_training", p.mirror_training);
+    ar& make_nvp("image_size", p.image_size);
+  }
 }
 
 }  // namespace boost::serialization

@@ -63,6 +63,8 @@ struct ModelProvenance {
   std::string library_version;
   std::string created;             ///< UTC, ISO 8601
   double training_accuracy = 0.0;  ///< mean per-class accuracy on the training images
+  bool mirror_training = false;    ///< the classifier also saw the training images' mirror images
+  std::string image_size = "native";  ///< how the working resolution was chosen (TrainParams::resolution)
   std::map<std::string, double> stage_seconds;  ///< time per training stage
   bool operator==(const ModelProvenance&) const = default;
 };
@@ -156,6 +158,7 @@ using pipeline::ModelProvenance;
 using pipeline::Prediction;
 }  // namespace centrist
 
-BOOST_CLASS_VERSION(centrist::pipeline::ModelProvenance, 0)
+// 1: mirror_training, image_size.
+BOOST_CLASS_VERSION(centrist::pipeline::ModelProvenance, 1)
 // 1: the working resolution.
 BOOST_CLASS_VERSION(centrist::pipeline::Model, 1)

@@ -25,6 +25,8 @@ Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& tr
   provenance.seed = params.seed;
   provenance.library_version = core::library_version();
   provenance.created = core::utc_timestamp();
+  provenance.mirror_training = params.mirror_training;
+  provenance.image_size = params.resolution.to_string();
 
   auto t = std::chrono::steady_clock::now();
   RowMatrixXf X;

@@ -219,6 +219,16 @@ TEST_F(TrainedCli, ModelInfoDescribesTheModel) {
   EXPECT_EQ(fs::path(m["provenance"]["data"].get<std::string>()), fs::absolute(data()));
   EXPECT_FALSE(m["provenance"]["created"].get<std::string>().empty());
   EXPECT_GT(m["provenance"]["training_mean_per_class_accuracy"].get<double>(), 0.5);
+  // How it will treat images: the working resolution (the training images' median), mirroring, probability output.
+  const int side = Model::load(model()).resolution().side;
+  EXPECT_GT(side, 0);
+  EXPECT_EQ(m["working_resolution"], std::to_string(side) + " px (sqrt of width x height)");
+  EXPECT_EQ(m["codebook"]["working_resolution"], m["working_resolution"]);
+  EXPECT_EQ(m["provenance"]["image_size"], "auto");
+  EXPECT_TRUE(m["provenance"]["mirror_training"].is_boolean());
+  EXPECT_EQ(m["probability_output"], false);
+  for (const char* text : {"working_resolution", "mirror_training", "probability_output"})
+    EXPECT_NE(table.find(text), std::string::npos) << text << "\n" << table;
 }
 
 TEST_F(TrainedCli, TruncatedModelIsRejected) {
@@ -326,6 +336,7 @@ TEST(TrainCli, PactTrainsAndPredicts) {
   EXPECT_EQ(info["model"]["encoder"], "pact");
   EXPECT_EQ(info["model"]["pact"]["levels"], 2);
   EXPECT_EQ(info["model"]["classifier"], "kernel-svm");
+  EXPECT_EQ(info["model"]["probability_output"], true);  // PACT's default RBF SVM: LIBSVM -b 1
 }
 
 TEST(TrainCli, ModelInfoNamesOtherKinds) {

@@ -7,6 +7,7 @@ add_library(centrist_classifiers
   classifier.cpp
   cross_validation.cpp
   feature_scaler.cpp
+  hik_postings.cpp
   hik_svm.cpp
   kernel_rows.cpp
   kernel_svm.cpp

@@ -14,14 +14,30 @@
 
 namespace centrist::classifiers {
 
-std::string to_string(HikEvaluation evaluation) { return evaluation == HikEvaluation::exact ? "exact" : "table"; }
+std::string to_string(HikEvaluation evaluation) {
+  switch (evaluation) {
+    case HikEvaluation::exact: return "exact";
+    case HikEvaluation::table: return "table";
+    case HikEvaluation::direct: return "direct";
+  }
+  return "?";
+}
 
 HikEvaluation hik_evaluation_from_string(std::string_view name) {
   if (name == "exact") return HikEvaluation::exact;
   if (name == "table") return HikEvaluation::table;
+  if (name == "direct") return HikEvaluation::direct;
   throw std::invalid_argument("hik_evaluation_from_string: unknown evaluation '" + std::string(name) +
-                              "' (expected exact or table)");
+                              "' (expected exact, table or direct)");
 }
+
+struct HikSvm::Tables {
+  std::once_flag direct_built;
+  HikPostings postings;
+  std::once_flag built;
+  kernels::HikSumEvaluator exact;
+  kernels::HikSumTable table;
+};
 
 void HikSvmParams::validate() const {
   if (!(std::isfinite(C) && C > 0.0)) throw std::invalid_argument("HikSvmParams: C must be finite and > 0, got " + std::to_string(C));
@@ -46,10 +62,7 @@ void HikSvm::set_evaluation(HikEvaluation evaluation, int table_knots) {
   p.table_knots = table_knots;
   p.validate();
   params_ = p;
-  table_ = kernels::HikSumTable();
-  if (params_.evaluation == HikEvaluation::table && support_.rows() > 0) {
-    table_ = kernels::HikSumTable(exact_, params_.table_knots);
-  }
+  tables_ = std::make_shared<Tables>();  // the table depends on the knots
 }
 
 void HikSvm::do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) {
@@ -119,22 +132,56 @@ void HikSvm::rebuild() {
   }
   if (static_cast<std::size_t>(bias_.size()) != tasks_.size()) bad("bias of the wrong size");
   params_.validate();
-  exact_ = kernels::HikSumEvaluator();
-  table_ = kernels::HikSumTable();
-  if (support_.rows() > 0) {
-    exact_ = kernels::HikSumEvaluator(support_, coef_);
-    if (params_.evaluation == HikEvaluation::table) table_ = kernels::HikSumTable(exact_, params_.table_knots);
-  }
+  tables_ = std::make_shared<Tables>();
 }
 
-void HikSvm::fast_decisions(const float* x, double* out) const noexcept {
+const HikPostings& HikSvm::postings() const {
+  std::call_once(tables_->direct_built, [this] { tables_->postings = HikPostings(support_); });
+  return tables_->postings;
+}
+
+const HikSvm::Tables& HikSvm::tables() const {
+  std::call_once(tables_->built, [this] {
+    if (support_.rows() == 0) return;
+    tables_->exact = kernels::HikSumEvaluator(support_, coef_);
+    if (params_.evaluation == HikEvaluation::table) tables_->table = kernels::HikSumTable(tables_->exact, params_.table_knots);
+  });
+  return *tables_;
+}
+
+const kernels::HikSumEvaluator& HikSvm::evaluator() const {
+  require_trained("HikSvm::evaluator");
+  return tables().exact;
+}
+
+void HikSvm::decisions_from_kernel(const float* k, double* out) const noexcept {
+  const std::size_t T = tasks_.size();
+  for (std::size_t t = 0; t < T; ++t) out[t] = 0.0;
+  for (std::size_t j = 0; j < support_.rows(); ++j) {
+    const double* c = coef_.row(static_cast<Eigen::Index>(j)).data();
+    const double kj = k[j];
+    for (std::size_t t = 0; t < T; ++t) out[t] += c[t] * kj;
+  }
+  for (std::size_t t = 0; t < T; ++t) out[t] += bias_(static_cast<Eigen::Index>(t));
+}
+
+void HikSvm::fast_decisions(const float* x, double* out) const {
   const std::size_t T = tasks_.size();
   if (support_.rows() == 0) {
     std::fill(out, out + T, 0.0);
-  } else if (params_.evaluation == HikEvaluation::table) {
-    table_.evaluate(x, out);
+    for (std::size_t t = 0; t < T; ++t) out[t] += bias_(static_cast<Eigen::Index>(t));
+    return;
+  }
+  if (params_.evaluation == HikEvaluation::direct) {
+    if (std::any_of(x, x + dimension_, [](float v) { return v < 0.0f; })) return naive_decisions(x, out);
+    std::vector<float> k(support_.rows());
+    postings().kernel_row(x, k.data());
+    return decisions_from_kernel(k.data(), out);
+  }
+  if (params_.evaluation == HikEvaluation::table) {
+    tables().table.evaluate(x, out);
   } else {
-    exact_.evaluate(x, out);
+    tables().exact.evaluate(x, out);
   }
   for (std::size_t t = 0; t < T; ++t) out[t] += bias_(static_cast<Eigen::Index>(t));
 }
@@ -163,8 +210,28 @@ void HikSvm::do_scores(const float* x, float* out) const {
   combine_decisions(tasks_, decision.data(), num_classes_, out);
 }
 
+void HikSvm::do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index end, float* out) const {
+  const bool negative = (X.middleRows(begin, end - begin).array() < 0.0f).any();
+  if (params_.evaluation != HikEvaluation::direct || support_.rows() == 0 || negative) {
+    return Classifier::do_scores_block(X, begin, end, out);
+  }
+  const std::size_t n = support_.rows();
+  const HikPostings& index = postings();
+  std::vector<float> k(n * HikPostings::kBlock);
+  std::vector<double> decision(tasks_.size());
+  for (Eigen::Index b0 = begin; b0 < end; b0 += HikPostings::kBlock) {
+    const Eigen::Index b1 = std::min(end, b0 + HikPostings::kBlock);
+    index.kernel_block(X, b0, b1, k.data());
+    for (Eigen::Index r = b0; r < b1; ++r) {
+      decisions_from_kernel(k.data() + static_cast<std::size_t>(r - b0) * n, decision.data());
+      combine_decisions(tasks_, decision.data(), num_classes_, out + (r - begin) * num_classes_);
+    }
+  }
+}
+
 std::size_t HikSvm::prediction_memory_bytes() const noexcept {
-  return exact_.memory_bytes() + table_.memory_bytes();
+  if (!tables_) return 0;
+  return tables_->postings.memory_bytes() + tables_->exact.memory_bytes() + tables_->table.memory_bytes();
 }
 
 }  // namespace centrist::classifiers

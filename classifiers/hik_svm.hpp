@@ -13,23 +13,32 @@
 // once and shared by the binary problems (one-vs-rest by default, solved in
 // parallel: multiclass.hpp) of the SMO solver (smo_solver.hpp). When the
 // matrix would exceed cache_mb, rows are computed on demand and cached.
-// Then the decision functions of all binary problems are tabulated over
-// their support vectors (HikSumEvaluator: one binary search per non-zero
-// dimension of the query, shared by all problems).
-// Prediction: `exact` costs O(z (log u + T)) for z non-zeros of the sample,
-// u distinct values per dimension and T binary problems, and gives the same
-// decision values as the naive sum over support vectors (naive_decisions())
-// up to double rounding; `table` (HikSumTable) costs O(z T) with the error
-// bound documented in kernels/hik_table.hpp (exact on small integer counts).
-// Memory: support vectors (8 bytes per non-zero) plus the tables
-// (HikSumEvaluator::memory_bytes(), 8 MB for 1500 BoW vectors of 6200
-// dimensions, 15 classes, one-vs-rest; one-vs-one has 105 outputs, 7 times
-// more, and predicts accordingly slower).
-// Saving archives parameters, support vectors and coefficients; loading
-// rebuilds the tables, which gives bit-identical scores.
+// Prediction (HikEvaluation):
+//  - direct (the default): the kernel values of the query against every
+//    support vector from their inverted index (hik_postings.hpp), then
+//    sum_j coef_jt k_j per binary problem t. Cost O(postings of the query's
+//    non-zero dimensions + n_sv T); blocks of queries share each posting.
+//    Memory: the index, 8 bytes per support-vector non-zero (about 24 MB
+//    for a 15-scene model), built in O(nnz) on the first prediction: a
+//    deployed model predicts its first image without building anything large.
+//  - exact: Maji-Berg tables over the support vectors (HikSumEvaluator: one
+//    binary search per non-zero dimension of the query, shared by all
+//    problems), O(z (log u + T)) per query for z non-zeros and u distinct
+//    values per dimension, but (U + d) T * 16 bytes for U distinct
+//    (dimension, value) pairs: hundreds of MB for pyramids with real
+//    values. Built on first use. The evaluation of model files of version 0.
+//  - table (HikSumTable, from the exact tables): O(z T) with the error bound
+//    documented in kernels/hik_table.hpp (exact on small integer counts).
+// All three give the naive sum over support vectors (naive_decisions()) up
+// to float/double rounding; each gives the same bits for a query alone or
+// among others, and after a save/load round trip. Queries with negative
+// values (never bag-of-words vectors) take the naive path in direct mode.
+// Saving archives parameters, support vectors and coefficients.
 #pragma once
 
 #include <cstddef>
+#include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -42,6 +51,7 @@
 
 #include "classifiers/archive.hpp"
 #include "classifiers/classifier.hpp"
+#include "classifiers/hik_postings.hpp"
 #include "classifiers/multiclass.hpp"
 #include "classifiers/smo_solver.hpp"
 #include "kernels/fast_hik.hpp"
@@ -51,10 +61,11 @@
 namespace centrist::classifiers {
 
 enum class HikEvaluation {
-  exact,  ///< sorted values + prefix sums, binary search
-  table,  ///< piecewise-linear lookup table
+  exact,   ///< Maji-Berg: sorted values + prefix sums, binary search
+  table,   ///< piecewise-linear lookup table
+  direct,  ///< kernel values from the support vectors' inverted index
 };
-/// "exact", "table".
+/// "exact", "table", "direct".
 std::string to_string(HikEvaluation evaluation);
 /// @throws std::invalid_argument for another name.
 HikEvaluation hik_evaluation_from_string(std::string_view name);
@@ -69,7 +80,10 @@ struct HikSvmParams {
   double C = 8.0;
   SmoParams solver;             ///< LIBSVM defaults (tolerance 1e-3, shrinking)
   MulticlassParams multiclass;  ///< one-vs-rest, no class weights
-  HikEvaluation evaluation = HikEvaluation::exact;
+  /// Our choice: direct, whose memory stays that of the support vectors
+  /// (the exact tables of a 15-scene model took 650 MB and 2 s to build
+  /// at every load).
+  HikEvaluation evaluation = HikEvaluation::direct;
   int table_knots = 32;         ///< our choice (table mode): 32 knots per dimension
   /// Largest Gram matrix kept in memory, in MiB (our choice); above it, rows
   /// are computed on demand with this much cache per running problem.
@@ -103,8 +117,9 @@ class HikSvm final : public Classifier {
   const RowMatrixXd& coefficients() const noexcept { return coef_; }
   const Eigen::VectorXd& bias() const noexcept { return bias_; }
   const std::vector<SmoStats>& solver_stats() const noexcept { return stats_; }
-  const kernels::HikSumEvaluator& evaluator() const noexcept { return exact_; }
-  /// Bytes of the prediction tables.
+  /// The Maji-Berg tables (built on first use).
+  const kernels::HikSumEvaluator& evaluator() const;
+  /// Bytes of the prediction structures built so far.
   std::size_t prediction_memory_bytes() const noexcept;
 
   template <class Archive>
@@ -122,9 +137,17 @@ class HikSvm final : public Classifier {
  private:
   void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
   void do_scores(const float* x, float* out) const override;
-  void fast_decisions(const float* x, double* out) const noexcept;
-  /// Evaluator (and table) from support_, coef_; checks the loaded shape.
+  void do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index end, float* out) const override;
+  void fast_decisions(const float* x, double* out) const;
+  /// out[t] = sum_j coef_jt k[j] (+ bias), j ascending.
+  void decisions_from_kernel(const float* k, double* out) const noexcept;
+  /// Checks the loaded shape; drops the prediction structures of the previous state.
   void rebuild();
+  /// The inverted index, the exact tables (and the table of table mode),
+  /// each built once on first use, so that loading a model builds nothing.
+  struct Tables;
+  const HikPostings& postings() const;
+  const Tables& tables() const;
 
   template <class Archive>
   static void archive_fields(Archive& ar, HikSvm& s);
@@ -135,8 +158,9 @@ class HikSvm final : public Classifier {
   RowMatrixXd coef_;
   Eigen::VectorXd bias_;
   std::vector<SmoStats> stats_;
-  kernels::HikSumEvaluator exact_;
-  kernels::HikSumTable table_;
+  // Shared by copies (the support vectors they derive from do not change);
+  // train() and load() replace it.
+  std::shared_ptr<Tables> tables_;
 };
 
 /// Trains a HikSvm (the convenience form of HikSvm(params).train(...)).

@@ -125,9 +125,19 @@ std::string read_whole_file(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) throw ModelFileError(file, "no such file");
   if (std::filesystem::is_directory(file, ec)) throw ModelFileError(file, "is a folder, not a model file");
-  std::ifstream in(file, std::ios::binary);
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
   if (!in) throw ModelFileError(file, "cannot open for reading");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::streamoff size = in.tellg();
+  std::string bytes;
+  if (size >= 0) {
+    bytes.resize(static_cast<std::size_t>(size));
+    in.seekg(0);
+    in.read(bytes.data(), size);
+    bytes.resize(static_cast<std::size_t>(in.gcount()));
+  } else {  // not seekable (a pipe): read it as it comes
+    in.clear();
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   if (in.bad()) throw ModelFileError(file, "read error");
   return bytes;
 }

@@ -126,9 +126,22 @@ std::string serialize_to_string(const T& object, ArchiveFormat archive) {
   return std::move(out).str();
 }
 
+namespace detail {
+// Reads a byte range in place (Boost archives read from a stream): a
+// model's payload is tens of MB, so it is not copied into a string stream.
+class ViewBuffer : public std::streambuf {
+ public:
+  explicit ViewBuffer(std::string_view bytes) {
+    char* begin = const_cast<char*>(bytes.data());
+    setg(begin, begin, begin + bytes.size());
+  }
+};
+}  // namespace detail
+
 template <typename T>
 T deserialize_from_string(std::string_view payload, ArchiveFormat archive) {
-  std::istringstream in(std::string(payload), std::ios::binary);
+  detail::ViewBuffer buffer(payload);
+  std::istream in(&buffer);
   T object{};
   switch (archive) {
     case ArchiveFormat::binary: {

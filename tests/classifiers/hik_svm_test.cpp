@@ -51,6 +51,65 @@ TEST(HikSvm, FastExactDecisionsEqualTheNaiveSum) {
   }
 }
 
+TEST(HikSvm, EveryEvaluationGivesTheNaiveSum) {
+  SyntheticData train, test;
+  test::small_bow(train, test);
+  const kernels::RowMatrixXf Xtr = test::l1_normalised(train.X);
+  const kernels::RowMatrixXf Xte = test::l1_normalised(test.X);
+  HikSvmParams p;
+  p.C = 100.0;
+  for (const HikEvaluation e : {HikEvaluation::direct, HikEvaluation::exact}) {
+    p.evaluation = e;
+    const HikSvm svm = train_hik_svm(Xtr, train.labels, 5, p);
+    std::vector<double> fast(5), naive(5);
+    for (Eigen::Index i = 0; i < Xte.rows(); ++i) {
+      svm.decisions(Xte.row(i).data(), fast.data());
+      svm.naive_decisions(Xte.row(i).data(), naive.data());
+      for (std::size_t t = 0; t < 5; ++t) ASSERT_NEAR(fast[t], naive[t], 1e-5 * (1.0 + std::abs(naive[t]))) << to_string(e);
+    }
+  }
+}
+
+TEST(HikSvm, DirectScoresOfABlockAreThoseOfEachQueryAlone) {
+  SyntheticData train, test;
+  test::small_bow(train, test);
+  const kernels::RowMatrixXf Xtr = test::l1_normalised(train.X);
+  const kernels::RowMatrixXf Xte = test::l1_normalised(test.X);
+  HikSvmParams p;
+  p.C = 100.0;
+  const HikSvm svm = train_hik_svm(Xtr, train.labels, 5, p);
+  ASSERT_EQ(svm.params().evaluation, HikEvaluation::direct);
+  const kernels::RowMatrixXf all = svm.score_all(Xte);  // blocks of 16 queries
+  for (Eigen::Index i = 0; i < Xte.rows(); ++i) {
+    const Eigen::VectorXf one = svm.scores(Xte.row(i).data());
+    for (int c = 0; c < 5; ++c) ASSERT_EQ(all(i, c), one(c)) << "row " << i;  // the same bits
+  }
+  // The inverted index is all it holds: no Maji-Berg tables were built.
+  const std::size_t direct_bytes = svm.prediction_memory_bytes();
+  EXPECT_GT(direct_bytes, 0u);  // the index, built by the predictions above
+  const std::size_t sv_bytes = svm.support_vectors().nnz() * 8;
+  EXPECT_LE(direct_bytes, sv_bytes + 8 * (static_cast<std::size_t>(Xte.cols()) + 1));
+  (void)svm.evaluator();  // built on demand
+  EXPECT_GT(svm.prediction_memory_bytes(), direct_bytes);
+}
+
+TEST(HikSvm, NegativeQueriesTakeTheNaivePath) {
+  SyntheticData train, test;
+  test::small_bow(train, test);
+  const HikSvm svm = train_hik_svm(train.X, train.labels, 5);
+  kernels::RowMatrixXf q = test.X.topRows(3);
+  q(1, 7) = -0.5f;
+  std::vector<double> fast(5), naive(5);
+  svm.decisions(q.row(1).data(), fast.data());
+  svm.naive_decisions(q.row(1).data(), naive.data());
+  EXPECT_EQ(fast, naive);
+  const kernels::RowMatrixXf block = svm.score_all(q);
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    const Eigen::VectorXf one = svm.scores(q.row(i).data());
+    for (int c = 0; c < 5; ++c) EXPECT_EQ(block(i, c), one(c));
+  }
+}
+
 TEST(HikSvm, TableEvaluationStaysWithinItsBoundAndPredictsAlike) {
   SyntheticData train, test;
   test::small_bow(train, test);

@@ -9,10 +9,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <boost/crc.hpp>
 #include <tbb/parallel_for.h>
 
 #include "core/atomic_file.hpp"
+#include "core/checksum.hpp"
 #include "core/errors.hpp"
 #include "core/image.hpp"
 
@@ -27,12 +27,6 @@ static_assert(std::endian::native == std::endian::little, "descriptor cache file
 
 constexpr char kMagic[8] = {'C', 'N', 'T', 'R', 'D', 'E', 'S', 'C'};
 constexpr std::uint32_t kCacheFormatVersion = 1;
-
-std::uint32_t crc32(const char* data, std::size_t n) {
-  boost::crc_32_type crc;
-  crc.process_bytes(data, n);
-  return crc.checksum();
-}
 
 template <typename T>
 void put(std::string& out, T value) {
@@ -143,7 +137,7 @@ std::string encode_cache_entry(const DescriptorKey& key, const PackedDescriptors
   put_array(out, image.nnz_minus_one());
   put_array(out, image.entries());
   put_array(out, image.variances());
-  put<std::uint32_t>(out, crc32(out.data(), out.size()));
+  put<std::uint32_t>(out, core::crc32(out.data(), out.size()));
   return out;
 }
 
@@ -151,7 +145,7 @@ std::shared_ptr<const PackedDescriptors> decode_cache_entry(const std::string& b
   if (bytes.size() < sizeof kMagic + 12 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) return nullptr;
   std::uint32_t stored_crc = 0;
   std::memcpy(&stored_crc, bytes.data() + bytes.size() - 4, 4);
-  if (crc32(bytes.data(), bytes.size() - 4) != stored_crc) return nullptr;
+  if (core::crc32(bytes.data(), bytes.size() - 4) != stored_crc) return nullptr;
   Reader in(bytes, bytes.size() - 4);
   std::string skip;
   std::uint32_t version = 0, key_length = 0;

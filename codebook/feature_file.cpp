@@ -11,9 +11,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <boost/crc.hpp>
 
 #include "core/atomic_file.hpp"
+#include "core/checksum.hpp"
 #include "core/errors.hpp"
 
 namespace centrist::codebook {
@@ -260,14 +260,11 @@ void write_binary(const fs::path& file, const FeatureTable& t) {
   const auto header_size = static_cast<std::uint32_t>(head.size());
   std::memcpy(head.data() + 12, &header_size, 4);
   core::write_file_atomically(file, [&](std::ostream& out) {
-    boost::crc_32_type crc;
-    crc.process_bytes(head.data(), head.size());
     out.write(head.data(), static_cast<std::streamsize>(head.size()));
     const auto* data = reinterpret_cast<const char*>(t.features.data());
     const std::size_t bytes = t.rows() * t.dims() * sizeof(float);
-    crc.process_bytes(data, bytes);
     out.write(data, static_cast<std::streamsize>(bytes));
-    const std::uint32_t sum = crc.checksum();
+    const std::uint32_t sum = core::crc32(data, bytes, core::crc32(head.data(), head.size()));
     out.write(reinterpret_cast<const char*>(&sum), 4);
   });
 }
@@ -340,9 +337,7 @@ FeatureTable read_binary(const std::string& bytes, const fs::path& file) {
   }
   if (version == 0) throw InputError(file, "features format version 0 is invalid");
   {
-    boost::crc_32_type crc;
-    crc.process_bytes(bytes.data(), bytes.size() - 4);
-    if (crc.checksum() != stored) throw InputError(file, "features file is damaged (CRC mismatch) or truncated");
+    if (core::crc32(bytes.data(), bytes.size() - 4) != stored) throw InputError(file, "features file is damaged (CRC mismatch) or truncated");
   }
   const auto header_size = in.get<std::uint32_t>();
   const auto rows = in.get<std::uint64_t>();

@@ -4,6 +4,7 @@ add_library(centrist_core
   atomic_file.cpp
   census_transform.cpp
   centrist.cpp
+  checksum.cpp
   clock.cpp
   dataset.cpp
   dense_grid.cpp
@@ -23,7 +24,8 @@ target_include_directories(centrist_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/centrist>)
 target_link_libraries(centrist_core PUBLIC
-  opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen TBB::tbb Boost::serialization)
+  opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen TBB::tbb Boost::serialization
+  PRIVATE ZLIB::ZLIB)
 target_include_directories(centrist_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 centrist_target_defaults(centrist_core)
 

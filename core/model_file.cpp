@@ -5,21 +5,15 @@
 #include <fstream>
 #include <iterator>
 
-#include <boost/crc.hpp>
 
 #include "centrist_version.hpp"
 #include "core/atomic_file.hpp"
+#include "core/checksum.hpp"
 
 namespace centrist::core {
 namespace {
 
 constexpr char kMagic[8] = {'C', 'E', 'N', 'T', 'R', 'I', 'S', 'T'};
-
-std::uint32_t crc32(const char* data, std::size_t n) {
-  boost::crc_32_type crc;
-  crc.process_bytes(data, n);
-  return crc.checksum();
-}
 
 template <typename U>
 void put_le(std::string& out, std::size_t offset, U value) {

@@ -12,6 +12,7 @@ packages=(
   libflann-dev liblz4-dev  # approximate nearest-codeword search for large codebooks
   libtbb-dev             # all parallelism
   libboost-serialization-dev  # versioned model files
+  zlib1g-dev             # CRC-32 of model, codebook and feature files
   libcli11-dev           # command-line parsing
   nlohmann-json3-dev     # JSON reports
   libgtest-dev libgmock-dev  # tests

@@ -53,6 +53,7 @@ struct BenchOptions {
   std::uint64_t seed = BenchParams{}.seed;
   std::string format = "table";
   std::string out;
+  std::string model;
   bool quiet = false;
 };
 
@@ -71,6 +72,7 @@ BenchParams to_params(const BenchOptions& o) {
     p.hik_codebook = o.kernel == "hik";
     p.sample = o.sample;
     p.seed = o.seed;
+    p.model = o.model;
     if (o.format != "table" && o.format != "json")
       throw std::invalid_argument("--format must be table or json, got '" + o.format + "'");
     p.validate();
@@ -90,6 +92,7 @@ std::string command_line(const BenchOptions& o, const BenchParams& p, const fs::
   for (std::size_t i = 0; i < p.threads.size(); ++i) s << (i ? "," : "") << p.threads[i];
   s << " --repeat " << p.repeat << " --warmup " << p.warmup << " --images " << p.images << " --words " << p.words
     << " --kernel " << o.kernel << " --sample " << p.sample << " --seed " << p.seed;
+  if (!o.model.empty()) s << " --model " << o.model;
   if (!o.out.empty()) s << " --out " << o.out;
   return s.str();
 }
@@ -153,7 +156,8 @@ void add_bench_command(CLI::App& app) {
   // A later option overrides an earlier one (handy to adjust a saved command).
   cmd->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   cmd->add_option("--data", o->data, "dataset folder (default ../shared/datasets/scene15)");
-  cmd->add_option("--stages", o->stages, "comma-separated stages: decode, describe, codebook, encode, train, predict, pact")
+  cmd->add_option("--stages", o->stages,
+                  "comma-separated stages: decode, describe, codebook, encode, train, predict, pact, deploy")
       ->capture_default_str();
   cmd->add_option("--threads", o->threads, "comma-separated TBB thread counts to compare")->capture_default_str();
   cmd->add_option("--repeat", o->repeat, "measured runs per stage and thread count")->capture_default_str();
@@ -166,6 +170,8 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "seed of the patch sample and k-means")->capture_default_str();
   cmd->add_option("--format", o->format, "terminal output: table or json")->capture_default_str();
   cmd->add_option("--out,-o", o->out, "folder for bench.json and bench.png (none: nothing written)");
+  cmd->add_option("--model,-m", o->model,
+                  "deploy: the model file to load and predict with (default: a bag-of-words model of the sample)");
   cmd->add_flag("--quiet,-q", o->quiet, "no progress output");
   cmd->callback([o] { run_bench_command(*o); });
 }

@@ -18,6 +18,9 @@ namespace {
 // named as unknown options of the command that got them.
 int usage_error(const CLI::App& app, const CLI::ParseError& e) {
   if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+  // A command that ran and reported its own problems (exit 3: some inputs
+  // were skipped) ends with CLI11's RuntimeError carrying the status.
+  if (dynamic_cast<const CLI::RuntimeError*>(&e) != nullptr) return e.get_exit_code();
   std::string command = "centrist";
   for (const CLI::App* sub : app.get_subcommands()) command += " " + sub->get_name();
   if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {

@@ -16,11 +16,13 @@
 #include <tbb/parallel_for.h>
 
 #include "classifiers/hik_svm.hpp"
+#include "classifiers/pipeline/model.hpp"
 #include "codebook/bow_encoder.hpp"
 #include "codebook/cache_packed_descriptors.hpp"
 #include "codebook/cache_sample_patches.hpp"
 #include "core/dense_grid.hpp"
 #include "core/errors.hpp"
+#include "core/model_file.hpp"
 #include "core/image_input.hpp"
 #include "core/pact_levels.hpp"
 #include "core/clock.hpp"
@@ -35,7 +37,7 @@ using kernels::RowMatrixXf;
 
 namespace {
 
-constexpr std::string_view kStageNames[] = {"decode", "describe", "codebook", "encode", "train", "predict", "pact"};
+constexpr std::string_view kStageNames[] = {"decode", "describe", "codebook", "encode", "train", "predict", "pact", "deploy"};
 
 
 std::string trim(std::string_view s) {
@@ -118,6 +120,8 @@ struct Prepared {
   std::vector<int> train_y;
   classifiers::HikSvm svm;
   core::SpatialPact pact;
+  std::string model_bytes;            // deploy: a model file's bytes
+  std::vector<cv::Mat1b> test_images;  // deploy: the test images as decoded (before the model prepares them)
 };
 
 bool needs_any(const BenchParams& p, std::initializer_list<BenchStage> stages) {
@@ -130,14 +134,32 @@ RowMatrixXf rows_of(const RowMatrixXf& x, const std::vector<std::size_t>& rows) 
   return out;
 }
 
+// The deploy stage's model bytes (the given file, or a bag-of-words model
+// of the prepared codebook and SVM) and its test images as decoded.
+void prepare_deploy(const BenchSample& sample, const BenchParams& params, Prepared& in) {
+  if (params.model.empty()) {
+    codebook::Codebook words = in.codebook;
+    words.set_resolution(sample.image.resolution);
+    in.model_bytes = Model::bag_of_words(codebook::BowEncoder(words), classifiers::AnyClassifier(in.svm),
+                                         sample.class_names, ModelProvenance{})
+                         .to_bytes();
+  } else {
+    in.model_bytes = core::read_whole_file(params.model);
+  }
+  for (const std::size_t i : sample.test) in.test_images.push_back(core::decode_gray(sample.bytes[i], sample.files[i]));
+}
+
 Prepared prepare(const BenchSample& sample, const BenchParams& params, BenchResult& result, Progress& progress) {
   Prepared in;
   const std::size_t n = sample.files.size();
   const bool gray = needs_any(params, {BenchStage::describe, BenchStage::codebook, BenchStage::encode,
-                                       BenchStage::train, BenchStage::predict, BenchStage::pact});
-  const bool packed = needs_any(params, {BenchStage::codebook, BenchStage::encode, BenchStage::train, BenchStage::predict});
-  const bool codebook = needs_any(params, {BenchStage::encode, BenchStage::train, BenchStage::predict});
-  const bool features = needs_any(params, {BenchStage::train, BenchStage::predict});
+                                       BenchStage::train, BenchStage::predict, BenchStage::pact}) ||
+                    (params.needs(BenchStage::deploy) && params.model.empty());
+  const bool packed = needs_any(params, {BenchStage::codebook, BenchStage::encode, BenchStage::train, BenchStage::predict}) ||
+                      (params.needs(BenchStage::deploy) && params.model.empty());
+  const bool own_model = params.needs(BenchStage::deploy) && params.model.empty();
+  const bool codebook = needs_any(params, {BenchStage::encode, BenchStage::train, BenchStage::predict}) || own_model;
+  const bool features = needs_any(params, {BenchStage::train, BenchStage::predict}) || own_model;
 
   if (gray) {
     in.gray.resize(n);
@@ -178,7 +200,7 @@ Prepared prepare(const BenchSample& sample, const BenchParams& params, BenchResu
     in.test_x = rows_of(all, sample.test);
     for (const std::size_t i : sample.train) in.train_y.push_back(sample.labels[i]);
   }
-  if (params.needs(BenchStage::predict)) {
+  if (params.needs(BenchStage::predict) || own_model) {
     in.svm = classifiers::train_hik_svm(in.train_x, in.train_y, static_cast<int>(sample.class_names.size()),
                                         classifiers::HikSvmParams{}, progress);
   }
@@ -195,14 +217,29 @@ Prepared prepare(const BenchSample& sample, const BenchParams& params, BenchResu
     }
     in.pact = core::SpatialPact::train(pca_images, pact_params, progress);
   }
+  if (params.needs(BenchStage::deploy)) prepare_deploy(sample, params, in);
   return in;
 }
 
 // One run of a stage. Returns nothing: the work's outputs are dropped at
 // the end of the run (inside the measured time, as a pipeline would once
 // the next stage has them).
-void run_stage(BenchStage stage, const BenchSample& sample, const BenchParams& params, const Prepared& in,
-               StageResult& out, std::vector<double>* latencies, Progress& cancel) {
+// The deploy stage's run: load and first prediction, timed and returned;
+// then the steady latencies of every test image.
+double run_deploy(const BenchParams& params, const Prepared& in, std::vector<double>* latencies, Progress& cancel) {
+  const auto start = Clock::now();
+  const Model model = Model::from_bytes(in.model_bytes, params.model.empty() ? "bench model" : params.model);
+  const Prediction first = model.predict(in.test_images.front());
+  const double seconds = core::seconds_since(start);
+  (void)first;
+  for_each_image(in.test_images.size(), latencies, cancel,
+                 [&](std::size_t j) { (void)model.predict(in.test_images[j]); });
+  return seconds;
+}
+
+// One run of a stage; returns the run's time when it is not the whole call (deploy).
+std::optional<double> run_stage(BenchStage stage, const BenchSample& sample, const BenchParams& params,
+                                const Prepared& in, StageResult& out, std::vector<double>* latencies, Progress& cancel) {
   const std::size_t n = sample.files.size();
   switch (stage) {
     case BenchStage::decode:
@@ -257,7 +294,9 @@ void run_stage(BenchStage stage, const BenchSample& sample, const BenchParams& p
                      [&](std::size_t i) { in.pact.describe(in.gray[i], features.row(static_cast<Eigen::Index>(i)).data()); });
       break;
     }
+    case BenchStage::deploy: return run_deploy(params, in, latencies, cancel);
   }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -275,7 +314,7 @@ BenchStage bench_stage_from_string(std::string_view name) {
 const std::vector<BenchStage>& all_bench_stages() {
   static const std::vector<BenchStage> stages{BenchStage::decode, BenchStage::describe, BenchStage::codebook,
                                               BenchStage::encode, BenchStage::train,    BenchStage::predict,
-                                              BenchStage::pact};
+                                              BenchStage::pact,   BenchStage::deploy};
   return stages;
 }
 
@@ -288,6 +327,8 @@ std::string describe_stage(BenchStage stage) {
     case BenchStage::train: return "classifiers::HikSvm training, one-vs-rest, on the training images";
     case BenchStage::predict: return "classifiers::HikSvm::predict of the test images";
     case BenchStage::pact: return "core::SpatialPact::describe, L = 2, 40 components";
+    case BenchStage::deploy:
+      return "Model::from_bytes + the first prediction (run time); Model::predict of each test image (latency)";
   }
   return {};
 }
@@ -427,7 +468,8 @@ BenchResult run_bench(const BenchSample& sample, const BenchParams& params, Prog
     sr.stage = stage;
     const bool whole_set = stage == BenchStage::codebook || stage == BenchStage::train;
     sr.per_image = !whole_set;
-    sr.images = whole_set ? sample.train.size() : stage == BenchStage::predict ? sample.test.size() : sample.files.size();
+    const bool on_test = stage == BenchStage::predict || stage == BenchStage::deploy;
+    sr.images = whole_set ? sample.train.size() : on_test ? sample.test.size() : sample.files.size();
     if (stage == BenchStage::describe || stage == BenchStage::encode) sr.patches = result.sample_patches;
     for (const int t : params.threads) sr.runs.push_back(StageRun{t, {}, {}, std::nullopt, std::nullopt});
 
@@ -451,8 +493,8 @@ BenchResult run_bench(const BenchSample& sample, const BenchParams& params, Prog
           const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                                           static_cast<std::size_t>(run.threads));
           const auto start = Clock::now();
-          run_stage(stage, sample, params, in, sr, sr.per_image ? &run.latencies : nullptr, cancel);
-          seconds = core::seconds_since(start);
+          const std::optional<double> own = run_stage(stage, sample, params, in, sr, sr.per_image ? &run.latencies : nullptr, cancel);
+          seconds = own.value_or(core::seconds_since(start));
         }
         run.seconds.push_back(seconds);
         if (const auto peak = core::peak_memory_bytes()) {

@@ -54,9 +54,9 @@
 
 namespace centrist::pipeline {
 
-enum class BenchStage { decode, describe, codebook, encode, train, predict, pact };
+enum class BenchStage { decode, describe, codebook, encode, train, predict, pact, deploy };
 
-/// "decode", "describe", "codebook", "encode", "train", "predict", "pact".
+/// "decode", "describe", "codebook", "encode", "train", "predict", "pact", "deploy".
 std::string to_string(BenchStage stage);
 /// @throws std::invalid_argument naming the valid stages for another name.
 BenchStage bench_stage_from_string(std::string_view name);
@@ -82,6 +82,8 @@ struct BenchParams {
   bool hik_codebook = true;      ///< HIK k-means (the CLI's default), else Euclidean
   double sample = 0.25;          ///< fraction of the training images' patches clustered (SPEC 4: 1/4)
   std::uint64_t seed = 0;
+  /// deploy: the model file to load (empty: a bag-of-words model of the sample).
+  std::filesystem::path model;
   /// @throws std::invalid_argument for no stage, a thread count < 1,
   ///         repeat < 1, warmup < 0, words < 2 or sample outside (0, 1].
   void validate() const;

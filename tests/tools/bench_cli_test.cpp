@@ -62,7 +62,7 @@ TEST_F(BenchCli, EveryStageIsMeasuredAndReported) {
 
   const nlohmann::json report = read_json(out / "bench.json");
   EXPECT_EQ(stage_names(report),
-            (std::vector<std::string>{"decode", "describe", "codebook", "encode", "train", "predict", "pact"}));
+            (std::vector<std::string>{"decode", "describe", "codebook", "encode", "train", "predict", "pact", "deploy"}));
   const std::size_t images = kClasses * kPerClass;
   const std::size_t patches = images * static_cast<std::size_t>(core::patches_along(kCols, core::DenseParams{}) *
                                                                 core::patches_along(kRows, core::DenseParams{}));
@@ -123,6 +123,27 @@ TEST_F(BenchCli, StagesRestrictWhatIsMeasuredAndJsonGoesToStdout) {
   EXPECT_EQ(report["stages"][1]["images"], 3);
   ASSERT_EQ(report["stages"][0]["runs"].size(), 1u);
   EXPECT_FALSE(fs::exists(out));  // no --out: nothing written
+}
+
+TEST_F(BenchCli, DeployMeasuresAGivenModelFile) {
+  const fs::path model = *dir_ / "deploy.cmodel";
+  std::string output;
+  ASSERT_EQ(run_command(centrist::testing::centrist_command(
+                            "train", {"-q --words 8 --data", quote(*dir_ / "data"), "--out", quote(model)}),
+                        &output),
+            0)
+      << output;
+  ASSERT_EQ(run("--stages deploy --threads 1 --format json --model " + quote(model), &output), 0) << output;
+  const nlohmann::json report = nlohmann::json::parse(output);
+  ASSERT_EQ(stage_names(report), (std::vector<std::string>{"deploy"}));
+  const auto& deploy = report["stages"][0]["runs"][0];
+  EXPECT_GT(deploy["seconds"]["median"].get<double>(), 0.0);  // loading and the first prediction
+  EXPECT_GT(deploy["latency_seconds"]["median"].get<double>(), 0.0);
+
+  // A model file that is not one is named.
+  std::ofstream(*dir_ / "not-a-model.cmodel") << "hello";
+  EXPECT_EQ(run("--stages deploy --threads 1 -q --model " + quote(*dir_ / "not-a-model.cmodel"), &output), 1);
+  EXPECT_NE(output.find("not-a-model.cmodel"), std::string::npos) << output;
 }
 
 TEST_F(BenchCli, BadOptionsAreUsageErrors) {

@@ -1,12 +1,17 @@
 # centrist::classifiers: SMO and dual coordinate descent solvers, multi-class
-# SVMs (HIK with fast prediction, any kernel, linear), 1-NN, feature scaling,
+# SVMs (HIK with fast prediction, any kernel, linear, HIK feature map + linear), 1-NN, feature scaling,
 # metrics, the AnyClassifier holder, synthetic data. Model*.{hpp,cpp} (the
 # deployable Model) are the lead's and are listed by the lead.
 add_library(centrist_classifiers
   any_classifier.cpp
   classifier.cpp
+  classifier_choice.cpp
   cross_validation.cpp
+  dual_coordinate_descent.cpp
   feature_scaler.cpp
+  hik_feature_map.cpp
+  hik_linear_solver.cpp
+  hik_linear_svm.cpp
   hik_svm.cpp
   kernel_rows.cpp
   kernel_svm.cpp
@@ -19,6 +24,9 @@ add_library(centrist_classifiers
   synthetic_data.cpp
 )
 add_library(centrist::classifiers ALIAS centrist_classifiers)
+# Its lane loops are compiled again for AVX2 / AVX-512 (core/simd.hpp); no
+# FMA contraction, so every version gives the same bits.
+set_source_files_properties(hik_linear_solver.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(centrist_classifiers PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/centrist>)

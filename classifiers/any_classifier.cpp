@@ -7,6 +7,7 @@ ClassifierKind kind_of(const ClassifierParams& params) noexcept {
     case 0: return ClassifierKind::hik_svm;
     case 1: return ClassifierKind::kernel_svm;
     case 2: return ClassifierKind::linear_svm;
+    case 4: return ClassifierKind::hik_linear;
     default: return ClassifierKind::nearest_neighbor;
   }
 }
@@ -17,6 +18,7 @@ ClassifierParams default_params(ClassifierKind kind) {
     case ClassifierKind::kernel_svm: return KernelSvmParams{};
     case ClassifierKind::linear_svm: return LinearSvmParams{};
     case ClassifierKind::nearest_neighbor: return NearestNeighborParams{};
+    case ClassifierKind::hik_linear: return HikLinearSvmParams{};
   }
   throw std::invalid_argument("default_params: unknown classifier kind");
 }
@@ -32,6 +34,7 @@ AnyClassifier::AnyClassifier(const ClassifierParams& params) {
         if constexpr (std::is_same_v<P, HikSvmParams>) value_ = HikSvm(p);
         else if constexpr (std::is_same_v<P, KernelSvmParams>) value_ = KernelSvm(p);
         else if constexpr (std::is_same_v<P, LinearSvmParams>) value_ = LinearSvm(p);
+        else if constexpr (std::is_same_v<P, HikLinearSvmParams>) value_ = HikLinearSvm(p);
         else value_ = NearestNeighbor(p);
       },
       params);

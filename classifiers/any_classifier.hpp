@@ -11,7 +11,8 @@
 // Parameters travel as one variant too (ClassifierParams), so a command line
 // can pick the kind and tweak the defaults of that kind.
 // Saving an empty AnyClassifier, or one holding an untrained classifier,
-// throws std::logic_error. BOOST_CLASS_VERSION 0.
+// throws std::logic_error. BOOST_CLASS_VERSION 0 (a new kind adds a name, not
+// a version: files of the older kinds load unchanged).
 #pragma once
 
 #include <stdexcept>
@@ -25,6 +26,7 @@
 #include <boost/serialization/version.hpp>
 
 #include "classifiers/classifier.hpp"
+#include "classifiers/hik_linear_svm.hpp"
 #include "classifiers/hik_svm.hpp"
 #include "classifiers/kernel_svm.hpp"
 #include "classifiers/linear_svm.hpp"
@@ -33,7 +35,8 @@
 namespace centrist::classifiers {
 
 /// Parameters of one classifier kind.
-using ClassifierParams = std::variant<HikSvmParams, KernelSvmParams, LinearSvmParams, NearestNeighborParams>;
+using ClassifierParams =
+    std::variant<HikSvmParams, KernelSvmParams, LinearSvmParams, NearestNeighborParams, HikLinearSvmParams>;
 
 /// The kind a parameter set trains.
 ClassifierKind kind_of(const ClassifierParams& params) noexcept;
@@ -49,7 +52,7 @@ class AnyClassifier {
   explicit AnyClassifier(const ClassifierParams& params);
   template <class T>
     requires(std::is_same_v<T, HikSvm> || std::is_same_v<T, KernelSvm> || std::is_same_v<T, LinearSvm> ||
-             std::is_same_v<T, NearestNeighbor>)
+             std::is_same_v<T, NearestNeighbor> || std::is_same_v<T, HikLinearSvm>)
   AnyClassifier(T classifier) : value_(std::move(classifier)) {}  // NOLINT(google-explicit-constructor)
 
   /// Builds the classifier of `params` and trains it (Classifier::train).
@@ -94,6 +97,7 @@ class AnyClassifier {
       case ClassifierKind::kernel_svm: value_ = KernelSvm(); break;
       case ClassifierKind::linear_svm: value_ = LinearSvm(); break;
       case ClassifierKind::nearest_neighbor: value_ = NearestNeighbor(); break;
+      case ClassifierKind::hik_linear: value_ = HikLinearSvm(); break;
     }
     std::visit(
         [&ar](auto& c) {
@@ -106,7 +110,7 @@ class AnyClassifier {
   BOOST_SERIALIZATION_SPLIT_MEMBER()
 
  private:
-  std::variant<std::monostate, HikSvm, KernelSvm, LinearSvm, NearestNeighbor> value_;
+  std::variant<std::monostate, HikSvm, KernelSvm, LinearSvm, NearestNeighbor, HikLinearSvm> value_;
 };
 
 }  // namespace centrist::classifiers

@@ -13,17 +13,18 @@ std::string to_string(ClassifierKind kind) {
     case ClassifierKind::kernel_svm: return "kernel-svm";
     case ClassifierKind::linear_svm: return "linear-svm";
     case ClassifierKind::nearest_neighbor: return "1nn";
+    case ClassifierKind::hik_linear: return "hik-linear";
   }
   return "unknown";
 }
 
 ClassifierKind classifier_kind_from_string(std::string_view name) {
   for (ClassifierKind k : {ClassifierKind::hik_svm, ClassifierKind::kernel_svm, ClassifierKind::linear_svm,
-                           ClassifierKind::nearest_neighbor}) {
+                           ClassifierKind::nearest_neighbor, ClassifierKind::hik_linear}) {
     if (name == to_string(k)) return k;
   }
   throw std::invalid_argument("classifier_kind_from_string: unknown classifier '" + std::string(name) +
-                              "' (expected hik-svm, kernel-svm, linear-svm or 1nn)");
+                              "' (expected hik-svm, kernel-svm, linear-svm, 1nn or hik-linear)");
 }
 
 int arg_max(const float* scores, int n) noexcept {

@@ -4,7 +4,7 @@
 // lower class) and predicts batches in parallel over blocks of samples with
 // TBB (score_all gives exactly the values of scores() row by row).
 //
-//   HikSvm svm(HikSvmParams{});                  // or KernelSvm, LinearSvm, NearestNeighbor
+//   HikSvm svm(HikSvmParams{});                  // or KernelSvm, LinearSvm, HikLinearSvm, NearestNeighbor
 //   svm.train(X, labels, 15, progress);
 //   int c = svm.predict(x);                      // x: dimension() floats
 //   RowMatrixXf S = svm.score_all(Xtest);        // n x 15, parallel
@@ -12,6 +12,7 @@
 //
 // Implementations: hik_svm.hpp (SVM with the histogram intersection kernel,
 // fast prediction), kernel_svm.hpp (any kernel, e.g. RBF), linear_svm.hpp,
+// hik_linear_svm.hpp (a HIK feature map + linear SVM, linear in n),
 // nearest_neighbor.hpp (1-NN); any_classifier.hpp holds any of them in one
 // serialisable value. train() checks its input (sizes, label range, every
 // class present, finite values) and then calls the implementation. Using an
@@ -34,9 +35,9 @@ using kernels::RowMatrixXd;
 using kernels::RowMatrixXf;
 using kernels::RowsRef;
 
-enum class ClassifierKind { hik_svm, kernel_svm, linear_svm, nearest_neighbor };
+enum class ClassifierKind { hik_svm, kernel_svm, linear_svm, nearest_neighbor, hik_linear };
 
-/// "hik-svm", "kernel-svm", "linear-svm", "1nn" (each fits a model-file kind).
+/// "hik-svm", "kernel-svm", "linear-svm", "1nn", "hik-linear" (each fits a model-file kind).
 std::string to_string(ClassifierKind kind);
 /// @throws std::invalid_argument for another name.
 ClassifierKind classifier_kind_from_string(std::string_view name);

@@ -112,6 +112,42 @@ std::vector<std::vector<int>> kernel_grid(const kernels::RowMatrixXf& gram, cons
   });
 }
 
+ClassifierParams with_C(ClassifierParams params, double C) {
+  std::visit(
+      [C](auto& p) {
+        if constexpr (requires { p.C; }) p.C = C;
+      },
+      params);
+  return params;
+}
+
+// Out-of-fold predictions of every C for classifiers without a kernel
+// matrix (linear, hik-linear): each fold's rows are copied once (one fold
+// at a time, so memory stays one fold's rows whatever k is) and its C
+// values train in parallel.
+std::vector<std::vector<int>> row_grid(const ClassifierParams& params, const RowsRef& X, const std::vector<int>& labels,
+                                       int num_classes, const GridRun& grid) {
+  std::vector<std::vector<int>> predicted(grid.Cs.size(), std::vector<int>(labels.size(), -1));
+  for (const Fold& fold : grid.folds) {
+    if (fold.held_out.empty()) {
+      grid.task.advance(grid.Cs.size());
+      continue;
+    }
+    const RowMatrixXf train_X = rows_of(X, fold.train);
+    const RowMatrixXf held_X = rows_of(X, fold.held_out);
+    const std::vector<int> train_labels = labels_of(labels, fold.train);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grid.Cs.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t c = r.begin(); c < r.end(); ++c) {
+        const AnyClassifier model = AnyClassifier::train(with_C(params, grid.Cs[c]), train_X, train_labels, num_classes, grid.poll);
+        const std::vector<int> p = model.get().predict_all(held_X);
+        for (std::size_t i = 0; i < p.size(); ++i) predicted[c][static_cast<std::size_t>(fold.held_out[i])] = p[i];
+        grid.task.advance();
+      }
+    });
+  }
+  return predicted;
+}
+
 void check_gram_budget(std::size_t n, double cache_mb, const char* who) {
   const double bytes = static_cast<double>(n) * static_cast<double>(n) * sizeof(float);
   if (bytes > cache_mb * 1024.0 * 1024.0) {
@@ -147,7 +183,8 @@ std::vector<double> default_C_grid(ClassifierKind kind) {
     for (int e = from; e <= to; e += step) grid.push_back(std::ldexp(1.0, e));
   };
   switch (kind) {
-    case ClassifierKind::hik_svm: powers(-2, 8, 1); break;
+    case ClassifierKind::hik_svm:
+    case ClassifierKind::hik_linear: powers(-2, 8, 1); break;
     case ClassifierKind::kernel_svm: powers(-1, 7, 2); break;
     case ClassifierKind::linear_svm: powers(-10, 4, 1); break;
     case ClassifierKind::nearest_neighbor:
@@ -295,23 +332,7 @@ CvResult cross_validate(const ClassifierParams& params, const RowsRef& X, const 
         collect(g, search_gamma ? kp.gamma : 0.0, kernel_grid(gram, labels, num_classes, svm->solver, svm->multiclass, grid));
       }
     } else {
-      const auto& lin = std::get<LinearSvmParams>(params);
-      std::vector<RowMatrixXf> train_X(folds.size()), held_X(folds.size());
-      std::vector<std::vector<int>> train_labels(folds.size());
-      for (std::size_t f = 0; f < folds.size(); ++f) {
-        train_X[f] = rows_of(X, folds[f].train);
-        held_X[f] = rows_of(X, folds[f].held_out);
-        train_labels[f] = labels_of(labels, folds[f].train);
-      }
-      collect(0, 0.0, grid.run(n, [&](const Fold& fold, double C, std::vector<int>& predicted) {
-        const auto f = static_cast<std::size_t>(&fold - folds.data());
-        LinearSvmParams q = lin;
-        q.C = C;
-        LinearSvm model(q);
-        model.train(train_X[f], train_labels[f], num_classes, poll);
-        const std::vector<int> p = model.predict_all(held_X[f]);
-        for (std::size_t r = 0; r < p.size(); ++r) predicted[static_cast<std::size_t>(fold.held_out[r])] = p[r];
-      }));
+      collect(0, 0.0, row_grid(params, X, labels, num_classes, grid));
     }
   }
 

@@ -22,8 +22,9 @@
 // from the Gram rows (dual_decisions), with no further kernel evaluation.
 // The features are scaled once over the whole training set when the
 // classifier scales (KernelSvm unit_range), as LIBSVM's svm-scale +
-// grid.py do; LinearSvm has no kernel matrix and trains each fold from its
-// rows (its scaler fitted on the fold).
+// grid.py do; LinearSvm and HikLinearSvm have no kernel matrix and train
+// each fold from its rows (LinearSvm's scaler, HikLinearSvm's map fitted on
+// the fold), one fold at a time with its C values in parallel.
 // Parallel (TBB) over the fold x C jobs, each solved as in training; the
 // results do not depend on the number of threads.
 // Cost: k x |C grid| x |gamma grid| trainings on (k - 1) / k of the samples
@@ -36,7 +37,8 @@
 // training block per running job ((1 - 1/k)^2 n^2 floats, 5.8 MB for
 // n = 1500, k = 5) and the out-of-fold predictions (n ints per grid point);
 // the kernel path refuses (std::invalid_argument) when the Gram matrix
-// exceeds the classifier's cache_mb. Linear SVM: the folds' rows (k n d floats).
+// exceeds the classifier's cache_mb. Linear SVM and hik-linear: one fold's
+// rows at a time ((1 - 1/k) n d + n d / k floats) and the running trainings.
 #pragma once
 
 #include <cstddef>
@@ -64,8 +66,9 @@ struct CvParams {
 };
 
 /// Our choices, powers of two around each classifier's default:
-/// HIK SVM 2^-2 .. 2^8 (default 1); kernel SVM 2^-1 .. 2^7 step 4x (the
-/// paper's 8 in the middle); linear SVM 2^-10 .. 2^4 (the paper's 2^-5).
+/// HIK SVM and hik-linear 2^-2 .. 2^8 (default 8); kernel SVM 2^-1 .. 2^7
+/// step 4x (the paper's 8 in the middle); linear SVM 2^-10 .. 2^4 (the
+/// paper's 2^-5).
 /// @throws std::invalid_argument for the nearest-neighbour classifier (no C).
 std::vector<double> default_C_grid(ClassifierKind kind);
 /// 2^-2, 1, 2^2: a quarter, one and four times the gamma of the parameters
@@ -96,7 +99,7 @@ struct CvResult {
   const CvPoint& best_point() const { return points.at(best); }
 };
 
-/// Cross-validates `params` (HIK, kernel or linear SVM) over the grid of `cv`
+/// Cross-validates `params` (HIK, kernel, linear or hik-linear SVM) over the grid of `cv`
 /// on the rows of X and returns every point's accuracy and the choice.
 /// Progress: one step per fold x grid-point job; Cancelled propagates.
 /// @throws std::invalid_argument for the nearest-neighbour classifier,

@@ -39,6 +39,20 @@ std::vector<ExperimentConfig> all_configs() {
     p.encoder = EncoderKind::bow;
     p.codebook.kmeans.kernel = codebook::CodebookKernel::hik;
   }));
+  // The linear-time HIK classifier on the same features as the two above
+  // (shared within a split), for the side-by-side comparison (docs/hik-linear.md).
+  configs.push_back(make("bow-euclidean-linear", "BoW, Euclidean k-means K=200, L=2, HIK feature map + linear SVM", 0.0,
+                         [](TrainParams& p) {
+                           p.encoder = EncoderKind::bow;
+                           p.codebook.kmeans.kernel = codebook::CodebookKernel::euclidean;
+                           p.classifier = classifiers::default_params(ClassifierKind::hik_linear);
+                         }));
+  configs.push_back(make("bow-hik-linear", "BoW, HIK k-means K=200, L=2, HIK feature map + linear SVM", 0.0,
+                         [](TrainParams& p) {
+                           p.encoder = EncoderKind::bow;
+                           p.codebook.kmeans.kernel = codebook::CodebookKernel::hik;
+                           p.classifier = classifiers::default_params(ClassifierKind::hik_linear);
+                         }));
   configs.push_back(make("pact-rbf", "spatial PACT L=2, RBF SVM (8, 2^-7), one-vs-one", 83.10,
                          [](TrainParams& p) { p.encoder = EncoderKind::pact; }));
   configs.push_back(make("pact-linear", "spatial PACT L=2, linear SVM (C=2^-5), one-vs-one", 81.78, [](TrainParams& p) {

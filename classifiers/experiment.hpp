@@ -41,7 +41,7 @@ struct ExperimentConfig {
 
 /// The configurations of the paper's 15-scene table: `which` is "bow",
 /// "pact", "all", or a comma-separated list of names (bow-euclidean,
-/// bow-hik, pact-rbf, pact-linear, pact-1nn, pact-l0, pact-sobel,
+/// bow-hik, bow-euclidean-linear, bow-hik-linear, pact-rbf, pact-linear, pact-1nn, pact-l0, pact-sobel,
 /// indoor-outdoor).
 /// @throws std::invalid_argument for an unknown name.
 std::vector<ExperimentConfig> standard_configs(const std::string& which);

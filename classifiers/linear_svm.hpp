@@ -30,6 +30,7 @@
 
 #include "classifiers/archive.hpp"
 #include "classifiers/classifier.hpp"
+#include "classifiers/dual_coordinate_descent.hpp"
 #include "classifiers/feature_scaler.hpp"
 #include "classifiers/multiclass.hpp"
 
@@ -62,15 +63,10 @@ struct LinearSvmParams {
   bool operator==(const LinearSvmParams&) const = default;
 };
 
-/// One binary problem's solution.
-struct LinearDcdResult {
-  std::vector<double> w;      ///< d weights, then the bias weight (when bias > 0)
-  std::vector<double> alpha;  ///< dual variables
-  int epochs = 0;
-  bool converged = false;
-};
+/// The solver settings of `params` (loss, tolerance, epochs, bias).
+DcdSettings dcd_settings(const LinearSvmParams& params) noexcept;
 
-/// Dual coordinate descent on the rows `subset` of X with labels y (+-1) and
+/// Dual coordinate descent (dual_coordinate_descent.hpp) on the rows `subset` of X with labels y (+-1) and
 /// per-sample bounds C (hinge) or penalties (squared hinge).
 /// @throws std::invalid_argument for mismatched sizes.
 LinearDcdResult solve_linear_dcd(const RowsRef& X, const std::vector<int>& subset, const std::vector<std::int8_t>& y,

@@ -53,6 +53,9 @@ classifiers::ClassifierParams resolve_classifier_params(const TrainParams& param
                                                         std::uint64_t seed, classifiers::CvResult* cv,
                                                         Progress& progress) {
   classifiers::ClassifierParams p = params.classifier_params(static_cast<std::size_t>(X.cols()));
+  const auto n_fit = static_cast<std::size_t>(X.rows()) * (params.mirror_training ? 2 : 1);
+  p = classifiers::classifier_for_memory(p, params.auto_classifier, n_fit, static_cast<std::size_t>(X.cols()),
+                                         params.memory_limit_bytes);
   if (!params.auto_C) return p;
   classifiers::CvParams cvp = params.cv;
   cvp.seed = core::derive_seed(seed, 3);

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "classifiers/any_classifier.hpp"
+#include "classifiers/classifier_choice.hpp"
 #include "classifiers/cross_validation.hpp"
 #include "classifiers/model.hpp"
 #include "codebook/bow_encoder.hpp"
@@ -74,6 +75,15 @@ struct TrainParams {
   /// defaults. The folds' seed is derived from `seed` (cv.seed is not used).
   bool auto_C = false;
   classifiers::CvParams cv;  ///< 5 folds, the classifier's default grid
+  /// `--classifier auto`: train the classifier above (or the encoder's
+  /// default) when its Gram matrix fits memory_limit_bytes, else its
+  /// linear-time counterpart (classifiers/classifier_choice.hpp: hik-linear
+  /// for bag of words, the linear SVM for PACT). Without it, an exact kernel
+  /// SVM whose Gram matrix exceeds the limit is an error that says so.
+  bool auto_classifier = false;
+  /// Memory limit of the classifier choice, in bytes; 0: what the process
+  /// can still allocate (core::available_memory_bytes()).
+  std::uint64_t memory_limit_bytes = 0;
   /// @throws std::invalid_argument for invalid nested params, or auto_C with
   ///         the nearest-neighbour classifier (no C).
   void validate() const;
@@ -82,7 +92,9 @@ struct TrainParams {
 };
 
 /// The classifier parameters for the training features X (labels 0..num_classes-1):
-/// params.classifier_params(X.cols()), then, when params.auto_C, the
+/// params.classifier_params(X.cols()), chosen or checked against the memory
+/// limit for the training set (X's rows, twice with mirror_training:
+/// classifiers::classifier_for_memory), then, when params.auto_C, the
 /// cross-validated choice with folds from derive_seed(seed, 3) (`cv`, when
 /// not null, receives the table). `seed`: the run's seed (params.seed for
 /// one model, the split's seed in an experiment).

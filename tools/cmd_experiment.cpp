@@ -298,7 +298,8 @@ void add_experiment_command(CLI::App& app) {
   cmd->add_option("--data", o->data, "dataset folder (default ../shared/datasets/scene15)");
   cmd->add_option("--out,-o", o->out, "folder for report.json, report.md, confusion.png/csv")->capture_default_str();
   cmd->add_option("--encoder,--configs", o->configs,
-                  "bow, pact, all, or a comma-separated list of bow-euclidean, bow-hik, pact-rbf, pact-linear, "
+                  "bow, pact, all, or a comma-separated list of bow-euclidean, bow-hik, bow-euclidean-linear, "
+                  "bow-hik-linear, pact-rbf, pact-linear, "
                   "pact-1nn, pact-l0, pact-sobel, indoor-outdoor")
       ->capture_default_str();
   cmd->add_option("--splits", o->splits, "random splits")->check(CLI::Range(1, 100))->capture_default_str();

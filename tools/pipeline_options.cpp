@@ -39,8 +39,10 @@ void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
              "15-scene: +1.5 points for PACT, +0.7 for bag of words)");
   c.add_option("--components", o.components, "pact: PCA components per block")->check(CLI::Range(1, 253))->capture_default_str();
   c.add_option("--classifier", o.classifier,
-               "hik-svm, kernel-svm (RBF), linear-svm or 1nn (default: hik-svm for bow, kernel-svm for pact)")
-      ->check(CLI::IsMember({"hik-svm", "kernel-svm", "linear-svm", "1nn"}));
+               "hik-svm, kernel-svm (RBF), linear-svm, 1nn, hik-linear (HIK feature map + linear SVM, training "
+               "linear in the number of images) or auto (the encoder's exact kernel SVM when its Gram matrix fits "
+               "in memory, else hik-linear for bow, linear-svm for pact) (default: hik-svm for bow, kernel-svm for pact)")
+      ->check(CLI::IsMember({"hik-svm", "kernel-svm", "linear-svm", "1nn", "hik-linear", "auto"}));
   c.add_option("--C,--c", o.C,
                "SVM cost C: a number (default: the classifier's: HIK 8, RBF 8, linear 2^-5) or auto (chosen by "
                "cross-validation on the training set; for RBF also gamma, unless --gamma is given)")
@@ -113,9 +115,14 @@ TrainParams to_train_params(const PipelineOptions& o) {
   p.cv.folds = o.cv_folds;
   // An explicit gamma stays fixed; --C auto then searches C only.
   if (o.gamma > 0) p.cv.gamma_factors = {1.0};
+  p.auto_classifier = o.classifier == "auto";
+  if (p.auto_classifier && c_value && *c_value > 0) {
+    throw std::invalid_argument("--classifier auto chooses the classifier and keeps its default C: give --C auto or no --C");
+  }
   classifiers::ClassifierParams cp =
-      o.classifier.empty() ? default_classifier(p.encoder)
-                           : classifiers::default_params(classifiers::classifier_kind_from_string(o.classifier));
+      o.classifier.empty() || p.auto_classifier
+          ? default_classifier(p.encoder)
+          : classifiers::default_params(classifiers::classifier_kind_from_string(o.classifier));
   std::visit(
       [&](auto& params) {
         using T = std::decay_t<decltype(params)>;

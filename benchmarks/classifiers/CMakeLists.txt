@@ -11,3 +11,8 @@ centrist_add_benchmark(bench_svm_compare bench_svm_compare.cpp LIBS ${_svm_libs}
 target_compile_definitions(bench_svm_compare PRIVATE
   CENTRIST_HAVE_LIBSVM=$<BOOL:${CENTRIST_HAVE_LIBSVM}>
   CENTRIST_HAVE_OPENCV_ML=$<BOOL:${CENTRIST_HAVE_OPENCV_ML}>)
+
+# The linear-time HIK classifier (hik-linear) against the exact HIK SVM on
+# 15-scene bag-of-words features: cross-validation of its maps (the
+# evidence of its defaults) and training / prediction time (issue 19).
+centrist_add_benchmark(bench_hik_linear bench_hik_linear.cpp LIBS centrist::model centrist::bench_compare)

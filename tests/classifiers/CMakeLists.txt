@@ -4,8 +4,11 @@ find_path(CENTRIST_TEST_LIBSVM_INCLUDE_DIR NAMES libsvm/svm.h svm.h)
 find_library(CENTRIST_TEST_LIBSVM_LIBRARY svm)
 
 centrist_add_test_suite(centrist_classifiers_tests
+  classifier_choice_test.cpp
   cross_validation_test.cpp
   feature_scaler_test.cpp
+  hik_feature_map_test.cpp
+  hik_linear_svm_test.cpp
   hik_svm_test.cpp
   kernel_svm_test.cpp
   libsvm_agreement_test.cpp

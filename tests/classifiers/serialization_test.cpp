@@ -71,6 +71,16 @@ TEST(ClassifierSerialization, EveryClassifierRoundTripsToIdenticalBytesAndScores
   linear.train(d.blob_train.X, d.blob_train.labels, 4);
   expect_round_trip(linear, d.blob_test.X, "LinearSvm");
 
+  HikLinearSvm hik_linear;
+  hik_linear.train(d.bow_train.X, d.bow_train.labels, 5);
+  expect_round_trip(hik_linear, d.bow_test.X, "HikLinearSvm homogeneous");
+  HikLinearSvmParams pw;
+  pw.map.kind = HikMapKind::piecewise;
+  pw.multiclass.strategy = MulticlassStrategy::one_vs_one;
+  HikLinearSvm piecewise(pw);
+  piecewise.train(d.bow_train.X, d.bow_train.labels, 5);
+  expect_round_trip(piecewise, d.bow_test.X, "HikLinearSvm piecewise, one-vs-one");
+
   for (NeighborMetric m : {NeighborMetric::euclidean, NeighborMetric::hik}) {
     NearestNeighbor nn(NearestNeighborParams{m, FeatureScaling::unit_range});
     nn.train(d.blob_train.X, d.blob_train.labels, 4);
@@ -91,8 +101,8 @@ TEST(ClassifierSerialization, AnyClassifierRoundTripsEveryKindThroughModelFiles)
   const Data d;
   testing::ScratchDir dir("classifier-files");
   for (ClassifierKind kind : {ClassifierKind::hik_svm, ClassifierKind::kernel_svm, ClassifierKind::linear_svm,
-                              ClassifierKind::nearest_neighbor}) {
-    const bool bow = kind == ClassifierKind::hik_svm;
+                              ClassifierKind::nearest_neighbor, ClassifierKind::hik_linear}) {
+    const bool bow = kind == ClassifierKind::hik_svm || kind == ClassifierKind::hik_linear;
     const SyntheticData& train = bow ? d.bow_train : d.blob_train;
     const SyntheticData& test = bow ? d.bow_test : d.blob_test;
     const AnyClassifier c = AnyClassifier::train(default_params(kind), train.X, train.labels, bow ? 5 : 4);
@@ -113,6 +123,7 @@ TEST(ClassifierSerialization, SavingAnUntrainedClassifierThrows) {
   EXPECT_THROW(core::serialize_to_string(HikSvm{}), std::logic_error);
   EXPECT_THROW(core::serialize_to_string(KernelSvm{}), std::logic_error);
   EXPECT_THROW(core::serialize_to_string(LinearSvm{}), std::logic_error);
+  EXPECT_THROW(core::serialize_to_string(HikLinearSvm{}), std::logic_error);
   EXPECT_THROW(core::serialize_to_string(NearestNeighbor{}), std::logic_error);
   EXPECT_THROW(core::serialize_to_string(AnyClassifier{}), std::logic_error);
   EXPECT_THROW(core::serialize_to_string(AnyClassifier(default_params(ClassifierKind::hik_svm))), std::logic_error);
@@ -145,6 +156,29 @@ TEST(ClassifierSerialization, InconsistentContentIsAModelFileError) {
   std::string bad_enum = xml;
   bad_enum.replace(bad_enum.find("one-vs-rest"), 11, "one-vs-all!");
   EXPECT_THROW(core::load_object<AnyClassifier>(write("enum", bad_enum), "hik-svm"), ModelFileError);
+}
+
+TEST(ClassifierSerialization, InconsistentHikLinearContentIsAModelFileError) {
+  const Data d;
+  HikLinearSvmParams p;
+  p.map.kind = HikMapKind::piecewise;
+  const AnyClassifier c = AnyClassifier::train(p, d.bow_train.X, d.bow_train.labels, 5);
+  testing::ScratchDir dir("hik-linear-damaged");
+  const std::string xml = core::serialize_to_string(c, ArchiveFormat::xml);
+  const auto load = [&](const std::string& name, const std::string& payload) {
+    const auto file = dir / name;
+    core::write_model_file(file, core::pack_model_file("hik-linear", ArchiveFormat::xml, payload));
+    return core::load_object<AnyClassifier>(file, "hik-linear");
+  };
+  EXPECT_EQ(load("good", xml).get().score_all(d.bow_test.X), c.get().score_all(d.bow_test.X));
+  // A homogeneous map with the piecewise map's weights: the wrong shape.
+  std::string other_map = xml;
+  other_map.replace(other_map.find("<kind>piecewise</kind>"), 22, "<kind>homogeneous</kind>");
+  EXPECT_THROW(load("map", other_map), ModelFileError);
+  // Another bin count: the weights no longer fit.
+  std::string bins = xml;
+  bins.replace(bins.find("<bins>16</bins>"), 15, "<bins>17</bins>");
+  EXPECT_THROW(load("bins", bins), ModelFileError);
 }
 
 }  // namespace

@@ -1,0 +1,165 @@
+// A linear-time approximation of the histogram intersection kernel SVM
+// (`--classifier hik-linear`): an explicit feature map of the intersection
+// kernel (hik_feature_map.hpp: Vedaldi & Zisserman's homogeneous kernel map
+// or Maji & Berg's piecewise-linear encoding) followed by a linear SVM
+// trained by dual coordinate descent (dual_coordinate_descent.hpp, the
+// LIBLINEAR method), one binary problem per task as the other SVMs
+// (multiclass.hpp: one-vs-rest by default).
+//
+//   HikLinearSvm svm(HikLinearSvmParams{});
+//   svm.train(X, labels, 15);              // X >= 0: BoW pyramids, one per row
+//   int c = svm.predict(x);                // O(nnz(x) width T)
+//
+// The mapped samples are never stored: training keeps the sparse rows of X
+// (8 bytes per non-zero) and maps a row each time the solver visits it
+// (a table lookup per value), so training costs O(nnz width) per epoch and
+// memory O(nnz + T D width) with D the input dimension (weights in
+// double: 3.7 MB for D = 6200, width 5, T = 15), whatever n is. Against the
+// exact HikSvm, no n x n Gram matrix and no SMO: training grows linearly
+// in n (times the epochs). Prediction: the non-zeros of x, each mapped
+// (width outputs), times T weights: O(nnz(x) width T), independent of n.
+// Features must be non-negative for training (the map is of the
+// intersection kernel on histograms); a negative query value maps by
+// VLFeat's odd extension (-psi(|x|)).
+// Serialisable (BOOST_CLASS_VERSION 0): parameters, the map's fitted state
+// (piecewise: the grid tops), tasks and weights; loading rebuilds the map's
+// tables, so scores are bit-identical after a round trip.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+#include <boost/serialization/nvp.hpp>
+#include <boost/serialization/split_member.hpp>
+#include <boost/serialization/vector.hpp>
+#include <boost/serialization/version.hpp>
+
+#include "classifiers/archive.hpp"
+#include "classifiers/classifier.hpp"
+#include "classifiers/hik_feature_map.hpp"
+#include "classifiers/linear_svm.hpp"
+#include "classifiers/multiclass.hpp"
+
+namespace centrist::classifiers {
+
+struct HikLinearSvmParams {
+  /// Chosen by 5-fold cross-validation on 15-scene training images
+  /// (docs/hik-linear.md), as HikSvmParams::C.
+  double C = 8.0;
+  LinearLoss loss = LinearLoss::hinge;  ///< the loss of the exact SVM it approximates
+  double tolerance = 0.1;               ///< LIBLINEAR's default for its dual solvers
+  int max_epochs = 1000;                ///< LIBLINEAR's max_iter
+  /// Constant feature appended to every sample (LIBLINEAR -B); <= 0: none.
+  /// Our choice 1: of the order of a BoW pyramid's kernel value k(x, x).
+  double bias = 1.0;
+  HikMapParams map;                     ///< see hik_feature_map.hpp
+  MulticlassParams multiclass;          ///< one-vs-rest
+  std::uint64_t seed = 1;               ///< order of the coordinate updates
+
+  /// @throws std::invalid_argument for C, tolerance not finite and > 0,
+  ///         max_epochs < 1, a non-finite bias, bad map or multiclass parameters.
+  void validate() const;
+  /// The solver settings (loss, tolerance, epochs, bias).
+  DcdSettings dcd() const noexcept;
+  bool operator==(const HikLinearSvmParams&) const = default;
+};
+
+class HikLinearSvm final : public Classifier {
+ public:
+  explicit HikLinearSvm(HikLinearSvmParams params = {});
+
+  ClassifierKind kind() const noexcept override { return ClassifierKind::hik_linear; }
+  const HikLinearSvmParams& params() const noexcept { return params_; }
+  const HikFeatureMap& feature_map() const noexcept { return map_; }
+  const std::vector<BinaryTask>& tasks() const noexcept { return tasks_; }
+  /// (feature_map().output_dimension() + 1) x tasks().size(): the weight of
+  /// each mapped dimension per task (one row per mapped dimension, so that
+  /// prediction reads the T weights of an output together), then the bias
+  /// term (bias weight times params().bias).
+  const RowMatrixXd& weights() const noexcept { return weights_; }
+  const std::vector<int>& epochs() const noexcept { return epochs_; }
+
+  /// Decision values of the tasks. @throws std::logic_error when untrained.
+  void decisions(const float* x, double* out) const;
+
+  template <class Archive>
+  void save(Archive& ar, const unsigned int /*version*/) const {
+    require_trained("saving HikLinearSvm");
+    archive_fields(ar, const_cast<HikLinearSvm&>(*this));
+  }
+  template <class Archive>
+  void load(Archive& ar, const unsigned int /*version*/) {
+    archive_fields(ar, *this);
+    rebuild();
+  }
+  BOOST_SERIALIZATION_SPLIT_MEMBER()
+
+ private:
+  void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
+  void do_scores(const float* x, float* out) const override;
+  void compute_decisions(const float* x, double* out) const;
+  /// The map from params_ and tops_, and the shape checks of a loaded model.
+  void rebuild();
+  template <class Archive>
+  static void archive_fields(Archive& ar, HikLinearSvm& s);
+
+  HikLinearSvmParams params_;
+  HikFeatureMap map_;
+  std::vector<float> tops_;  // the piecewise map's grid (archived); empty for homogeneous
+  std::vector<BinaryTask> tasks_;
+  RowMatrixXd weights_;
+  std::vector<int> epochs_;
+};
+
+}  // namespace centrist::classifiers
+
+namespace boost::serialization {
+template <class Archive>
+void serialize(Archive& ar, centrist::classifiers::HikMapParams& p, const unsigned int /*version*/) {
+  namespace c = centrist::classifiers;
+  c::detail::archive_enum(
+      ar, "kind", p.kind, [](c::HikMapKind k) { return c::to_string(k); },
+      [](const std::string& s) { return c::hik_map_kind_from_string(s); });
+  ar& make_nvp("order", p.order);
+  ar& make_nvp("period", p.period);
+  ar& make_nvp("gamma", p.gamma);
+  c::detail::archive_enum(
+      ar, "window", p.window, [](c::HikMapWindow w) { return c::to_string(w); },
+      [](const std::string& s) { return c::hik_map_window_from_string(s); });
+  ar& make_nvp("bins", p.bins);
+}
+
+template <class Archive>
+void serialize(Archive& ar, centrist::classifiers::HikLinearSvmParams& p, const unsigned int /*version*/) {
+  namespace c = centrist::classifiers;
+  ar& make_nvp("C", p.C);
+  c::detail::archive_enum(
+      ar, "loss", p.loss, [](c::LinearLoss l) { return c::to_string(l); },
+      [](const std::string& s) { return c::linear_loss_from_string(s); });
+  ar& make_nvp("tolerance", p.tolerance);
+  ar& make_nvp("max_epochs", p.max_epochs);
+  ar& make_nvp("bias", p.bias);
+  ar& make_nvp("map", p.map);
+  ar& make_nvp("multiclass", p.multiclass);
+  ar& make_nvp("seed", p.seed);
+}
+}  // namespace boost::serialization
+
+template <class Archive>
+void centrist::classifiers::HikLinearSvm::archive_fields(Archive& ar, HikLinearSvm& s) {
+  int num_classes = s.num_classes_;
+  int dimension = s.dimension_;
+  ar& boost::serialization::make_nvp("params", s.params_);
+  ar& boost::serialization::make_nvp("num_classes", num_classes);
+  ar& boost::serialization::make_nvp("dimension", dimension);
+  ar& boost::serialization::make_nvp("tops", s.tops_);
+  ar& boost::serialization::make_nvp("tasks", s.tasks_);
+  ar& boost::serialization::make_nvp("weights", s.weights_);
+  ar& boost::serialization::make_nvp("epochs", s.epochs_);
+  if constexpr (Archive::is_loading::value) s.set_shape(num_classes, dimension);
+}
+
+BOOST_CLASS_VERSION(centrist::classifiers::HikMapParams, 0)
+BOOST_CLASS_VERSION(centrist::classifiers::HikLinearSvmParams, 0)
+BOOST_CLASS_VERSION(centrist::classifiers::HikLinearSvm, 0)

@@ -11,6 +11,9 @@
 #include <stdexcept>
 #include <string>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "core/random.hpp"
 #include "core/simd.hpp"
 
@@ -19,60 +22,69 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using Lanes = std::array<double, kLanes>;
+// Working weights in float: the solver is bound by the memory it streams
+// (kLanes weights per mapped output per visit); products and sums are in double.
+using Weight = float;
 
 // g[t] = sum over the row's outputs of value * W[index][t], in four
 // interleaved partial sums (output k into sum k % 4, added up in a fixed
 // order at the end): the sums are the same on every instruction set, and
 // four independent chains hide the latency of the additions.
 CENTRIST_MULTIVERSION
-void lanes_dot(const std::uint32_t* index, const float* values, std::size_t n, const double* W, double* g) {
+void lanes_dot(const std::uint32_t* index, const float* values, std::size_t n, const Weight* W, double* g) {
   double acc[4][kLanes] = {};
   std::size_t k = 0;
   for (; k + 4 <= n; k += 4) {
     for (std::size_t u = 0; u < 4; ++u) {
       const double v = values[k + u];
-      const double* w = W + static_cast<std::size_t>(index[k + u]) * kLanes;
-      for (std::size_t t = 0; t < kLanes; ++t) acc[u][t] += v * w[t];
+      const Weight* w = W + static_cast<std::size_t>(index[k + u]) * kLanes;
+      for (std::size_t t = 0; t < kLanes; ++t) acc[u][t] += v * static_cast<double>(w[t]);
     }
   }
   for (std::size_t u = 0; k < n; ++k, ++u) {
     const double v = values[k];
-    const double* w = W + static_cast<std::size_t>(index[k]) * kLanes;
-    for (std::size_t t = 0; t < kLanes; ++t) acc[u][t] += v * w[t];
+    const Weight* w = W + static_cast<std::size_t>(index[k]) * kLanes;
+    for (std::size_t t = 0; t < kLanes; ++t) acc[u][t] += v * static_cast<double>(w[t]);
   }
   for (std::size_t t = 0; t < kLanes; ++t) g[t] = (acc[0][t] + acc[1][t]) + (acc[2][t] + acc[3][t]);
 }
 
 // W[index][t] += delta[t] * value for every output of the row (delta 0:
-// the lane is unchanged).
+// the lane is unchanged). The local copies (and __restrict__: W aliases
+// neither values nor delta) let GCC vectorise the lane loop.
 CENTRIST_MULTIVERSION
-void lanes_add(const std::uint32_t* index, const float* values, std::size_t n, const double* delta, double* W) {
+void lanes_add(const std::uint32_t* index, const float* values, std::size_t n, const double* delta,
+               Weight* __restrict__ W) {
+  double d[kLanes];
+  for (std::size_t t = 0; t < kLanes; ++t) d[t] = delta[t];
   for (std::size_t k = 0; k < n; ++k) {
     const double v = values[k];
-    double* w = W + static_cast<std::size_t>(index[k]) * kLanes;
-    for (std::size_t t = 0; t < kLanes; ++t) w[t] += delta[t] * v;
+    Weight* __restrict__ w = W + static_cast<std::size_t>(index[k]) * kLanes;
+    double sum[kLanes];
+    for (std::size_t t = 0; t < kLanes; ++t) sum[t] = static_cast<double>(w[t]) + d[t] * v;
+    for (std::size_t t = 0; t < kLanes; ++t) w[t] = static_cast<Weight>(sum[t]);
   }
 }
 
-// The working weights, one cache line (kLanes doubles) per mapped dimension.
+// The working weights, kLanes per mapped dimension, aligned to cache lines.
 class AlignedWeights {
  public:
   explicit AlignedWeights(std::size_t rows)
-      : data_(static_cast<double*>(std::aligned_alloc(64, rows * kLanes * sizeof(double)))), size_(rows * kLanes) {
+      : data_(static_cast<Weight*>(std::aligned_alloc(64, rows * kLanes * sizeof(Weight)))), size_(rows * kLanes) {
     if (data_ == nullptr) throw std::bad_alloc();
-    std::fill(data_.get(), data_.get() + size_, 0.0);
+    std::fill(data_.get(), data_.get() + size_, Weight{0});
   }
-  double* data() noexcept { return data_.get(); }
-  std::vector<double> copy() const { return {data_.get(), data_.get() + size_}; }
+  Weight* data() noexcept { return data_.get(); }
+  std::vector<double> copy() const { return {data_.get(), data_.get() + size_}; }  // widened
 
  private:
   struct Free {
-    void operator()(double* p) const noexcept { std::free(p); }
+    void operator()(Weight* p) const noexcept { std::free(p); }
   };
-  std::unique_ptr<double, Free> data_;
+  std::unique_ptr<Weight, Free> data_;
   std::size_t size_;
 };
-static_assert(kLanes * sizeof(double) == 64);
+static_assert(64 % (kLanes * sizeof(Weight)) == 0);
 
 // Per-lane state of the solve (LIBLINEAR's bookkeeping, one copy per lane).
 struct JointState {
@@ -81,36 +93,45 @@ struct JointState {
   std::vector<std::uint8_t> active;  // per sample: bit t = active in lane t
   std::array<std::size_t, kLanes> members{}, active_count{};
   Lanes PGmax_old{}, PGmin_old{}, PGmax_new{}, PGmin_new{};
+  Lanes bias{};  // the weight of the bias feature, per lane
   std::uint8_t running = 0;  // lanes not converged
 };
 
 class JointSolver {
  public:
-  JointSolver(const kernels::SparseRows& S, const HikFeatureMap& map, const std::vector<LaneProblem>& problems,
-              const DcdSettings& settings)
-      : S_(S), map_(map), problems_(problems), settings_(settings), B_(settings.bias > 0.0 ? settings.bias : 0.0),
-        D_(map.output_dimension()) {}
+  JointSolver(const MappedRowCache& rows, const std::vector<LaneProblem>& problems, const DcdSettings& settings)
+      : rows_(rows), problems_(problems), settings_(settings), B_(settings.bias > 0.0 ? settings.bias : 0.0),
+        D_(rows.map().output_dimension()), l_(rows.rows().rows()) {}
 
   JointDcdResult solve(std::uint64_t seed);
 
  private:
-  void map_row(std::size_t i) { map_.map_row(S_.row_indices(i), S_.row_values(i), S_.row_nnz(i), row_); }
+  void load(std::size_t i) { rows_.get(i, buffer_, index_, values_, n_); }
+  double squared_norm() const noexcept {
+    double s = 0.0;
+    for (std::size_t k = 0; k < n_; ++k) s += static_cast<double>(values_[k]) * values_[k];
+    return s;
+  }
   void initialise(JointDcdResult& r);
-  void visit(std::size_t i, std::uint8_t lanes, double* W);
+  void visit(std::size_t i, std::uint8_t lanes, Weight* W);
   void end_epoch(JointDcdResult& r);
 
-  const kernels::SparseRows& S_;
-  const HikFeatureMap& map_;
+  const MappedRowCache& rows_;
   const std::vector<LaneProblem>& problems_;
   const DcdSettings settings_;
   const double B_;
   const std::size_t D_;
+  const std::size_t l_;
   JointState st_;
-  MappedRow row_;
+  // The current row's outputs (in the cache or in buffer_).
+  MappedRow buffer_;
+  const std::uint32_t* index_ = nullptr;
+  const float* values_ = nullptr;
+  std::size_t n_ = 0;
 };
 
 void JointSolver::initialise(JointDcdResult& r) {
-  const std::size_t l = S_.rows();
+  const std::size_t l = l_;
   st_.lanes = problems_.size();
   st_.alpha.assign(l * kLanes, 0.0);
   st_.QD.assign(l * kLanes, 0.0);
@@ -118,8 +139,8 @@ void JointSolver::initialise(JointDcdResult& r) {
   r.epochs.assign(st_.lanes, 0);
   r.converged.assign(st_.lanes, false);
   for (std::size_t i = 0; i < l; ++i) {
-    map_row(i);
-    const double sq = row_.squared_norm();
+    load(i);
+    const double sq = squared_norm();
     for (std::size_t t = 0; t < st_.lanes; ++t) {
       if (problems_[t].y[i] == 0) continue;
       const double C = problems_[t].C[i];
@@ -137,13 +158,13 @@ void JointSolver::initialise(JointDcdResult& r) {
   }
 }
 
-void JointSolver::visit(std::size_t i, std::uint8_t lanes, double* W) {
-  map_row(i);
+void JointSolver::visit(std::size_t i, std::uint8_t lanes, Weight* W) {
+  load(i);
   double g[kLanes];
-  lanes_dot(row_.index.data(), row_.values.data(), row_.index.size(), W, g);
+  lanes_dot(index_, values_, n_, W, g);
   double delta[kLanes] = {};
   bool changed = false;
-  const double* bias = W + D_ * kLanes;
+  const double* bias = st_.bias.data();
   for (std::size_t t = 0; t < st_.lanes; ++t) {
     if (((lanes >> t) & 1u) == 0) continue;
     const double y = problems_[t].y[i];
@@ -168,8 +189,8 @@ void JointSolver::visit(std::size_t i, std::uint8_t lanes, double* W) {
     }
   }
   if (!changed) return;
-  lanes_add(row_.index.data(), row_.values.data(), row_.index.size(), delta, W);
-  double* b = W + D_ * kLanes;
+  lanes_add(index_, values_, n_, delta, W);
+  double* b = st_.bias.data();
   for (std::size_t t = 0; t < kLanes; ++t) b[t] += delta[t] * B_;
 }
 
@@ -184,7 +205,7 @@ void JointSolver::end_epoch(JointDcdResult& r) {
         continue;
       }
       // Converged on the shrunk set: check again on every sample.
-      for (std::size_t i = 0; i < S_.rows(); ++i) {
+      for (std::size_t i = 0; i < l_; ++i) {
         if (problems_[t].y[i] != 0) st_.active[i] = static_cast<std::uint8_t>(st_.active[i] | (1u << t));
       }
       st_.active_count[t] = st_.members[t];
@@ -200,8 +221,8 @@ void JointSolver::end_epoch(JointDcdResult& r) {
 JointDcdResult JointSolver::solve(std::uint64_t seed) {
   JointDcdResult r;
   initialise(r);
-  AlignedWeights W(D_ + 1);
-  std::vector<std::size_t> order(S_.rows());
+  AlignedWeights W(D_);
+  std::vector<std::size_t> order(l_);
   std::iota(order.begin(), order.end(), std::size_t{0});
   core::Rng rng(seed);
   for (int epoch = 0; st_.running != 0 && epoch < settings_.max_epochs; ++epoch) {
@@ -215,25 +236,69 @@ JointDcdResult JointSolver::solve(std::uint64_t seed) {
     end_epoch(r);
   }
   r.weights = W.copy();
+  r.weights.insert(r.weights.end(), st_.bias.begin(), st_.bias.end());
   return r;
 }
 
 }  // namespace
 
-JointDcdResult solve_joint_dcd(const kernels::SparseRows& S, const HikFeatureMap& map,
-                               const std::vector<LaneProblem>& problems, const DcdSettings& settings,
-                               std::uint64_t seed) {
+MappedRowCache::MappedRowCache(const kernels::SparseRows& S, const HikFeatureMap& map, std::size_t budget_bytes)
+    : S_(S), map_(map) {
+  if (map.input_dimension() != S.cols()) throw std::invalid_argument("MappedRowCache: the map is of another dimension");
+  // Pass 1: the number of outputs of every row; pass 2 fills the rows that fit.
+  std::vector<std::size_t> outputs(S.rows());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, S.rows()), [&](const tbb::blocked_range<std::size_t>& r) {
+    MappedRow row;
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      map.map_row(S.row_indices(i), S.row_values(i), S.row_nnz(i), row);
+      outputs[i] = row.index.size();
+    }
+  });
+  constexpr std::size_t kBytes = sizeof(std::uint32_t) + sizeof(float);
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < S.rows() && (total + outputs[i]) * kBytes <= budget_bytes; ++i) {
+    total += outputs[i];
+    start_.push_back(total);
+  }
+  index_.resize(total);
+  values_.resize(total);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cached_rows()), [&](const tbb::blocked_range<std::size_t>& r) {
+    MappedRow row;
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      map.map_row(S.row_indices(i), S.row_values(i), S.row_nnz(i), row);
+      std::copy(row.index.begin(), row.index.end(), index_.begin() + static_cast<std::ptrdiff_t>(start_[i]));
+      std::copy(row.values.begin(), row.values.end(), values_.begin() + static_cast<std::ptrdiff_t>(start_[i]));
+    }
+  });
+}
+
+void MappedRowCache::get(std::size_t i, MappedRow& buffer, const std::uint32_t*& index, const float*& values,
+                         std::size_t& n) const {
+  if (i < cached_rows()) {
+    index = index_.data() + start_[i];
+    values = values_.data() + start_[i];
+    n = start_[i + 1] - start_[i];
+    return;
+  }
+  map_.map_row(S_.row_indices(i), S_.row_values(i), S_.row_nnz(i), buffer);
+  index = buffer.index.data();
+  values = buffer.values.data();
+  n = buffer.index.size();
+}
+
+JointDcdResult solve_joint_dcd(const MappedRowCache& rows, const std::vector<LaneProblem>& problems,
+                               const DcdSettings& settings, std::uint64_t seed) {
+  const std::size_t l = rows.rows().rows();
   if (problems.size() > kLanes) {
     throw std::invalid_argument("solve_joint_dcd: " + std::to_string(problems.size()) + " problems, at most " +
                                 std::to_string(kLanes));
   }
   for (const LaneProblem& p : problems) {
-    if (p.y.size() != S.rows() || p.C.size() != S.rows()) {
+    if (p.y.size() != l || p.C.size() != l) {
       throw std::invalid_argument("solve_joint_dcd: labels or bounds of another size than the samples");
     }
   }
-  if (map.input_dimension() != S.cols()) throw std::invalid_argument("solve_joint_dcd: the map is of another dimension");
-  return JointSolver(S, map, problems, settings).solve(seed);
+  return JointSolver(rows, problems, settings).solve(seed);
 }
 
 }  // namespace centrist::classifiers

@@ -47,6 +47,7 @@ void HikLinearSvmParams::validate() const {
   if (!(std::isfinite(tolerance) && tolerance > 0.0)) throw std::invalid_argument("HikLinearSvmParams: tolerance must be finite and > 0");
   if (max_epochs < 1) throw std::invalid_argument("HikLinearSvmParams: max_epochs must be >= 1");
   if (!std::isfinite(bias)) throw std::invalid_argument("HikLinearSvmParams: bias must be finite");
+  if (!(std::isfinite(cache_mb) && cache_mb >= 0.0)) throw std::invalid_argument("HikLinearSvmParams: cache_mb must be finite and >= 0");
   map.validate();
   multiclass.validate();
 }
@@ -71,6 +72,7 @@ void HikLinearSvm::do_train(const RowsRef& X, const std::vector<int>& labels, in
   // Tasks in groups of kLanes solved together (fixed groups: the result does
   // not depend on the threads), the groups in parallel.
   const std::size_t groups = (T + kLanes - 1) / kLanes;
+  const MappedRowCache rows(S, map_, static_cast<std::size_t>(params_.cache_mb * 1024.0 * 1024.0));
   std::vector<JointDcdResult> results(groups);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, groups, 1), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t g = r.begin(); g < r.end(); ++g) {
@@ -78,7 +80,7 @@ void HikLinearSvm::do_train(const RowsRef& X, const std::vector<int>& labels, in
       for (std::size_t t = g * kLanes; t < std::min(T, (g + 1) * kLanes); ++t) {
         lanes.push_back(lane_problem(tasks_[t], labels, params_.C, weight));
       }
-      results[g] = solve_joint_dcd(S, map_, lanes, params_.dcd(), core::derive_seed(params_.seed, g));
+      results[g] = solve_joint_dcd(rows, lanes, params_.dcd(), core::derive_seed(params_.seed, g));
       task.advance(lanes.size());
     }
   });

@@ -10,11 +10,14 @@
 //   svm.train(X, labels, 15);              // X >= 0: BoW pyramids, one per row
 //   int c = svm.predict(x);                // O(nnz(x) width T)
 //
-// The mapped samples are never stored: training keeps the sparse rows of X
-// (8 bytes per non-zero) and maps a row each time the solver visits it
-// (a table lookup per value), so training costs O(nnz width) per epoch and
-// memory O(nnz + T D width) with D the input dimension (weights in
-// double: 3.7 MB for D = 6200, width 5, T = 15), whatever n is. Against the
+// Training keeps the sparse rows of X (8 bytes per non-zero) and their
+// mapped form (8 bytes per output, 23 KB per 15-scene image with width 3)
+// up to cache_mb; rows beyond are mapped each time the solver visits them
+// (a table lookup per value). Up to 8 one-vs-rest problems are solved
+// together on each visit (hik_linear_solver.hpp). Training costs
+// O(nnz width) per epoch and memory O(min(nnz width, cache_mb) + T D width)
+// with D the input dimension (model weights in double: 2.2 MB for D = 6200,
+// width 3, T = 15), whatever n is. Against the
 // exact HikSvm, no n x n Gram matrix and no SMO: training grows linearly
 // in n (times the epochs). Prediction: the non-zeros of x, each mapped
 // (width outputs), times T weights: O(nnz(x) width T), independent of n.
@@ -56,9 +59,14 @@ struct HikLinearSvmParams {
   HikMapParams map;                     ///< see hik_feature_map.hpp
   MulticlassParams multiclass;          ///< one-vs-rest
   std::uint64_t seed = 1;               ///< order of the coordinate updates
+  /// Mapped training rows kept in memory, in MiB (8 bytes per output; our
+  /// choice, as HikSvmParams::cache_mb); rows beyond are mapped each time
+  /// the solver visits them. Changes time, not results.
+  double cache_mb = 1024.0;
 
   /// @throws std::invalid_argument for C, tolerance not finite and > 0,
-  ///         max_epochs < 1, a non-finite bias, bad map or multiclass parameters.
+  ///         max_epochs < 1, a non-finite bias, cache_mb not finite and >= 0,
+  ///         bad map or multiclass parameters.
   void validate() const;
   /// The solver settings (loss, tolerance, epochs, bias).
   DcdSettings dcd() const noexcept;
@@ -143,6 +151,7 @@ void serialize(Archive& ar, centrist::classifiers::HikLinearSvmParams& p, const 
   ar& make_nvp("map", p.map);
   ar& make_nvp("multiclass", p.multiclass);
   ar& make_nvp("seed", p.seed);
+  ar& make_nvp("cache_mb", p.cache_mb);
 }
 }  // namespace boost::serialization
 

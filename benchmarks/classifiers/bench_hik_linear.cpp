@@ -3,7 +3,9 @@
 // features, in two modes:
 //
 //   bench_hik_linear --cv     [--data DIR] [--split S] [--cache PREFIX] [--maps LIST] [--losses LIST]
+//                             [--tolerances LIST]
 //   bench_hik_linear --timing [--data DIR] [--split S] [--cache PREFIX] [--sizes LIST] [--max-exact N] [--reps R]
+//                             [--map MAP]
 //
 // Features: the split S of `centrist experiment` (seed derive_seed(0, S),
 // 100 training images per class), a codebook on its training images with
@@ -16,10 +18,11 @@
 // cross-validation of the default C grid (cross_validation.hpp, folds from
 // derive_seed(split seed, 3) as `--C auto`) on the 1500 training images for
 // each map in --maps (homogeneous:ORDER:WINDOW[:PERIOD] or piecewise:BINS)
-// and loss in --losses (hinge, squared-hinge), and for the exact HIK SVM;
+// and loss in --losses (hinge, squared-hinge) and solver tolerance in
+// --tolerances (default 0.1), and for the exact HIK SVM;
 // prints the accuracy of every (map, C) and the time of each grid.
 // --timing: training and prediction of the exact HIK SVM and of hik-linear
-// (default parameters) at the sizes of --sizes: 1500 (the training images),
+// (default parameters, or the map --map) at the sizes of --sizes: 1500 (the training images),
 // 3000 (with their mirror images, as `train` does) and above that the
 // mirrored set stacked with jittered copies (every non-zero times a factor
 // uniform in [0.8, 1.2], seed 7) — labelled as such. Training time is the
@@ -31,6 +34,7 @@
 // Prints Markdown tables with the CPU; exits 1 on bad arguments.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -64,8 +68,10 @@ struct Options {
                                    "homogeneous:2:uniform",     "piecewise:8",               "piecewise:16",
                                    "piecewise:32"};
   std::vector<std::string> losses = {"hinge"};
+  std::vector<double> tolerances = {0.1};
   std::vector<std::size_t> sizes = {1500, 3000, 6000, 12000, 24000};
   std::size_t max_exact = 12000;
+  std::string timing_map;  // empty: HikLinearSvmParams' default map
   int reps = 3;
 };
 
@@ -92,6 +98,11 @@ Options parse(int argc, char** argv) {
     else if (a == "--split") o.split = std::stoi(value());
     else if (a == "--maps") o.maps = split_list(value());
     else if (a == "--losses") o.losses = split_list(value());
+    else if (a == "--tolerances") {
+      o.tolerances.clear();
+      for (const std::string& t : split_list(value())) o.tolerances.push_back(std::stod(t));
+    }
+    else if (a == "--map") o.timing_map = value();
     else if (a == "--max-exact") o.max_exact = std::stoul(value());
     else if (a == "--reps") o.reps = std::max(1, std::stoi(value()));
     else if (a == "--sizes") {
@@ -209,14 +220,19 @@ void run_cv(const Options& o, const Features& f) {
   const classifiers::CvResult exact =
       classifiers::cross_validate(classifiers::HikSvmParams{}, f.train.features, f.train.labels, classes, cv);
   print_cv_row("exact HIK SVM", exact, seconds_since(t), true);
-  for (const std::string& loss : o.losses) {
-    for (const std::string& m : o.maps) {
-      classifiers::HikLinearSvmParams p;
-      p.map = parse_map(m);
-      p.loss = classifiers::linear_loss_from_string(loss);
-      t = std::chrono::steady_clock::now();
-      const classifiers::CvResult r = classifiers::cross_validate(p, f.train.features, f.train.labels, classes, cv);
-      print_cv_row("hik-linear " + m + " " + loss, r, seconds_since(t), false);
+  for (const double tolerance : o.tolerances) {
+    for (const std::string& loss : o.losses) {
+      for (const std::string& m : o.maps) {
+        classifiers::HikLinearSvmParams p;
+        p.map = parse_map(m);
+        p.loss = classifiers::linear_loss_from_string(loss);
+        p.tolerance = tolerance;
+        t = std::chrono::steady_clock::now();
+        const classifiers::CvResult r = classifiers::cross_validate(p, f.train.features, f.train.labels, classes, cv);
+        char name[160];
+        std::snprintf(name, sizeof name, "hik-linear %s %s tol %g", m.c_str(), loss.c_str(), tolerance);
+        print_cv_row(name, r, seconds_since(t), false);
+      }
     }
   }
 }
@@ -249,50 +265,66 @@ std::string describe_size(std::size_t n, std::size_t base) {
   return std::to_string(n) + " (+ jittered copies)";
 }
 
+// Wall and CPU (all threads) seconds of the fastest of the runs.
+struct Timing {
+  double wall = 1e300, cpu = 1e300;
+  template <class F>
+  void measure(F&& f) {
+    const auto t = std::chrono::steady_clock::now();
+    const std::clock_t c = std::clock();
+    f();
+    wall = std::min(wall, seconds_since(t));
+    cpu = std::min(cpu, static_cast<double>(std::clock() - c) / CLOCKS_PER_SEC);
+  }
+};
+
 void run_timing(const Options& o, const Features& f) {
   const int classes = static_cast<int>(f.train.class_names.size());
   const auto base = static_cast<std::size_t>(f.train.features.rows());
-  std::printf("\nTraining and prediction, %d threads (prediction: %zu test images; accuracy for information only):\n\n",
-              tbb::info::default_concurrency(), f.test.rows());
-  std::printf("| n | exact train | hik-linear train | exact / linear | exact predict per image | "
+  classifiers::HikLinearSvmParams lp;
+  if (!o.timing_map.empty()) lp.map = parse_map(o.timing_map);
+  std::printf("\nTraining (wall and CPU seconds, fastest of %d) and prediction with %d threads; hik-linear map %s:%d:%s, "
+              "%zu test images (accuracy for information only):\n\n",
+              o.reps, tbb::info::default_concurrency(), to_string(lp.map.kind).c_str(),
+              lp.map.kind == classifiers::HikMapKind::piecewise ? lp.map.bins : lp.map.order,
+              to_string(lp.map.window).c_str(), f.test.rows());
+  std::printf("| n | exact train | hik-linear train | exact / linear (wall, CPU) | exact predict per image | "
               "hik-linear predict per image | exact acc %% | hik-linear acc %% | hik-linear epochs (max) |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (std::size_t n : o.sizes) {
     std::vector<int> labels;
     const RowMatrixXf X = training_set(f, n, labels);
     const bool run_exact = n <= o.max_exact;
-    double exact_s = 0, linear_s = 1e300;
+    Timing exact_t, linear_t;
     classifiers::HikSvm exact;
-    classifiers::HikLinearSvm linear;
+    classifiers::HikLinearSvm linear(lp);
     for (int r = 0; r < o.reps; ++r) {
-      if (run_exact) {
-        const auto t = std::chrono::steady_clock::now();
-        exact = classifiers::train_hik_svm(X, labels, classes);
-        const double s = seconds_since(t);
-        exact_s = r == 0 ? s : std::min(exact_s, s);
-      }
-      const auto t = std::chrono::steady_clock::now();
-      linear = classifiers::HikLinearSvm();
-      linear.train(X, labels, classes);
-      linear_s = std::min(linear_s, seconds_since(t));
+      if (run_exact) exact_t.measure([&] { exact = classifiers::train_hik_svm(X, labels, classes); });
+      linear_t.measure([&] {
+        linear = classifiers::HikLinearSvm(lp);
+        linear.train(X, labels, classes);
+      });
     }
     const auto predict = [&](const classifiers::Classifier& c, double& seconds) {
       std::vector<int> p;
       seconds = bench::min_seconds([&] { p = c.predict_all(f.test.features); }, o.reps) / static_cast<double>(f.test.rows());
       return 100.0 * classifiers::ConfusionMatrix(f.test.labels, p, classes).mean_per_class_accuracy();
     };
+    const auto both = [](const Timing& t) {
+      return bench::format_seconds(t.wall) + " (CPU " + bench::format_seconds(t.cpu) + ")";
+    };
     double exact_p = 0, linear_p = 0;
     const double exact_acc = run_exact ? predict(exact, exact_p) : 0.0;
     const double linear_acc = predict(linear, linear_p);
     const int epochs = *std::max_element(linear.epochs().begin(), linear.epochs().end());
     if (run_exact) {
-      std::printf("| %s | %s | %s | %.1fx | %s | %s | %.2f | %.2f | %d |\n", describe_size(n, base).c_str(),
-                  bench::format_seconds(exact_s).c_str(), bench::format_seconds(linear_s).c_str(), exact_s / linear_s,
+      std::printf("| %s | %s | %s | %.1fx, %.1fx | %s | %s | %.2f | %.2f | %d |\n", describe_size(n, base).c_str(),
+                  both(exact_t).c_str(), both(linear_t).c_str(), exact_t.wall / linear_t.wall, exact_t.cpu / linear_t.cpu,
                   bench::format_seconds(exact_p).c_str(), bench::format_seconds(linear_p).c_str(), exact_acc, linear_acc,
                   epochs);
     } else {
       std::printf("| %s | – | %s | – | – | %s | – | %.2f | %d |\n", describe_size(n, base).c_str(),
-                  bench::format_seconds(linear_s).c_str(), bench::format_seconds(linear_p).c_str(), linear_acc, epochs);
+                  both(linear_t).c_str(), bench::format_seconds(linear_p).c_str(), linear_acc, epochs);
     }
     std::fflush(stdout);
   }

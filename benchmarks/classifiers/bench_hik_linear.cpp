@@ -4,6 +4,7 @@
 //
 //   bench_hik_linear --cv     [--data DIR] [--split S] [--cache PREFIX] [--maps LIST] [--losses LIST]
 //                             [--tolerances LIST]
+//   bench_hik_linear --cv-mirror [--Cs LIST] [--maps LIST] [--tolerances LIST] (and the data flags above)
 //   bench_hik_linear --timing [--data DIR] [--split S] [--cache PREFIX] [--sizes LIST] [--max-exact N] [--reps R]
 //                             [--map MAP]
 //
@@ -21,6 +22,9 @@
 // and loss in --losses (hinge, squared-hinge) and solver tolerance in
 // --tolerances (default 0.1), and for the exact HIK SVM;
 // prints the accuracy of every (map, C) and the time of each grid.
+// --cv-mirror: the same folds, but each fold's machine trains as `train`
+// does, on its training images and their mirror images (the held-out
+// originals are predicted), for the C values of --Cs (default 2, 4, 8, 16).
 // --timing: training and prediction of the exact HIK SVM and of hik-linear
 // (default parameters, or the map --map) at the sizes of --sizes: 1500 (the training images),
 // 3000 (with their mirror images, as `train` does) and above that the
@@ -61,7 +65,8 @@ using namespace centrist;
 using classifiers::RowMatrixXf;
 
 struct Options {
-  bool cv = false, timing = false;
+  bool cv = false, cv_mirror = false, timing = false;
+  std::vector<double> Cs = {2, 4, 8, 16};  // --cv-mirror's grid
   std::string data, cache;
   int split = 0;
   std::vector<std::string> maps = {"homogeneous:1:rectangular", "homogeneous:2:rectangular", "homogeneous:3:rectangular",
@@ -92,6 +97,11 @@ Options parse(int argc, char** argv) {
       return argv[++i];
     };
     if (a == "--cv") o.cv = true;
+    else if (a == "--cv-mirror") o.cv_mirror = true;
+    else if (a == "--Cs") {
+      o.Cs.clear();
+      for (const std::string& c : split_list(value())) o.Cs.push_back(std::stod(c));
+    }
     else if (a == "--timing") o.timing = true;
     else if (a == "--data") o.data = value();
     else if (a == "--cache") o.cache = value();
@@ -110,7 +120,7 @@ Options parse(int argc, char** argv) {
       for (const std::string& s : split_list(value())) o.sizes.push_back(std::stoul(s));
     } else throw std::invalid_argument("unknown argument " + a);
   }
-  if (!o.cv && !o.timing) throw std::invalid_argument("give --cv or --timing");
+  if (!o.cv && !o.cv_mirror && !o.timing) throw std::invalid_argument("give --cv, --cv-mirror or --timing");
   return o;
 }
 
@@ -237,6 +247,74 @@ void run_cv(const Options& o, const Features& f) {
   }
 }
 
+// --cv-mirror: 5-fold cross-validation as training does it, each fold's
+// machine trained on its training images and their mirror images and
+// tested on the held-out originals (pooled mean per-class accuracy).
+double mirrored_cv_accuracy(const classifiers::ClassifierParams& p, const Features& f, const std::vector<int>& fold_of,
+                            int folds, double& seconds) {
+  const int classes = static_cast<int>(f.train.class_names.size());
+  std::vector<int> predicted(f.train.labels.size(), -1);
+  seconds = 0.0;
+  for (int k = 0; k < folds; ++k) {
+    std::vector<Eigen::Index> train, held;
+    for (std::size_t i = 0; i < fold_of.size(); ++i) (fold_of[i] == k ? held : train).push_back(static_cast<Eigen::Index>(i));
+    RowMatrixXf X(static_cast<Eigen::Index>(2 * train.size()), f.train.features.cols());
+    RowMatrixXf H(static_cast<Eigen::Index>(held.size()), f.train.features.cols());
+    std::vector<int> labels;
+    for (std::size_t r = 0; r < train.size(); ++r) {
+      X.row(static_cast<Eigen::Index>(r)) = f.train.features.row(train[r]);
+      X.row(static_cast<Eigen::Index>(train.size() + r)) = f.mirror.features.row(train[r]);
+    }
+    for (int copy = 0; copy < 2; ++copy)
+      for (Eigen::Index i : train) labels.push_back(f.train.labels[static_cast<std::size_t>(i)]);
+    for (std::size_t r = 0; r < held.size(); ++r) H.row(static_cast<Eigen::Index>(r)) = f.train.features.row(held[r]);
+    const auto t = std::chrono::steady_clock::now();
+    const classifiers::AnyClassifier c = classifiers::AnyClassifier::train(p, X, labels, classes);
+    seconds += seconds_since(t);
+    const std::vector<int> out = c.get().predict_all(H);
+    for (std::size_t r = 0; r < held.size(); ++r) predicted[static_cast<std::size_t>(held[r])] = out[r];
+  }
+  return 100.0 * classifiers::ConfusionMatrix(f.train.labels, predicted, classes).mean_per_class_accuracy();
+}
+
+void run_cv_mirror(const Options& o, const Features& f) {
+  const int classes = static_cast<int>(f.train.class_names.size());
+  const std::vector<int> fold_of = classifiers::stratified_folds(
+      f.train.labels, classes, 5, core::derive_seed(core::derive_seed(0, static_cast<std::uint64_t>(o.split)), 3));
+  std::printf("\n5-fold cross-validation with mirror training on the %zu training images of split %d (each fold trains on "
+              "its images and their mirror images; mean per-class accuracy of the held-out originals, %%; training "
+              "seconds summed over the folds):\n\n| classifier |",
+              f.train.rows(), o.split);
+  for (double C : o.Cs) std::printf(" C=%g |", C);
+  std::printf(" training time at C=8 |\n|---|");
+  for (std::size_t i = 0; i <= o.Cs.size(); ++i) std::printf("---:|");
+  std::printf("\n");
+  const auto row = [&](const std::string& name, classifiers::ClassifierParams p) {
+    std::printf("| %s |", name.c_str());
+    double at8 = 0.0;
+    for (double C : o.Cs) {
+      std::visit([C](auto& q) { if constexpr (requires { q.C; }) q.C = C; }, p);
+      double seconds = 0.0;
+      std::printf(" %.2f |", mirrored_cv_accuracy(p, f, fold_of, 5, seconds));
+      std::fflush(stdout);
+      if (C == 8) at8 = seconds;
+    }
+    std::printf(" %.2f s |\n", at8);
+    std::fflush(stdout);
+  };
+  row("exact HIK SVM", classifiers::HikSvmParams{});
+  for (const double tolerance : o.tolerances) {
+    for (const std::string& m : o.maps) {
+      classifiers::HikLinearSvmParams p;
+      p.map = parse_map(m);
+      p.tolerance = tolerance;
+      char name[160];
+      std::snprintf(name, sizeof name, "hik-linear %s tol %g", m.c_str(), tolerance);
+      row(name, p);
+    }
+  }
+}
+
 // The first n rows of: the training images, their mirror images, then
 // jittered copies of both (copy k: seed derive_seed(7, k)).
 RowMatrixXf training_set(const Features& f, std::size_t n, std::vector<int>& labels) {
@@ -283,6 +361,7 @@ void run_timing(const Options& o, const Features& f) {
   const auto base = static_cast<std::size_t>(f.train.features.rows());
   classifiers::HikLinearSvmParams lp;
   if (!o.timing_map.empty()) lp.map = parse_map(o.timing_map);
+  lp.tolerance = o.tolerances.front();
   std::printf("\nTraining (wall and CPU seconds, fastest of %d) and prediction with %d threads; hik-linear map %s:%d:%s, "
               "%zu test images (accuracy for information only):\n\n",
               o.reps, tbb::info::default_concurrency(), to_string(lp.map.kind).c_str(),
@@ -335,20 +414,22 @@ void run_timing(const Options& o, const Features& f) {
 int main(int argc, char** argv) {
   try {
     const Options o = parse(argc, argv);
-    std::printf("CPU: %s; code built for %s\n", cpu_name().c_str(),
+    std::printf("CPU: %s (%s); built for %s; the exact SVM's HIK kernels and hik-linear's lane loops run their %s "
+                "version (run-time dispatch)\n",
+                cpu_name().c_str(), __builtin_cpu_supports("avx512f") ? "AVX-512" : __builtin_cpu_supports("avx2") ? "AVX2" : "no AVX2",
 #if defined(__AVX512F__)
-                "AVX-512 (-march=native)"
+                "AVX-512 (-march=native)",
 #elif defined(__AVX2__)
-                "AVX2 (-march=native)"
+                "AVX2 (-march=native)",
 #else
-                "x86-64-v2 (the HIK kernels inside the exact SVM dispatch to AVX2 / AVX-512 at run time; the "
-                "hik-linear loops are plain x86-64-v2 code)"
+                "x86-64-v2",
 #endif
-    );
+                __builtin_cpu_supports("avx512f") ? "AVX-512" : __builtin_cpu_supports("avx2") ? "AVX2" : "x86-64-v2");
     const Features f = split_features(o);
     std::printf("features: %zu training, %zu mirror, %zu test images, %zu dimensions\n", f.train.rows(), f.mirror.rows(),
                 f.test.rows(), f.train.dims());
     if (o.cv) run_cv(o, f);
+    if (o.cv_mirror) run_cv_mirror(o, f);
     if (o.timing) run_timing(o, f);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_hik_linear: %s\n", e.what());

@@ -31,4 +31,5 @@ else()
 endif()
 
 # The deployable Model and the training pipeline (centrist::model).
-centrist_add_test_suite(centrist_model_tests model_test.cpp pact_experiment_test.cpp pipeline_test.cpp LIBS centrist_model)
+centrist_add_test_suite(centrist_model_tests model_test.cpp pact_experiment_test.cpp pipeline_test.cpp
+  classifier_choice_pipeline_test.cpp LIBS centrist_model)

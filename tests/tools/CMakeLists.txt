@@ -6,6 +6,7 @@ centrist_add_test_suite(centrist_tools_tests
   train_predict_cli_test.cpp  # helper F
   experiment_cli_test.cpp     # helper F
   cv_cli_test.cpp             # helper I (--C auto)
+  hik_linear_cli_test.cpp     # --classifier hik-linear / auto
   bench_cli_test.cpp          # helper G
   LIBS centrist::codebook centrist::model)
 add_dependencies(centrist_tools_tests centrist)

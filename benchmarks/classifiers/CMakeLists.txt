@@ -15,4 +15,4 @@ target_compile_definitions(bench_svm_compare PRIVATE
 # The linear-time HIK classifier (hik-linear) against the exact HIK SVM on
 # 15-scene bag-of-words features: cross-validation of its maps (the
 # evidence of its defaults) and training / prediction time (issue 19).
-centrist_add_benchmark(bench_hik_linear bench_hik_linear.cpp LIBS centrist::model centrist::bench_compare)
+centrist_add_benchmark(bench_hik_linear bench_hik_linear.cpp LIBS centrist::pipeline centrist::bench_compare)

@@ -50,11 +50,12 @@
 
 #include "benchmarks/tools/comparison.hpp"
 #include "classifiers/cross_validation.hpp"
-#include "classifiers/experiment.hpp"
 #include "classifiers/hik_linear_svm.hpp"
 #include "classifiers/hik_svm.hpp"
 #include "classifiers/metrics.hpp"
-#include "classifiers/pipeline.hpp"
+#include "classifiers/pipeline/bow_features.hpp"
+#include "classifiers/pipeline/loaded_images.hpp"
+#include "classifiers/pipeline/train_params.hpp"
 #include "codebook/feature_file.hpp"
 #include "core/dataset.hpp"
 #include "core/random.hpp"
@@ -62,6 +63,7 @@
 namespace {
 
 using namespace centrist;
+using namespace centrist::pipeline;
 using classifiers::RowMatrixXf;
 
 struct Options {

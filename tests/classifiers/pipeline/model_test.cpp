@@ -11,15 +11,18 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
-#include "classifiers/model.hpp"
-#include "classifiers/pipeline.hpp"
+#include "classifiers/pipeline/model.hpp"
+#include "classifiers/pipeline/bow_features.hpp"
+#include "classifiers/pipeline/feature_rows.hpp"
+#include "classifiers/pipeline/pact_features.hpp"
+#include "classifiers/pipeline/train_model.hpp"
 #include "core/dataset.hpp"
 #include "core/errors.hpp"
 #include "core/image.hpp"
 #include "core/model_file.hpp"
 #include "support/test_support.hpp"
 
-namespace centrist {
+namespace centrist::pipeline {
 namespace {
 namespace fs = std::filesystem;
 
@@ -142,6 +145,16 @@ TEST_P(ModelRoundTrip, SaveLoadSaveGivesIdenticalBytesAndScores) {
   for (const cv::Mat& image : fixture().probe_images) {
     EXPECT_TRUE(bit_identical(m.predict(image), loaded.predict(image)));
   }
+}
+
+TEST_P(ModelRoundTrip, BytesInMemoryAreTheFileBytes) {
+  const Model& m = model();
+  m.save(file("-bytes.cnt"));
+  const std::string bytes = m.to_bytes();
+  EXPECT_EQ(bytes, core::read_whole_file(file("-bytes.cnt")));
+  const Model back = Model::from_bytes(bytes, "in-memory");
+  for (const cv::Mat& image : fixture().probe_images) EXPECT_EQ(back.predict(image).scores, m.predict(image).scores);
+  EXPECT_THROW((void)Model().to_bytes(), std::logic_error);
 }
 
 TEST_P(ModelRoundTrip, TextAndXmlArchivesRoundTripExactly) {
@@ -303,4 +316,4 @@ TEST(ModelEnums, EncoderNamesRoundTrip) {
 }
 
 }  // namespace
-}  // namespace centrist
+}  // namespace centrist::pipeline

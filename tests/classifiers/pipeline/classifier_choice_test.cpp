@@ -7,11 +7,12 @@
 
 #include <gtest/gtest.h>
 
-#include "classifiers/pipeline.hpp"
+#include "classifiers/pipeline/loaded_images.hpp"
+#include "classifiers/pipeline/train_model.hpp"
 #include "core/errors.hpp"
 #include "support/test_support.hpp"
 
-namespace centrist {
+namespace centrist::pipeline {
 namespace {
 
 class ClassifierChoicePipeline : public ::testing::Test {
@@ -75,4 +76,4 @@ TEST_F(ClassifierChoicePipeline, AnExactSvmBeyondTheLimitSaysWhatToUse) {
 }
 
 }  // namespace
-}  // namespace centrist
+}  // namespace centrist::pipeline

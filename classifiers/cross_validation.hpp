@@ -66,7 +66,7 @@ struct CvParams {
 };
 
 /// Our choices, powers of two around each classifier's default:
-/// HIK SVM and hik-linear 2^-2 .. 2^8 (default 8); kernel SVM 2^-1 .. 2^7
+/// HIK SVM and hik-linear 2^-2 .. 2^8 (defaults 8 and 4); kernel SVM 2^-1 .. 2^7
 /// step 4x (the paper's 8 in the middle); linear SVM 2^-10 .. 2^4 (the
 /// paper's 2^-5).
 /// @throws std::invalid_argument for the nearest-neighbour classifier (no C).

@@ -85,21 +85,25 @@ std::string to_string(HikMapWindow window);
 /// @throws std::invalid_argument for another name.
 HikMapWindow hik_map_window_from_string(std::string_view name);
 
+// Defaults: homogeneous, order 1, uniform window, chosen by 5-fold
+// cross-validation on the training images of two 15-scene splits against
+// order 2, the rectangular window and the piecewise map with 8 to 32 bins
+// (docs/hik-linear.md): the best mean accuracy with the fewest outputs.
 struct HikMapParams {
-  /// Chosen by 5-fold cross-validation on 15-scene training images
-  /// (docs/hik-linear.md).
   HikMapKind kind = HikMapKind::homogeneous;
   /// Homogeneous: the order n (2n + 1 outputs per value). Vedaldi &
-  /// Zisserman find n = 1..3 enough; 2 chosen by cross-validation (docs/hik-linear.md).
-  int order = 2;
+  /// Zisserman find n = 1..3 enough for the intersection kernel.
+  int order = 1;
   /// Homogeneous: the period of the signature in log(y / x); 0 means
   /// VLFeat's default for the window and order (rectangular: 2 log(n + 0.99)
   /// + 3.52, uniform: 2.38 log(n + 0.8) + 5.6).
   double period = 0.0;
   /// Homogeneous: the homogeneity degree g (1: the intersection kernel).
   double gamma = 1.0;
-  HikMapWindow window = HikMapWindow::rectangular;  ///< VLFeat's recommendation
-  /// Piecewise: bins per dimension (Maji & Berg use a few tens).
+  /// Homogeneous: the window (VLFeat recommends rectangular; uniform
+  /// cross-validated better here).
+  HikMapWindow window = HikMapWindow::uniform;
+  /// Piecewise: bins per dimension (Maji & Berg use a few tens; our choice).
   int bins = 16;
 
   /// @throws std::invalid_argument for order outside [1, 16], a period that

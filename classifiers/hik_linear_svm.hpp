@@ -17,7 +17,7 @@
 // together on each visit (hik_linear_solver.hpp). Training costs
 // O(nnz width) per epoch and memory O(min(nnz width, cache_mb) + T D width)
 // with D the input dimension (model weights in double: 2.2 MB for D = 6200,
-// width 3, T = 15), whatever n is. Against the
+// width 3 (the default map), T = 15), whatever n is. Against the
 // exact HikSvm, no n x n Gram matrix and no SMO: training grows linearly
 // in n (times the epochs). Prediction: the non-zeros of x, each mapped
 // (width outputs), times T weights: O(nnz(x) width T), independent of n.
@@ -47,9 +47,10 @@
 namespace centrist::classifiers {
 
 struct HikLinearSvmParams {
-  /// Chosen by 5-fold cross-validation on 15-scene training images
-  /// (docs/hik-linear.md), as HikSvmParams::C.
-  double C = 8.0;
+  /// Chosen by 5-fold cross-validation on the training images of two
+  /// 15-scene splits, each fold trained with its mirror images as `train`
+  /// does (docs/hik-linear.md): 4 (C = 8, the exact SVM's, is 0.1 point lower).
+  double C = 4.0;
   LinearLoss loss = LinearLoss::hinge;  ///< the loss of the exact SVM it approximates
   double tolerance = 0.1;               ///< LIBLINEAR's default for its dual solvers
   int max_epochs = 1000;                ///< LIBLINEAR's max_iter

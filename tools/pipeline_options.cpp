@@ -45,7 +45,7 @@ void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
                "in memory, else hik-linear for bow, linear-svm for pact) (default: hik-svm for bow, kernel-svm for pact)")
       ->check(CLI::IsMember({"hik-svm", "kernel-svm", "linear-svm", "1nn", "hik-linear", "auto"}));
   c.add_option("--C,--c", o.C,
-               "SVM cost C: a number (default: the classifier's: HIK 8, RBF 8, linear 2^-5) or auto (chosen by "
+               "SVM cost C: a number (default: the classifier's: HIK 8, RBF 8, linear 2^-5, hik-linear 4) or auto (chosen by "
                "cross-validation on the training set; for RBF also gamma, unless --gamma is given)")
       ->check(c_value_validator());
   c.add_option("--cv-folds", o.cv_folds, "folds of the cross-validation of --C auto")->check(CLI::Range(2, 100))->capture_default_str();

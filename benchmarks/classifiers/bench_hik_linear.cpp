@@ -4,9 +4,9 @@
 //
 //   bench_hik_linear --cv     [--data DIR] [--split S] [--cache PREFIX] [--maps LIST] [--losses LIST]
 //                             [--tolerances LIST]
-//   bench_hik_linear --cv-mirror [--Cs LIST] [--maps LIST] [--tolerances LIST] (and the data flags above)
+//   bench_hik_linear --cv-mirror [--Cs LIST] [--maps LIST] [--losses LIST] [--tolerances LIST] (and the data flags above)
 //   bench_hik_linear --timing [--data DIR] [--split S] [--cache PREFIX] [--sizes LIST] [--max-exact N] [--reps R]
-//                             [--map MAP]
+//                             [--map MAP] [--C C] [--losses LOSS] [--tolerances TOLERANCE]
 //
 // Features: the split S of `centrist experiment` (seed derive_seed(0, S),
 // 100 training images per class), a codebook on its training images with
@@ -79,6 +79,7 @@ struct Options {
   std::vector<std::size_t> sizes = {1500, 3000, 6000, 12000, 24000};
   std::size_t max_exact = 12000;
   std::string timing_map;  // empty: HikLinearSvmParams' default map
+  double timing_C = 0;     // 0: HikLinearSvmParams' default C
   int reps = 3;
 };
 
@@ -115,6 +116,7 @@ Options parse(int argc, char** argv) {
       for (const std::string& t : split_list(value())) o.tolerances.push_back(std::stod(t));
     }
     else if (a == "--map") o.timing_map = value();
+    else if (a == "--C") o.timing_C = std::stod(value());
     else if (a == "--max-exact") o.max_exact = std::stoul(value());
     else if (a == "--reps") o.reps = std::max(1, std::stoi(value()));
     else if (a == "--sizes") {
@@ -306,13 +308,16 @@ void run_cv_mirror(const Options& o, const Features& f) {
   };
   row("exact HIK SVM", classifiers::HikSvmParams{});
   for (const double tolerance : o.tolerances) {
-    for (const std::string& m : o.maps) {
-      classifiers::HikLinearSvmParams p;
-      p.map = parse_map(m);
-      p.tolerance = tolerance;
-      char name[160];
-      std::snprintf(name, sizeof name, "hik-linear %s tol %g", m.c_str(), tolerance);
-      row(name, p);
+    for (const std::string& loss : o.losses) {
+      for (const std::string& m : o.maps) {
+        classifiers::HikLinearSvmParams p;
+        p.map = parse_map(m);
+        p.tolerance = tolerance;
+        p.loss = classifiers::linear_loss_from_string(loss);
+        char name[160];
+        std::snprintf(name, sizeof name, "hik-linear %s %s tol %g", m.c_str(), loss.c_str(), tolerance);
+        row(name, p);
+      }
     }
   }
 }
@@ -364,11 +369,13 @@ void run_timing(const Options& o, const Features& f) {
   classifiers::HikLinearSvmParams lp;
   if (!o.timing_map.empty()) lp.map = parse_map(o.timing_map);
   lp.tolerance = o.tolerances.front();
+  lp.loss = classifiers::linear_loss_from_string(o.losses.front());
+  if (o.timing_C > 0) lp.C = o.timing_C;
   std::printf("\nTraining (wall and CPU seconds, fastest of %d) and prediction with %d threads; hik-linear map %s:%d:%s, "
-              "%zu test images (accuracy for information only):\n\n",
+              "C = %g, %s loss, tolerance %g; %zu test images (accuracy for information only):\n\n",
               o.reps, tbb::info::default_concurrency(), to_string(lp.map.kind).c_str(),
               lp.map.kind == classifiers::HikMapKind::piecewise ? lp.map.bins : lp.map.order,
-              to_string(lp.map.window).c_str(), f.test.rows());
+              to_string(lp.map.window).c_str(), lp.C, to_string(lp.loss).c_str(), lp.tolerance, f.test.rows());
   std::printf("| n | exact train | hik-linear train | exact / linear (wall, CPU) | exact predict per image | "
               "hik-linear predict per image | exact acc %% | hik-linear acc %% | hik-linear epochs (max) |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");

@@ -22,16 +22,18 @@ inline void write_model_seeds(const std::filesystem::path& dir) {
   const auto dataset = centrist::core::scan_dataset(data);
   std::vector<std::size_t> all(dataset.images.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-  centrist::LoadOptions load;
+  centrist::pipeline::LoadOptions load;
   load.gray = true;
-  const auto images = centrist::load_images(dataset, load, {});
-  centrist::TrainParams bow;
+  const auto images = centrist::pipeline::load_images(dataset, load, {});
+  centrist::pipeline::TrainParams bow;
   bow.codebook.kmeans.k = 4;
-  centrist::train_model(images, all, bow, {}).save(dir / "bow.cnt");
-  centrist::TrainParams pact;
-  pact.encoder = centrist::EncoderKind::pact;
+  centrist::pipeline::train_model(images, all, bow, {}).save(dir / "bow.cnt");
+  bow.classifier = centrist::classifiers::HikLinearSvmParams{};
+  centrist::pipeline::train_model(images, all, bow, {}).save(dir / "bow-hik-linear.cnt");
+  centrist::pipeline::TrainParams pact;
+  pact.encoder = centrist::pipeline::EncoderKind::pact;
   pact.pact.levels = 1;
   pact.pact.components = 4;
-  centrist::train_model(images, all, pact, {}).save(dir / "pact.cnt");
+  centrist::pipeline::train_model(images, all, pact, {}).save(dir / "pact.cnt");
   fs::remove_all(data);
 }

@@ -47,11 +47,14 @@
 namespace centrist::classifiers {
 
 struct HikLinearSvmParams {
-  /// Chosen by 5-fold cross-validation on the training images of two
-  /// 15-scene splits, each fold trained with its mirror images as `train`
-  /// does (docs/hik-linear.md): 4 (C = 8, the exact SVM's, is 0.1 point lower).
+  /// C and loss chosen by 5-fold cross-validation on the training images of
+  /// two 15-scene splits, each fold trained with its mirror images as
+  /// `train` does (docs/hik-linear.md): the squared hinge (LIBLINEAR's
+  /// default) with C = 4 had the best mean accuracy, and it needs fewer
+  /// epochs than the hinge, whose dual converges slowly on many similar
+  /// samples.
   double C = 4.0;
-  LinearLoss loss = LinearLoss::hinge;  ///< the loss of the exact SVM it approximates
+  LinearLoss loss = LinearLoss::squared_hinge;
   double tolerance = 0.1;               ///< LIBLINEAR's default for its dual solvers
   int max_epochs = 1000;                ///< LIBLINEAR's max_iter
   /// Constant feature appended to every sample (LIBLINEAR -B); <= 0: none.

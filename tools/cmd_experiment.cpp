@@ -299,9 +299,9 @@ void add_experiment_command(CLI::App& app) {
   cmd->add_option("--data", o->data, "dataset folder (default ../shared/datasets/scene15)");
   cmd->add_option("--out,-o", o->out, "folder for report.json, report.md, confusion.png/csv")->capture_default_str();
   cmd->add_option("--encoder,--configs", o->configs,
-                  "bow, pact, all, or a comma-separated list of bow-euclidean, bow-hik, bow-euclidean-linear, "
-                  "bow-hik-linear, pact-rbf, pact-linear, "
-                  "pact-1nn, pact-l0, pact-sobel, indoor-outdoor")
+                  "bow, pact, all, or a comma-separated list of bow-euclidean, bow-hik, pact-rbf, pact-linear, "
+                  "pact-1nn, pact-l0, pact-sobel, indoor-outdoor; by name only: bow-euclidean-linear, bow-hik-linear "
+                  "(the hik-linear classifier)")
       ->capture_default_str();
   cmd->add_option("--splits", o->splits, "random splits")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_option("--train-per-class", o->train_per_class, "training images per class")->check(CLI::Range(1, 100000))->capture_default_str();

@@ -20,7 +20,7 @@
 // derive_seed(split seed, 3) as `--C auto`) on the 1500 training images for
 // each map in --maps (homogeneous:ORDER:WINDOW[:PERIOD] or piecewise:BINS)
 // and loss in --losses (hinge, squared-hinge) and solver tolerance in
-// --tolerances (default 0.1), and for the exact HIK SVM;
+// --tolerances (defaults: HikLinearSvmParams'), and for the exact HIK SVM;
 // prints the accuracy of every (map, C) and the time of each grid.
 // --cv-mirror: the same folds, but each fold's machine trains as `train`
 // does, on its training images and their mirror images (the held-out
@@ -74,8 +74,9 @@ struct Options {
   std::vector<std::string> maps = {"homogeneous:1:rectangular", "homogeneous:2:rectangular", "homogeneous:3:rectangular",
                                    "homogeneous:2:uniform",     "piecewise:8",               "piecewise:16",
                                    "piecewise:32"};
-  std::vector<std::string> losses = {"hinge"};
-  std::vector<double> tolerances = {0.1};
+  // Empty: HikLinearSvmParams' defaults.
+  std::vector<std::string> losses;
+  std::vector<double> tolerances;
   std::vector<std::size_t> sizes = {1500, 3000, 6000, 12000, 24000};
   std::size_t max_exact = 12000;
   std::string timing_map;  // empty: HikLinearSvmParams' default map
@@ -204,6 +205,14 @@ Features split_features(const Options& o) {
   return f;
 }
 
+std::vector<double> tolerances_or_default(const Options& o) {
+  return o.tolerances.empty() ? std::vector<double>{classifiers::HikLinearSvmParams{}.tolerance} : o.tolerances;
+}
+
+std::vector<std::string> losses_or_default(const Options& o) {
+  return o.losses.empty() ? std::vector<std::string>{to_string(classifiers::HikLinearSvmParams{}.loss)} : o.losses;
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
@@ -234,8 +243,8 @@ void run_cv(const Options& o, const Features& f) {
   const classifiers::CvResult exact =
       classifiers::cross_validate(classifiers::HikSvmParams{}, f.train.features, f.train.labels, classes, cv);
   print_cv_row("exact HIK SVM", exact, seconds_since(t), true);
-  for (const double tolerance : o.tolerances) {
-    for (const std::string& loss : o.losses) {
+  for (const double tolerance : tolerances_or_default(o)) {
+    for (const std::string& loss : losses_or_default(o)) {
       for (const std::string& m : o.maps) {
         classifiers::HikLinearSvmParams p;
         p.map = parse_map(m);
@@ -307,8 +316,8 @@ void run_cv_mirror(const Options& o, const Features& f) {
     std::fflush(stdout);
   };
   row("exact HIK SVM", classifiers::HikSvmParams{});
-  for (const double tolerance : o.tolerances) {
-    for (const std::string& loss : o.losses) {
+  for (const double tolerance : tolerances_or_default(o)) {
+    for (const std::string& loss : losses_or_default(o)) {
       for (const std::string& m : o.maps) {
         classifiers::HikLinearSvmParams p;
         p.map = parse_map(m);
@@ -368,8 +377,8 @@ void run_timing(const Options& o, const Features& f) {
   const auto base = static_cast<std::size_t>(f.train.features.rows());
   classifiers::HikLinearSvmParams lp;
   if (!o.timing_map.empty()) lp.map = parse_map(o.timing_map);
-  lp.tolerance = o.tolerances.front();
-  lp.loss = classifiers::linear_loss_from_string(o.losses.front());
+  if (!o.tolerances.empty()) lp.tolerance = o.tolerances.front();
+  if (!o.losses.empty()) lp.loss = classifiers::linear_loss_from_string(o.losses.front());
   if (o.timing_C > 0) lp.C = o.timing_C;
   std::printf("\nTraining (wall and CPU seconds, fastest of %d) and prediction with %d threads; hik-linear map %s:%d:%s, "
               "C = %g, %s loss, tolerance %g; %zu test images (accuracy for information only):\n\n",

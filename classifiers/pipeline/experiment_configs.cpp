@@ -29,20 +29,6 @@ std::vector<ExperimentConfig> all_configs() {
     p.encoder = EncoderKind::bow;
     p.codebook.kmeans.kernel = codebook::CodebookKernel::hik;
   }));
-  // The linear-time HIK classifier on the same features as the two above
-  // (shared within a split), for the side-by-side comparison (docs/hik-linear.md).
-  configs.push_back(make("bow-euclidean-linear", "BoW, Euclidean k-means K=200, L=2, HIK feature map + linear SVM", 0.0,
-                         [](TrainParams& p) {
-                           p.encoder = EncoderKind::bow;
-                           p.codebook.kmeans.kernel = codebook::CodebookKernel::euclidean;
-                           p.classifier = classifiers::default_params(ClassifierKind::hik_linear);
-                         }));
-  configs.push_back(make("bow-hik-linear", "BoW, HIK k-means K=200, L=2, HIK feature map + linear SVM", 0.0,
-                         [](TrainParams& p) {
-                           p.encoder = EncoderKind::bow;
-                           p.codebook.kmeans.kernel = codebook::CodebookKernel::hik;
-                           p.classifier = classifiers::default_params(ClassifierKind::hik_linear);
-                         }));
   configs.push_back(make("pact-rbf", "spatial PACT L=2, RBF SVM (8, 2^-7), one-vs-one", 83.10,
                          [](TrainParams& p) { p.encoder = EncoderKind::pact; }));
   configs.push_back(make("pact-linear", "spatial PACT L=2, linear SVM (C=2^-5), one-vs-one", 81.78, [](TrainParams& p) {
@@ -78,6 +64,28 @@ std::vector<ExperimentConfig> all_configs() {
   return configs;
 }
 
+// Configurations asked for by name only (not in bow / pact / all, which are
+// the paper's table): the linear-time HIK classifier on the features of
+// bow-euclidean and bow-hik (shared within a split when run together), for
+// the side-by-side comparison of docs/hik-linear.md.
+std::vector<ExperimentConfig> named_only_configs() {
+  using classifiers::ClassifierKind;
+  std::vector<ExperimentConfig> configs;
+  configs.push_back(make("bow-euclidean-linear", "BoW, Euclidean k-means K=200, L=2, HIK feature map + linear SVM", 0.0,
+                         [](TrainParams& p) {
+                           p.encoder = EncoderKind::bow;
+                           p.codebook.kmeans.kernel = codebook::CodebookKernel::euclidean;
+                           p.classifier = classifiers::default_params(ClassifierKind::hik_linear);
+                         }));
+  configs.push_back(make("bow-hik-linear", "BoW, HIK k-means K=200, L=2, HIK feature map + linear SVM", 0.0,
+                         [](TrainParams& p) {
+                           p.encoder = EncoderKind::bow;
+                           p.codebook.kmeans.kernel = codebook::CodebookKernel::hik;
+                           p.classifier = classifiers::default_params(ClassifierKind::hik_linear);
+                         }));
+  return configs;
+}
+
 }  // namespace
 
 int indoor_outdoor_label(const std::string& name) {
@@ -100,6 +108,7 @@ std::vector<ExperimentConfig> standard_configs(const std::string& which) {
       if (c.name.rfind(which, 0) == 0 || (which == "pact" && c.indoor_outdoor)) chosen.push_back(c);
     return chosen;
   }
+  for (auto& c : named_only_configs()) all.push_back(std::move(c));
   std::stringstream names(which);
   for (std::string name; std::getline(names, name, ',');) {
     auto it = std::find_if(all.begin(), all.end(), [&](const ExperimentConfig& c) { return c.name == name; });

@@ -27,9 +27,9 @@ struct ExperimentConfig {
 
 /// The configurations of the paper's 15-scene table: `which` is "bow",
 /// "pact", "all", or a comma-separated list of names (bow-euclidean,
-/// bow-hik, bow-euclidean-linear, bow-hik-linear, pact-rbf, pact-linear,
-/// pact-1nn, pact-l0, pact-sobel,
-/// indoor-outdoor).
+/// bow-hik, pact-rbf, pact-linear, pact-1nn, pact-l0, pact-sobel,
+/// indoor-outdoor; and, by name only, bow-euclidean-linear and
+/// bow-hik-linear: the same with the hik-linear classifier).
 /// @throws std::invalid_argument for an unknown name.
 std::vector<ExperimentConfig> standard_configs(const std::string& which);
 

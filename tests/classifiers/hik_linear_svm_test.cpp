@@ -30,7 +30,8 @@ HikLinearSvmParams with_map(HikMapKind kind) {
 
 TEST(HikLinearSvm, DefaultsAndValidation) {
   const HikLinearSvmParams p;
-  EXPECT_EQ(p.loss, LinearLoss::hinge);
+  EXPECT_EQ(p.loss, LinearLoss::squared_hinge);
+  EXPECT_EQ(p.C, 4.0);
   EXPECT_EQ(p.multiclass.strategy, MulticlassStrategy::one_vs_rest);
   EXPECT_NO_THROW(p.validate());
   EXPECT_EQ(to_string(ClassifierKind::hik_linear), "hik-linear");

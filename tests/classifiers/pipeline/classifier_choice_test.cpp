@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "classifiers/pipeline/experiment_configs.hpp"
 #include "classifiers/pipeline/loaded_images.hpp"
 #include "classifiers/pipeline/train_model.hpp"
 #include "core/errors.hpp"
@@ -73,6 +74,22 @@ TEST_F(ClassifierChoicePipeline, AnExactSvmBeyondTheLimitSaysWhatToUse) {
   TrainParams linear = params(EncoderKind::bow, false, 1);
   linear.classifier = classifiers::HikLinearSvmParams{};
   EXPECT_EQ(train_model(*images_, all_, linear, {}).classifier().kind(), classifiers::ClassifierKind::hik_linear);
+}
+
+// The hik-linear configurations are asked for by name; bow / all stay the paper's table.
+TEST(ExperimentConfigs, HikLinearConfigurationsAreNamedOnly) {
+  for (const char* set : {"bow", "all"}) {
+    for (const ExperimentConfig& c : standard_configs(set)) {
+      EXPECT_EQ(c.name.find("linear") == std::string::npos || c.name == "pact-linear", true) << set << ": " << c.name;
+    }
+  }
+  const std::vector<ExperimentConfig> named = standard_configs("bow-euclidean-linear,bow-hik-linear");
+  ASSERT_EQ(named.size(), 2u);
+  for (const ExperimentConfig& c : named) {
+    EXPECT_EQ(classifiers::kind_of(c.params.classifier_params()), classifiers::ClassifierKind::hik_linear);
+  }
+  EXPECT_EQ(named[0].params.codebook.kmeans.kernel, codebook::CodebookKernel::euclidean);
+  EXPECT_EQ(named[1].params.codebook.kmeans.kernel, codebook::CodebookKernel::hik);
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 # centrist::classifiers: SMO and dual coordinate descent solvers, multi-class
 # SVMs (HIK with fast prediction, any kernel, linear, HIK feature map +
 # linear), 1-NN, feature scaling, metrics, the AnyClassifier holder,
-# synthetic data. The pipeline that joins
-# encoders and classifiers (the deployable Model) is in pipeline/.
+# synthetic data. The pipeline that joins encoders and classifiers (the
+# deployable Model) is in pipeline/.
 add_library(centrist_classifiers
   any_classifier.cpp
   classifier.cpp
@@ -13,6 +13,7 @@ add_library(centrist_classifiers
   hik_feature_map.cpp
   hik_linear_solver.cpp
   hik_linear_svm.cpp
+  hik_postings.cpp
   hik_svm.cpp
   kernel_rows.cpp
   kernel_svm.cpp

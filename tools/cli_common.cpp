@@ -4,8 +4,34 @@
 
 #include <tbb/info.h>
 
+#include "core/image_input.hpp"
+
 namespace centrist::tools {
 namespace fs = std::filesystem;
+
+void add_mirror_flags(CLI::App& c, bool& mirror) {
+  // Two flags rather than CLI11's "--mirror,!--no-mirror", whose help shows a stray "{false}".
+  c.add_flag_callback("--mirror", [&mirror] { mirror = true; },
+                      "also train the classifier on the left-right mirror image of every training image (default; "
+                      "not in the paper: docs/experiments.md)");
+  c.add_flag_callback("--no-mirror", [&mirror] { mirror = false; }, "train on the original training images only");
+}
+
+void add_image_size_option(CLI::App& c, std::string& value) {
+  c.add_option("--image-size", value,
+               "working resolution: every image is resized so that sqrt(width x height) is this many pixels "
+               "before it is described, here and wherever the model is used; auto: the median of the training "
+               "images; native: no resizing")
+      ->check([](const std::string& v) {
+        try {
+          (void)core::ResolutionChoice::parse(v);
+          return std::string();
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+      })
+      ->capture_default_str();
+}
 
 void add_common_options(CLI::App& command, CommonOptions& options) {
   command.add_option("--threads", options.threads, "worker threads (0: all cores); results do not depend on it")

@@ -25,6 +25,8 @@ Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& tr
   provenance.seed = params.seed;
   provenance.library_version = core::library_version();
   provenance.created = core::utc_timestamp();
+  provenance.mirror_training = params.mirror_training;
+  provenance.image_size = params.resolution.to_string();
 
   auto t = std::chrono::steady_clock::now();
   RowMatrixXf X;
@@ -70,7 +72,8 @@ Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& tr
   if (params.encoder == EncoderKind::bow) {
     return Model::bag_of_words(std::move(*bow), std::move(classifier), loaded.data.class_names, std::move(provenance));
   }
-  return Model::spatial_pact(std::move(pact), std::move(classifier), loaded.data.class_names, std::move(provenance));
+  return Model::spatial_pact(std::move(pact), std::move(classifier), loaded.data.class_names, std::move(provenance),
+                            loaded.image.resolution);
 }
 
 }  // namespace centrist::pipeline

@@ -6,6 +6,7 @@ centrist_add_test_suite(centrist_tools_tests
   train_predict_cli_test.cpp
   experiment_cli_test.cpp
   cv_cli_test.cpp
+  hik_linear_cli_test.cpp
   bench_cli_test.cpp
   LIBS centrist::codebook centrist::pipeline)
 add_dependencies(centrist_tools_tests centrist)

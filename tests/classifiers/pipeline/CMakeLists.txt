@@ -3,4 +3,5 @@ centrist_add_test_suite(centrist_pipeline_tests
   model_test.cpp
   pact_experiment_test.cpp
   train_model_test.cpp
+  classifier_choice_test.cpp
   LIBS centrist::pipeline)

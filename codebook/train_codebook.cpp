@@ -58,33 +58,33 @@ PatchSet concatenate_patch_sets(std::vector<PatchSet>& parts) {
   return all;
 }
 
-PatchSet sample_patches(const std::vector<std::filesystem::path>& files, const PatchSampleParams& params,
-                        Progress& progress) {
+namespace {
+
+// The sample of each of n images (gray_of(i): image i, 8-bit gray), described
+// in parallel; the first image (by index) that fails is rethrown, whatever
+// the threads did.
+template <class GrayOf>
+PatchSet sample_each(std::size_t n, const GrayOf& gray_of, const PatchSampleParams& params, Progress& progress) {
   params.validate();
-  std::vector<PatchSet> per_image(files.size());
-  std::vector<std::exception_ptr> errors(files.size());
-  const int min_side = params.dense.patch_size + 2;
+  std::vector<PatchSet> per_image(n);
+  std::vector<std::exception_ptr> errors(n);
   {
-    ProgressTask task(progress, "describing images", files.size());
-    tbb::parallel_for(std::size_t{0}, files.size(), [&](std::size_t f) {
+    ProgressTask task(progress, "describing images", n);
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
       try {
-        const core::DenseDescriptors d = core::dense_centrist(core::load_gray(files[f], min_side), params.dense);
-        per_image[f] = sample_image_patches(d, params, f);
-      } catch (const InputError&) {
-        errors[f] = std::current_exception();
+        per_image[i] = sample_image_patches(core::dense_centrist(gray_of(i), params.dense), params, i);
+      } catch (const std::exception&) {
+        errors[i] = std::current_exception();
       }
       task.advance();
     });
   }
   for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);  // the first unreadable file, whatever the threads did
+    if (e) std::rethrow_exception(e);
   return concatenate_patch_sets(per_image);
 }
 
-KMeansResult train_codebook(const std::vector<std::filesystem::path>& files, const CodebookTrainingParams& params,
-                            Progress& progress) {
-  params.validate();
-  const PatchSet patches = sample_patches(files, params.sample, progress);
+KMeansResult codebook_from_sample(const PatchSet& patches, const CodebookTrainingParams& params, Progress& progress) {
   if (patches.size() < static_cast<std::size_t>(params.kmeans.k))
     throw std::invalid_argument("train_codebook: the images gave " + std::to_string(patches.size()) +
                                 " usable patches, fewer than the " + std::to_string(params.kmeans.k) +
@@ -92,6 +92,40 @@ KMeansResult train_codebook(const std::vector<std::filesystem::path>& files, con
   KMeansResult r = kmeans(patches, params.kmeans, params.sample.patch, progress);
   r.codebook.set_dense_params(params.sample.dense);
   return r;
+}
+
+}  // namespace
+
+PatchSet sample_patches(const std::vector<std::filesystem::path>& files, const PatchSampleParams& params,
+                        Progress& progress) {
+  const int min_side = params.dense.patch_size + 2;
+  return sample_each(files.size(), [&](std::size_t f) { return core::load_gray(files[f], min_side); }, params, progress);
+}
+
+PatchSet sample_patches(const std::vector<cv::Mat1b>& images, const PatchSampleParams& params, Progress& progress) {
+  params.validate();
+  const int min_side = params.dense.patch_size + 2;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    if (images[i].cols < min_side || images[i].rows < min_side) {
+      throw std::invalid_argument("sample_patches: image " + std::to_string(i) + " is " +
+                                  std::to_string(images[i].cols) + "x" + std::to_string(images[i].rows) +
+                                  ", smaller than one " + std::to_string(params.dense.patch_size) +
+                                  "-pixel patch plus the census border (" + std::to_string(min_side) + " pixels)");
+    }
+  }
+  return sample_each(images.size(), [&](std::size_t i) { return images[i]; }, params, progress);
+}
+
+KMeansResult train_codebook(const std::vector<std::filesystem::path>& files, const CodebookTrainingParams& params,
+                            Progress& progress) {
+  params.validate();
+  return codebook_from_sample(sample_patches(files, params.sample, progress), params, progress);
+}
+
+KMeansResult train_codebook(const std::vector<cv::Mat1b>& images, const CodebookTrainingParams& params,
+                            Progress& progress) {
+  params.validate();
+  return codebook_from_sample(sample_patches(images, params.sample, progress), params, progress);
 }
 
 }  // namespace centrist::codebook

@@ -1,10 +1,10 @@
-// Training a codebook from image files: dense CENTRIST patches of every
+// Training a codebook from images (files or decoded): dense CENTRIST patches of every
 // image, a random fraction of each image's valid patches (SPEC 4: one
 // quarter of the training patches), k-means (kmeans.hpp).
 //
 //   CodebookTrainingParams p;                 // 16x16 / 8, l1 128, 1/4, K = 200
 //   p.kmeans.kernel = CodebookKernel::hik;
-//   KMeansResult r = train_codebook(files, p, progress);
+//   KMeansResult r = train_codebook(files, p, progress);   // or decoded gray images
 //   r.codebook.save("words.cnt");
 //
 // Images are described in parallel (one task per image); each keeps
@@ -18,6 +18,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <vector>
+
+#include <opencv2/core.hpp>
 
 #include "codebook/kmeans.hpp"
 #include "codebook/patch_set.hpp"
@@ -55,11 +57,24 @@ PatchSet concatenate_patch_sets(std::vector<PatchSet>& parts);
 PatchSet sample_patches(const std::vector<std::filesystem::path>& files, const PatchSampleParams& params,
                         Progress& progress = no_progress());
 
+/// The same for decoded 8-bit gray images (image i takes the place of file
+/// i: the same sample as from files that decode to these images).
+/// @throws std::invalid_argument naming the first image smaller than one
+///         patch plus the census border.
+PatchSet sample_patches(const std::vector<cv::Mat1b>& images, const PatchSampleParams& params,
+                        Progress& progress = no_progress());
+
 /// sample_patches then kmeans; the codebook records the dense grid and the
 /// preprocessing used.
 /// @throws InputError for unreadable images; std::invalid_argument when the
 ///         images give fewer patches than clusters.
 KMeansResult train_codebook(const std::vector<std::filesystem::path>& files, const CodebookTrainingParams& params,
+                            Progress& progress = no_progress());
+
+/// The same on decoded 8-bit gray images (the Python bindings' Codebook.train).
+/// @throws std::invalid_argument for an image smaller than one patch, or
+///         fewer patches than clusters.
+KMeansResult train_codebook(const std::vector<cv::Mat1b>& images, const CodebookTrainingParams& params,
                             Progress& progress = no_progress());
 
 }  // namespace centrist::codebook

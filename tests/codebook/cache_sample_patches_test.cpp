@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "codebook/descriptor_cache.hpp"
+#include "codebook/train_codebook.hpp"
 #include "core/dataset.hpp"
+#include "core/image.hpp"
 #include "support/test_support.hpp"
 
 namespace centrist::codebook {
@@ -50,6 +52,39 @@ TEST(CacheSamplePatches, SameSampleAndCodebookAsFromTheFiles) {
   EXPECT_EQ(packed.labels, from_files.labels);
   EXPECT_EQ(packed.codebook.quantised_centres(), from_files.codebook.quantised_centres());
   EXPECT_EQ(packed.codebook.dense_params(), params.sample.dense);
+}
+
+TEST(TrainCodebookImages, SameSampleAndCodebookAsFromTheFiles) {
+  centrist::testing::ScratchDir dir("codebook-images");
+  centrist::testing::write_synthetic_dataset(dir / "data", 3, 4, 70, 90);
+  std::vector<fs::path> files;
+  std::vector<cv::Mat1b> images;
+  for (const auto& im : core::scan_dataset(dir / "data").images) {
+    files.push_back(im.path);
+    images.push_back(core::load_gray(im.path));
+  }
+  CodebookTrainingParams params;
+  params.sample.seed = 5;
+  params.sample.fraction = 0.5;
+  params.kmeans.k = 6;
+  params.kmeans.kernel = CodebookKernel::hik;
+  EXPECT_TRUE(same_patches(sample_patches(images, params.sample), sample_patches(files, params.sample)));
+  const KMeansResult from_images = train_codebook(images, params);
+  const KMeansResult from_files = train_codebook(files, params);
+  EXPECT_EQ(from_images.labels, from_files.labels);
+  EXPECT_EQ(from_images.codebook.centres(), from_files.codebook.centres());
+  EXPECT_EQ(from_images.codebook.dense_params(), params.sample.dense);
+
+  images[2] = cv::Mat1b(17, 40, std::uint8_t{9});
+  try {
+    sample_patches(images, params.sample);
+    ADD_FAILURE() << "a 40x17 image was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("image 2 is 40x17"), std::string::npos) << e.what();
+  }
+  params.kmeans.k = 100000;
+  images[2] = images[1];
+  EXPECT_THROW(train_codebook(images, params), std::invalid_argument);
 }
 
 TEST(CacheSamplePatches, RejectsOtherGridsAndBadIndices) {

@@ -40,6 +40,7 @@ find_package(Boost 1.74 REQUIRED COMPONENTS serialization)
 find_package(Flann REQUIRED)
 find_package(CLI11 CONFIG QUIET)
 find_package(nlohmann_json 3 REQUIRED)
+include(CentristPython)  # CENTRIST_PYTHON, the interpreter, pybind11
 
 # Libraries in dependency order (ARCHITECTURE.md): core <- kernels <-
 # codebook <- classifiers <- tools.

@@ -24,3 +24,7 @@ target_link_libraries(centrist PRIVATE centrist::pipeline nlohmann_json::nlohman
 target_compile_definitions(centrist PRIVATE CENTRIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 centrist_target_defaults(centrist)
 install(TARGETS centrist RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(CENTRIST_PYTHON)
+  add_subdirectory(python)  # the centrist Python module
+endif()

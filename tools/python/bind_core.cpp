@@ -1,0 +1,213 @@
+// centrist.load_gray, decode_gray, to_gray, census_transform, centrist,
+// sobel_magnitude, dense_centrist (DenseDescriptors) and ThreadLimit.
+#include <memory>
+
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+#include <tbb/global_control.h>
+
+#include <tbb/parallel_for.h>
+
+#include "core/census_transform.hpp"
+#include "core/centrist.hpp"
+#include "core/dataset.hpp"
+#include "core/errors.hpp"
+#include "core/dense_grid.hpp"
+#include "core/image.hpp"
+#include "tools/python/bindings.hpp"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace centrist::python {
+namespace {
+
+// A 1-D or 2-D view of a vector held by the Python object `owner` (no copy).
+template <class T>
+py::array view(const T* data, std::vector<py::ssize_t> shape, py::handle owner) {
+  return py::array_t<T>(std::move(shape), data, owner);
+}
+
+py::array_t<std::uint32_t> centrist_of(py::handle image) {
+  const GrayView g = gray_view(image);
+  core::Histogram256 h;
+  {
+    py::gil_scoped_release nogil;
+    const cv::Mat1b ct = core::census_transform(g.gray);
+    h = core::centrist_histogram(ct, cv::Rect(0, 0, ct.cols, ct.rows));
+  }
+  return py::array_t<std::uint32_t>(core::kCentristBins, h.data());
+}
+
+void bind_dense(py::module_& m) {
+  py::class_<core::DenseDescriptors>(m, "DenseDescriptors",
+                                     "Dense CENTRIST patches of one image (dense_centrist); arrays are views.")
+      .def("__len__", &core::DenseDescriptors::count)
+      .def_property_readonly(
+          "histograms",
+          [](py::object self) {
+            const auto& d = self.cast<const core::DenseDescriptors&>();
+            return view(d.histograms.data(), {static_cast<py::ssize_t>(d.count()), core::kCentristBins}, self);
+          },
+          "count x 256 uint16: one patch histogram per row, row-major grid order")
+      .def_property_readonly(
+          "centres",
+          [](py::object self) {
+            const auto& d = self.cast<const core::DenseDescriptors&>();
+            return view(reinterpret_cast<const int*>(d.centres.data()), {static_cast<py::ssize_t>(d.count()), 2}, self);
+          },
+          "count x 2 int32: (x, y) patch centres in image coordinates")
+      .def_property_readonly(
+          "variances",
+          [](py::object self) {
+            const auto& d = self.cast<const core::DenseDescriptors&>();
+            return view(d.variances.data(), {static_cast<py::ssize_t>(d.count())}, self);
+          },
+          "pixel variance under each patch (float32)")
+      .def_property_readonly("grid_shape", [](const core::DenseDescriptors& d) { return py::make_tuple(d.grid_rows, d.grid_cols); })
+      .def_property_readonly("image_shape", [](const core::DenseDescriptors& d) { return py::make_tuple(d.image_height, d.image_width); })
+      .def_readonly("patch_size", &core::DenseDescriptors::patch_size)
+      .def("__repr__", [](const core::DenseDescriptors& d) {
+        return "<centrist.DenseDescriptors " + std::to_string(d.count()) + " patches of " +
+               std::to_string(d.patch_size) + "x" + std::to_string(d.patch_size) + ", grid " +
+               std::to_string(d.grid_rows) + "x" + std::to_string(d.grid_cols) + ">";
+      });
+  const core::DenseParams defaults;
+  m.def(
+      "dense_centrist",
+      [](py::handle image, int patch_size, int step) {
+        const GrayView g = gray_view(image);
+        const core::DenseParams params{patch_size, step};
+        py::gil_scoped_release nogil;
+        return core::dense_centrist(g.gray, params);
+      },
+      "image"_a, "patch_size"_a = defaults.patch_size, "step"_a = defaults.step,
+      "CENTRIST of every patch_size x patch_size patch on a grid of `step` pixels (16 and 8: Wu & Rehg IV-E).\n"
+      "Raises ValueError when the image is smaller than one patch plus the census border.");
+}
+
+// Every image of a class-per-folder dataset (decoded in parallel) and the
+// class name of each; unreadable ones are skipped with a UserWarning.
+py::tuple load_dataset(const std::filesystem::path& root, int min_side) {
+  core::Dataset data;
+  std::vector<cv::Mat1b> gray;
+  std::vector<std::string> errors;
+  {
+    py::gil_scoped_release nogil;
+    data = core::scan_dataset(root);
+    gray.resize(data.images.size());
+    errors.resize(data.images.size());
+    tbb::parallel_for(std::size_t{0}, data.images.size(), [&](std::size_t i) {
+      try {
+        gray[i] = core::load_gray(data.images[i].path, min_side);
+      } catch (const InputError& e) {
+        errors[i] = e.what();
+      }
+    });
+  }
+  py::list images, labels;
+  for (std::size_t i = 0; i < gray.size(); ++i) {
+    if (!errors[i].empty()) {
+      if (PyErr_WarnEx(PyExc_UserWarning, ("skipped " + errors[i]).c_str(), 1) != 0) throw py::error_already_set();
+      continue;
+    }
+    images.append(gray_to_numpy(gray[i]));
+    labels.append(data.class_names[static_cast<std::size_t>(data.images[i].label)]);
+  }
+  return py::make_tuple(images, py::module_::import("numpy").attr("array")(labels));
+}
+
+// tbb::global_control for a `with` block: results do not depend on it.
+class ThreadLimit {
+ public:
+  explicit ThreadLimit(int threads) : threads_(threads) {
+    if (threads < 1) throw py::value_error("ThreadLimit: threads must be >= 1, got " + std::to_string(threads));
+  }
+  void enter() {
+    control_ = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                     static_cast<std::size_t>(threads_));
+  }
+  void exit() { control_.reset(); }
+  int threads() const { return threads_; }
+
+ private:
+  int threads_;
+  std::unique_ptr<tbb::global_control> control_;
+};
+
+}  // namespace
+
+void bind_core(py::module_& m) {
+  m.def(
+      "load_gray",
+      [](const std::filesystem::path& file, int min_side) {
+        cv::Mat1b gray;
+        {
+          py::gil_scoped_release nogil;
+          gray = core::load_gray(file, min_side);
+        }
+        return gray_to_numpy(gray);
+      },
+      "path"_a, "min_side"_a = core::kMinImageSide,
+      "Reads an image file (any format OpenCV decodes) as an H x W uint8 gray array, as `centrist predict` does.\n"
+      "Raises FileNotFoundError, or InputError (an OSError) for an unreadable, truncated or too small image.");
+  m.def(
+      "decode_gray",
+      [](const py::bytes& data, const std::filesystem::path& name, int min_side) {
+        const std::string_view view(data);
+        const std::vector<unsigned char> bytes(view.begin(), view.end());
+        cv::Mat1b gray;
+        {
+          py::gil_scoped_release nogil;
+          gray = core::decode_gray(bytes, name, min_side);
+        }
+        return gray_to_numpy(gray);
+      },
+      "data"_a, "name"_a = "<bytes>", "min_side"_a = core::kMinImageSide,
+      "load_gray for the bytes of an encoded image (`name` is used in errors).");
+  m.def(
+      "to_gray", [](py::handle image) { return gray_to_numpy(gray_view(image).gray.clone()); }, "image"_a,
+      "The 8-bit gray image the library describes: RGB(A) to gray, uint16 / 257, float * 255.");
+  m.def(
+      "census_transform",
+      [](py::handle image) {
+        const GrayView g = gray_view(image);
+        cv::Mat1b ct;
+        {
+          py::gil_scoped_release nogil;
+          ct = core::census_transform(g.gray);
+        }
+        return gray_to_numpy(ct);
+      },
+      "image"_a,
+      "Census transform (SPEC 1): (H-2) x (W-2) uint8, value (y, x) for image pixel (y+1, x+1), bit 1 when the "
+      "pixel >= its neighbour, MSB first.");
+  m.def("centrist", &centrist_of, "image"_a,
+        "CENTRIST: the 256-bin histogram (uint32) of the census transform of the whole image (crop the array for "
+        "a region: a[y0:y1, x0:x1] is not copied).");
+  m.def(
+      "sobel_magnitude",
+      [](py::handle image) {
+        const GrayView g = gray_view(image);
+        cv::Mat1b sobel;
+        {
+          py::gil_scoped_release nogil;
+          sobel = core::sobel_magnitude(g.gray);
+        }
+        return gray_to_numpy(sobel);
+      },
+      "image"_a, "Sobel gradient magnitude rescaled to a maximum of 255 (the Sobel variant's input).");
+  m.def("load_dataset", &load_dataset, "data_dir"_a, "min_side"_a = core::kMinImageSide,
+        "(images, labels): every image of a dataset folder (one sub-folder per class, files sorted by name) as "
+        "uint8 gray arrays, and a NumPy array of their class names.");
+  bind_dense(m);
+  py::class_<ThreadLimit>(m, "ThreadLimit",
+                          "with centrist.ThreadLimit(2): ... runs the library on at most 2 threads (results do not "
+                          "depend on it).")
+      .def(py::init<int>(), "threads"_a)
+      .def("__enter__", [](ThreadLimit& t) -> ThreadLimit& { t.enter(); return t; }, py::return_value_policy::reference)
+      .def("__exit__", [](ThreadLimit& t, py::args) { t.exit(); })
+      .def_property_readonly("threads", &ThreadLimit::threads);
+}
+
+}  // namespace centrist::python

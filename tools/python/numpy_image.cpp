@@ -98,6 +98,13 @@ std::vector<ArrayImage> array_images(py::handle images, const char* what) {
     throw py::type_error(std::string(what) + ": expected a sequence of images, got " +
                          std::string(py::str(py::type::handle_of(images).attr("__name__"))));
   }
+  if (py::isinstance<py::array>(images)) {
+    const auto a = py::reinterpret_borrow<py::array>(images);
+    if (a.dtype().kind() != 'O' && a.ndim() < 3) {
+      throw py::value_error(std::string(what) + ": expected a sequence of images (a list, or an N x H x W [x C] "
+                            "array), got an array of shape " + shape_text(a));
+    }
+  }
   std::vector<ArrayImage> out;
   if (py::hasattr(images, "__len__")) out.reserve(py::len(images));
   for (py::handle item : images) {

@@ -39,10 +39,16 @@ __all__ = ["CentristClassifier"]
 
 
 def _as_images(X):
-    """X as a sequence of images: the rows of an ndarray (a stacked array, or
-    an object array of images; a 2-D feature matrix gives 1-D rows, which
-    the library rejects with a ValueError naming images[0])."""
-    return list(X) if isinstance(X, np.ndarray) else X
+    """X as a sequence of images: a stacked array's or an object array's rows;
+    other sequences as they are (the library checks each image)."""
+    if not isinstance(X, np.ndarray):
+        return X
+    if X.dtype != object and X.ndim < 3:
+        raise ValueError(
+            "X: expected a sequence of images (a list of arrays, or an N x H x W [x C] array), "
+            f"got a {X.ndim}-D {X.dtype} array of shape {X.shape}"
+        )
+    return list(X)
 
 
 def _check_targets(y):
@@ -57,7 +63,10 @@ def _check_targets(y):
 def _has_probability(self):
     if hasattr(self, "model_"):
         return self.model_.has_probability
-    return _centrist._has_probability(**self.get_params())
+    try:
+        return _centrist._has_probability(**self.get_params())
+    except (TypeError, ValueError):
+        return False  # invalid parameters: fit says why
 
 
 # Mixins first: scikit-learn's method resolution order for tags and score.
@@ -164,7 +173,8 @@ class CentristClassifier(ClassifierMixin, BaseEstimator):
         return np.log(self.predict_proba(X))
 
     def __getstate__(self):
-        state = super().__getstate__()
+        # A copy: on Python 3.11 object.__getstate__ returns __dict__ itself.
+        state = dict(super().__getstate__())
         if isinstance(state.get("model_"), Model):
             state["model_"] = state["model_"].to_bytes()
         return state

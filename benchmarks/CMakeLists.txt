@@ -44,7 +44,7 @@ function(centrist_add_benchmark name)
   centrist_target_defaults(${name})
 endfunction()
 
-foreach(module core kernels codebook classifiers tools)
+foreach(module core kernels codebook classifiers tools python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

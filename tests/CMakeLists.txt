@@ -27,3 +27,6 @@ endfunction()
 foreach(module core kernels codebook classifiers tools)
   add_subdirectory(${module})
 endforeach()
+if(CENTRIST_PYTHON)
+  add_subdirectory(python)  # pytest suites of the Python module
+endif()

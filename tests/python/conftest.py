@@ -3,8 +3,9 @@ PPM files written here, so that no image library is needed), the built
 `centrist` program and the 15-scene folder.
 
 ctest sets PYTHONPATH to the build tree's package, CENTRIST_CLI to the built
-program and CENTRIST_SCENE15 / CENTRIST_EXAMPLES; tests that need what is
-missing skip with a message.
+program, CENTRIST_SCENE15_DEFAULT (CENTRIST_SCENE15 overrides it, as for the
+C++ tests) and CENTRIST_EXAMPLES; tests that need what is missing skip with a
+message.
 """
 
 import json
@@ -116,7 +117,8 @@ def cli_scores(cli, model_file, files, classes):
 @pytest.fixture(scope="session")
 def scene15():
     """The 15-scene folder, or skip."""
-    path = pathlib.Path(os.environ.get("CENTRIST_SCENE15", "../shared/datasets/scene15"))
+    default = os.environ.get("CENTRIST_SCENE15_DEFAULT", "../shared/datasets/scene15")
+    path = pathlib.Path(os.environ.get("CENTRIST_SCENE15") or default)
     if not (path / "MITcoast").is_dir():
         pytest.skip("15-scene dataset not found (set CENTRIST_SCENE15 or place it at ../shared/datasets/scene15)")
     return path

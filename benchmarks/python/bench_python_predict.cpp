@@ -1,0 +1,48 @@
+// The C++ side of the Python predict benchmark: bench_predict.py runs this
+// program and the centrist module alternately on the same model and the same
+// decoded images, and compares their throughput (benchmarks/README.md,
+// "Python bindings").
+//
+//   bench_python_predict MODEL LIST [REPS]
+//
+// LIST: one image file per line, decoded with core::load_gray (not timed).
+// Times Model::predict(std::vector<cv::Mat>) (parallel over images, TBB, all
+// cores) and prints one JSON object:
+//   {"seconds": <fastest of REPS runs>, "images": n, "labels": [predicted label of each image]}
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "benchmarks/tools/comparison.hpp"
+#include "classifiers/pipeline/model.hpp"
+#include "core/image.hpp"
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: bench_python_predict MODEL LIST [REPS]\n");
+    return 2;
+  }
+  try {
+    const centrist::Model model = centrist::Model::load(argv[1]);
+    std::ifstream list(argv[2]);
+    if (!list) throw std::runtime_error(std::string(argv[2]) + ": cannot open the image list");
+    std::vector<cv::Mat> images;
+    for (std::string line; std::getline(list, line);) {
+      if (!line.empty()) images.push_back(centrist::core::load_gray(line, model.min_image_side()));
+    }
+    const int reps = argc > 3 ? std::atoi(argv[3]) : 3;
+    std::vector<centrist::Prediction> predictions;
+    const double seconds = centrist::bench::min_seconds([&] { predictions = model.predict(images); }, reps);
+    nlohmann::json out{{"seconds", seconds}, {"images", images.size()}, {"labels", nlohmann::json::array()}};
+    for (const auto& p : predictions) out["labels"].push_back(p.label);
+    std::printf("%s\n", out.dump().c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_python_predict: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

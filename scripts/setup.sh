@@ -18,6 +18,8 @@ packages=(
   libbenchmark-dev       # micro-benchmarks
   libvlfeat-dev libsvm-dev   # peers compared against in benchmarks/ only
   clang libclang-rt-14-dev   # libFuzzer targets
+  python3-dev pybind11-dev python3-numpy  # the centrist Python module
+  python3-pytest python3-sklearn           # its tests and centrist.sklearn
 )
 
 if [ "$(id -u)" = 0 ]; then

@@ -2,7 +2,7 @@
 """Model.predict from Python against the C++ Model::predict, side by side.
 
     PYTHONPATH=build/tools/python /usr/bin/python3 benchmarks/python/bench_predict.py \
-        [--build build] [--images 300] [--encoders bow,pact] [--rounds 5] [--reps 3] [--json FILE]
+        [--build build] [--images 300] [--encoders bow,pact] [--threads 1,2] [--rounds 5] [--reps 3] [--json FILE]
 
 For each encoder: a model trained on 15-scene (100 random images per class,
 seed 0, the CLI's defaults otherwise; or --model FILE), `--images` images
@@ -11,7 +11,8 @@ decoded once with centrist.load_gray. Then, `--rounds` times alternately, the
 C++ program bench_python_predict (Model::predict(std::vector<cv::Mat>) on the
 same files, fastest of `--reps`) and model.predict(list of arrays) here
 (fastest of `--reps`); the fastest of each over all rounds is compared.
-Both use every core (TBB). The predicted labels must agree.
+Both run on the same number of TBB threads (each of `--threads`; 0: all
+cores). The predicted labels must agree.
 
 Prints a Markdown table; --json FILE writes the rows in the comparison
 convention of benchmarks/README.md (ours: Python, peer: C++).
@@ -52,13 +53,18 @@ def fastest(f, reps):
 
 
 def cpu_name():
+    """The CPU model and the widest vector extension it has (the library picks its SIMD code at run time)."""
+    name, flags = platform.processor(), set()
     for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines():
         if line.startswith("model name"):
-            return line.split(":", 1)[1].strip()
-    return platform.processor()
+            name = line.split(":", 1)[1].strip()
+        elif line.startswith("flags"):
+            flags = set(line.split(":", 1)[1].split())
+    isa = "AVX-512" if {"avx512f", "avx512bw"} <= flags else "AVX2" if "avx2" in flags else "SSE4.2"
+    return f"{name} ({isa})"
 
 
-def compare(model_file, files, program, rounds, reps):
+def compare(model_file, files, program, rounds, reps, threads):
     model = centrist.Model.load(model_file)
     images = [centrist.load_gray(f, model.min_image_side) for f in files]
     with tempfile.NamedTemporaryFile("w", suffix=".txt", delete=False) as listing:
@@ -66,11 +72,14 @@ def compare(model_file, files, program, rounds, reps):
     try:
         cpp, py, labels = float("inf"), float("inf"), None
         for _ in range(rounds):
-            run = subprocess.run([program, str(model_file), listing.name, str(reps)], check=True, capture_output=True,
-                                 text=True)
-            result = json.loads(run.stdout)
+            command = [program, str(model_file), listing.name, str(reps)] + ([str(threads)] if threads else [])
+            result = json.loads(subprocess.run(command, check=True, capture_output=True, text=True).stdout)
             cpp = min(cpp, result["seconds"])
-            py = min(py, fastest(lambda: model.predict(images), reps))
+            if threads:
+                with centrist.ThreadLimit(threads):
+                    py = min(py, fastest(lambda: model.predict(images), reps))
+            else:
+                py = min(py, fastest(lambda: model.predict(images), reps))
             labels = result["labels"]
     finally:
         os.unlink(listing.name)
@@ -87,6 +96,7 @@ def main():
     parser.add_argument("--images", type=int, default=300)
     parser.add_argument("--encoders", default="bow,pact")
     parser.add_argument("--model", help="use this model file (one encoder) instead of training")
+    parser.add_argument("--threads", default="1,0", help="thread counts to compare at (0: all cores)")
     parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--reps", type=int, default=3)
     parser.add_argument("--json", help="write the comparison rows here")
@@ -111,11 +121,14 @@ def main():
                 model_file = pathlib.Path(tmp) / f"{encoder}.cnt"
                 centrist.train(data, train_per_class=100, encoder=encoder).save(model_file)
             name = centrist.Model.load(model_file).encoder
-            py, cpp = compare(model_file, files, str(program), args.rounds, args.reps)
-            rows.append({"stage": f"Model.predict, {len(files)} decoded 15-scene images ({name})", "ours_s": py,
-                         "peer": "C++ Model::predict", "peer_s": cpp, "ratio": py / cpp})
+            for threads in map(int, args.threads.split(",")):
+                py, cpp = compare(model_file, files, str(program), args.rounds, args.reps, threads)
+                on = f"{threads} thread{'s' if threads > 1 else ''}" if threads else f"all {os.cpu_count()} cores"
+                rows.append({"stage": f"Model.predict, {len(files)} decoded 15-scene images ({name}, {on})",
+                             "ours_s": py, "peer": "C++ Model::predict", "peer_s": cpp, "ratio": py / cpp})
 
-    print(f"CPU: {cpu_name()}, {os.cpu_count()} logical cores; centrist {centrist.__version__}, "
+    print(f"CPU: {cpu_name()}, {os.cpu_count()} logical cores, load average {os.getloadavg()[0]:.1f}; "
+          f"centrist {centrist.__version__}, "
           f"Python {platform.python_version()}, numpy {np.__version__}")
     print()
     print("| stage | Python | C++ | Python / C++ | Python images/s | C++ images/s |")

@@ -3,11 +3,11 @@
 // decoded images, and compares their throughput (benchmarks/README.md,
 // "Python bindings").
 //
-//   bench_python_predict MODEL LIST [REPS]
+//   bench_python_predict MODEL LIST [REPS] [THREADS]
 //
 // LIST: one image file per line, decoded with core::load_gray (not timed).
-// Times Model::predict(std::vector<cv::Mat>) (parallel over images, TBB, all
-// cores) and prints one JSON object:
+// Times Model::predict(std::vector<cv::Mat>) (parallel over images with TBB,
+// on THREADS threads, default all cores) and prints one JSON object:
 //   {"seconds": <fastest of REPS runs>, "images": n, "labels": [predicted label of each image]}
 #include <cstdio>
 #include <cstdlib>
@@ -15,7 +15,10 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
 #include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
 
 #include "benchmarks/tools/comparison.hpp"
 #include "classifiers/pipeline/model.hpp"
@@ -23,7 +26,7 @@
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: bench_python_predict MODEL LIST [REPS]\n");
+    std::fprintf(stderr, "usage: bench_python_predict MODEL LIST [REPS] [THREADS]\n");
     return 2;
   }
   try {
@@ -35,6 +38,11 @@ int main(int argc, char** argv) {
       if (!line.empty()) images.push_back(centrist::core::load_gray(line, model.min_image_side()));
     }
     const int reps = argc > 3 ? std::atoi(argv[3]) : 3;
+    std::unique_ptr<tbb::global_control> threads;
+    if (argc > 4) {
+      threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                      static_cast<std::size_t>(std::atoi(argv[4])));
+    }
     std::vector<centrist::Prediction> predictions;
     const double seconds = centrist::bench::min_seconds([&] { predictions = model.predict(images); }, reps);
     nlohmann::json out{{"seconds", seconds}, {"images", images.size()}, {"labels", nlohmann::json::array()}};

@@ -52,18 +52,9 @@ py::array encode(const BowEncoder& encoder, py::handle x) {
     }
     return py::array_t<float>(static_cast<py::ssize_t>(v.size()), v.data());
   }
-  const ImageBatch batch = image_batch(x);
-  py::array_t<float> out = float_matrix(batch.images.size(), encoder.dimension());
-  float* rows = out.mutable_data();
-  {
-    py::gil_scoped_release nogil;
-    const std::vector<cv::Mat1b> gray = gray_images(batch.images);
-    tbb::parallel_for(std::size_t{0}, gray.size(), [&](std::size_t i) {
-      const std::vector<float> v = encoder.encode_image(gray[i]);
-      std::copy(v.begin(), v.end(), rows + i * encoder.dimension());
-    });
-  }
-  return squeeze_single(out, batch.single);
+  return rows_per_image(
+      x, encoder.dimension(), [](const ImageBatch& batch) { return gray_images(batch.images); },
+      [&](const cv::Mat1b& gray) { return encoder.encode_image(gray); });
 }
 
 py::dict training_info(const Codebook& c) {
@@ -74,9 +65,10 @@ py::dict training_info(const Codebook& c) {
 
 void bind_codebook_class(py::module_& m) {
   const codebook::CodebookTrainingParams d;
-  py::class_<Codebook>(m, "Codebook",
-                       "Visual-word codebook: k-means (Euclidean or HIK) on dense CENTRIST patches (SPEC 4).")
-      .def_static(
+  py::class_<Codebook> c(m, "Codebook",
+                         "Visual-word codebook: k-means (Euclidean or HIK) on dense CENTRIST patches (SPEC 4).");
+  bind_file_io(c, "Raises FileNotFoundError or ModelFileError naming the file.");
+  c.def_static(
           "train",
           [](py::handle images, int words, const std::string& kernel, double sample, std::uint64_t seed,
              const std::string& normalization, int scale, float min_variance, int patch, int step,
@@ -103,21 +95,6 @@ void bind_codebook_class(py::module_& m) {
           "tolerance"_a = d.kmeans.tolerance,
           "k-means on a `sample` fraction of each image's patches, as `centrist codebook`. `images`: NumPy "
           "images or image files (paths).")
-      .def_static(
-          "load",
-          [](const std::filesystem::path& file) {
-            py::gil_scoped_release nogil;
-            return Codebook::load(file);
-          },
-          "path"_a, "Raises FileNotFoundError or ModelFileError naming the file.")
-      .def(
-          "save",
-          [](const Codebook& c, const std::filesystem::path& file, const std::string& archive) {
-            const core::ArchiveFormat format = core::archive_format_from_string(archive);
-            py::gil_scoped_release nogil;
-            c.save(file, format);
-          },
-          "path"_a, "archive"_a = "binary", "Writes atomically; archive: binary, text or xml.")
       .def(
           "assign",
           [](const Codebook& c, py::handle x, const std::string& method) {

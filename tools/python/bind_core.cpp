@@ -28,6 +28,20 @@ py::array view(const T* data, std::vector<py::ssize_t> shape, py::handle owner) 
   return py::array_t<T>(std::move(shape), data, owner);
 }
 
+// f(gray) -> gray image, as a function of a NumPy image computed without the GIL.
+template <class F>
+auto gray_function(F f) {
+  return [f](py::handle image) {
+    const GrayView g = gray_view(image);
+    cv::Mat1b out;
+    {
+      py::gil_scoped_release nogil;
+      out = f(g.gray);
+    }
+    return gray_to_numpy(out);
+  };
+}
+
 py::array_t<std::uint32_t> centrist_of(py::handle image) {
   const GrayView g = gray_view(image);
   core::Histogram256 h;
@@ -168,35 +182,14 @@ void bind_core(py::module_& m) {
   m.def(
       "to_gray", [](py::handle image) { return gray_to_numpy(gray_view(image).gray.clone()); }, "image"_a,
       "The 8-bit gray image the library describes: RGB(A) to gray, uint16 / 257, float * 255.");
-  m.def(
-      "census_transform",
-      [](py::handle image) {
-        const GrayView g = gray_view(image);
-        cv::Mat1b ct;
-        {
-          py::gil_scoped_release nogil;
-          ct = core::census_transform(g.gray);
-        }
-        return gray_to_numpy(ct);
-      },
-      "image"_a,
-      "Census transform (SPEC 1): (H-2) x (W-2) uint8, value (y, x) for image pixel (y+1, x+1), bit 1 when the "
-      "pixel >= its neighbour, MSB first.");
+  m.def("census_transform", gray_function(core::census_transform), "image"_a,
+        "Census transform (SPEC 1): (H-2) x (W-2) uint8, value (y, x) for image pixel (y+1, x+1), bit 1 when the "
+        "pixel >= its neighbour, MSB first.");
   m.def("centrist", &centrist_of, "image"_a,
         "CENTRIST: the 256-bin histogram (uint32) of the census transform of the whole image (crop the array for "
         "a region: a[y0:y1, x0:x1] is not copied).");
-  m.def(
-      "sobel_magnitude",
-      [](py::handle image) {
-        const GrayView g = gray_view(image);
-        cv::Mat1b sobel;
-        {
-          py::gil_scoped_release nogil;
-          sobel = core::sobel_magnitude(g.gray);
-        }
-        return gray_to_numpy(sobel);
-      },
-      "image"_a, "Sobel gradient magnitude rescaled to a maximum of 255 (the Sobel variant's input).");
+  m.def("sobel_magnitude", gray_function(core::sobel_magnitude), "image"_a,
+        "Sobel gradient magnitude rescaled to a maximum of 255 (the Sobel variant's input).");
   m.def("load_dataset", &load_dataset, "data_dir"_a, "min_side"_a = core::kMinImageSide,
         "(images, labels): every image of a dataset folder (one sub-folder per class, files sorted by name) as "
         "uint8 gray arrays, and a NumPy array of their class names.");

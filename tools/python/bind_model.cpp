@@ -83,18 +83,9 @@ py::array scores_of(const Model& model, py::handle images) {
 }
 
 py::array features_of(const Model& model, py::handle images) {
-  const ImageBatch batch = image_batch(images);
-  py::array_t<float> out = float_matrix(batch.images.size(), model.feature_dimension());
-  float* rows = out.mutable_data();
-  {
-    py::gil_scoped_release nogil;
-    const std::vector<cv::Mat> inputs = model_inputs(model, batch);
-    tbb::parallel_for(std::size_t{0}, inputs.size(), [&](std::size_t i) {
-      const std::vector<float> f = model.features(inputs[i]);
-      std::copy(f.begin(), f.end(), rows + i * model.feature_dimension());
-    });
-  }
-  return squeeze_single(out, batch.single);
+  return rows_per_image(
+      images, model.feature_dimension(), [&](const ImageBatch& batch) { return model_inputs(model, batch); },
+      [&](const cv::Mat& image) { return model.features(image); });
 }
 
 py::dict provenance_of(const Model& model) {
@@ -112,14 +103,8 @@ std::string repr_of(const Model& model) {
 }
 
 void bind_persistence(py::class_<Model>& c) {
+  bind_file_io(c, "Raises FileNotFoundError, or ModelFileError (an OSError and a ValueError) naming the file.");
   c.def_static(
-       "load",
-       [](const std::filesystem::path& file) {
-         py::gil_scoped_release nogil;
-         return Model::load(file);
-       },
-       "path"_a, "Raises FileNotFoundError, or ModelFileError (an OSError and a ValueError) naming the file.")
-      .def_static(
           "from_bytes",
           [](const py::bytes& data, const std::filesystem::path& name) {
             std::string bytes = data;
@@ -127,14 +112,6 @@ void bind_persistence(py::class_<Model>& c) {
             return Model::from_bytes(bytes, name);
           },
           "data"_a, "name"_a = "<bytes>", "The model of the bytes of a model file (to_bytes); `name` is used in errors.")
-      .def(
-          "save",
-          [](const Model& m, const std::filesystem::path& file, const std::string& archive) {
-            const core::ArchiveFormat format = core::archive_format_from_string(archive);
-            py::gil_scoped_release nogil;
-            m.save(file, format);
-          },
-          "path"_a, "archive"_a = "binary", "Writes atomically; archive: binary, text or xml.")
       .def(
           "to_bytes",
           [](const Model& m, const std::string& archive) {

@@ -36,10 +36,11 @@ py::dict params_dict(const SpatialPact& p) {
 
 void bind_pact(py::module_& m) {
   const core::PactParams d;
-  py::class_<SpatialPact>(m, "SpatialPact",
-                          "Spatial PACT (SPEC 3): per pyramid block, CENTRIST without bins 0 and 255 projected on "
-                          "a PCA basis, plus the block's mean and deviation; 1302 values for the defaults.")
-      .def_static(
+  py::class_<SpatialPact> c(m, "SpatialPact",
+                            "Spatial PACT (SPEC 3): per pyramid block, CENTRIST without bins 0 and 255 projected on "
+                            "a PCA basis, plus the block's mean and deviation; 1302 values for the defaults.");
+  bind_file_io(c, "Raises FileNotFoundError or ModelFileError naming the file.");
+  c.def_static(
           "train",
           [](py::handle images, int levels, int components, bool sobel, bool block_stats) {
             core::PactParams p;
@@ -55,21 +56,6 @@ void bind_pact(py::module_& m) {
           "images"_a, "levels"_a = d.levels, "components"_a = d.components, "sobel"_a = d.sobel,
           "block_stats"_a = d.block_stats,
           "Fits the PCA basis on every block of every image given (the paper: the first 100 images of each class).")
-      .def_static(
-          "load",
-          [](const std::filesystem::path& file) {
-            py::gil_scoped_release nogil;
-            return SpatialPact::load(file);
-          },
-          "path"_a)
-      .def(
-          "save",
-          [](const SpatialPact& p, const std::filesystem::path& file, const std::string& archive) {
-            const core::ArchiveFormat format = core::archive_format_from_string(archive);
-            py::gil_scoped_release nogil;
-            p.save(file, format);
-          },
-          "path"_a, "archive"_a = "binary")
       .def("describe", &describe, "images"_a,
            "Features (float32) of an image, or one row per image of a list (in parallel).")
       .def_property_readonly("dimension", &SpatialPact::dimension)

@@ -58,74 +58,74 @@ PatchSet concatenate_patch_sets(std::vector<PatchSet>& parts) {
   return all;
 }
 
-namespace {
-
-// The sample of each of n images (gray_of(i): image i, 8-bit gray), described
-// in parallel; the first image (by index) that fails is rethrown, whatever
-// the threads did.
-template <class GrayOf>
-PatchSet sample_each(std::size_t n, const GrayOf& gray_of, const PatchSampleParams& params, Progress& progress) {
+PatchSet sample_patches(const std::vector<std::filesystem::path>& files, const PatchSampleParams& params,
+                        const core::WorkingResolution& resolution, Progress& progress,
+                        std::vector<core::ImageFailure>* failures) {
   params.validate();
-  std::vector<PatchSet> per_image(n);
-  std::vector<std::exception_ptr> errors(n);
-  {
-    ProgressTask task(progress, "describing images", n);
-    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
-      try {
-        per_image[i] = sample_image_patches(core::dense_centrist(gray_of(i), params.dense), params, i);
-      } catch (const std::exception&) {
-        errors[i] = std::current_exception();
-      }
-      task.advance();
-    });
-  }
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  std::vector<PatchSet> per_image(files.size());
+  const core::ImageParams image{resolution, core::min_image_side(params.dense)};
+  std::vector<core::ImageFailure> failed =
+      core::for_each_image(files, image, "describing images", [&](std::size_t f, const cv::Mat1b& gray) {
+        per_image[f] = sample_image_patches(core::dense_centrist(gray, params.dense), params, f);
+      }, progress);
+  if (!failed.empty() && failures == nullptr) throw InputError(files[failed.front().index], failed.front().problem);
+  if (failures) *failures = std::move(failed);
   return concatenate_patch_sets(per_image);
 }
 
-KMeansResult codebook_from_sample(const PatchSet& patches, const CodebookTrainingParams& params, Progress& progress) {
+namespace {
+
+// k-means on the sample; the codebook records how its images were read.
+KMeansResult codebook_from_sample(const PatchSet& patches, const CodebookTrainingParams& params,
+                                  const core::WorkingResolution& working, Progress& progress) {
   if (patches.size() < static_cast<std::size_t>(params.kmeans.k))
     throw std::invalid_argument("train_codebook: the images gave " + std::to_string(patches.size()) +
                                 " usable patches, fewer than the " + std::to_string(params.kmeans.k) +
                                 " codewords asked for");
   KMeansResult r = kmeans(patches, params.kmeans, params.sample.patch, progress);
   r.codebook.set_dense_params(params.sample.dense);
+  r.codebook.set_resolution(working);
   return r;
 }
 
+std::string memory_image_name(std::size_t i) { return "image " + std::to_string(i); }
+
 }  // namespace
 
-PatchSet sample_patches(const std::vector<std::filesystem::path>& files, const PatchSampleParams& params,
-                        Progress& progress) {
-  const int min_side = params.dense.patch_size + 2;
-  return sample_each(files.size(), [&](std::size_t f) { return core::load_gray(files[f], min_side); }, params, progress);
-}
-
-PatchSet sample_patches(const std::vector<cv::Mat1b>& images, const PatchSampleParams& params, Progress& progress) {
-  params.validate();
-  const int min_side = params.dense.patch_size + 2;
-  for (std::size_t i = 0; i < images.size(); ++i) {
-    if (images[i].cols < min_side || images[i].rows < min_side) {
-      throw std::invalid_argument("sample_patches: image " + std::to_string(i) + " is " +
-                                  std::to_string(images[i].cols) + "x" + std::to_string(images[i].rows) +
-                                  ", smaller than one " + std::to_string(params.dense.patch_size) +
-                                  "-pixel patch plus the census border (" + std::to_string(min_side) + " pixels)");
-    }
-  }
-  return sample_each(images.size(), [&](std::size_t i) { return images[i]; }, params, progress);
-}
-
 KMeansResult train_codebook(const std::vector<std::filesystem::path>& files, const CodebookTrainingParams& params,
-                            Progress& progress) {
+                            const core::ResolutionChoice& resolution, Progress& progress,
+                            std::vector<core::ImageFailure>* failures) {
   params.validate();
-  return codebook_from_sample(sample_patches(files, params.sample, progress), params, progress);
+  resolution.validate();
+  const core::WorkingResolution working = resolution.resolve(files);
+  return codebook_from_sample(sample_patches(files, params.sample, working, progress, failures), params, working,
+                              progress);
 }
 
-KMeansResult train_codebook(const std::vector<cv::Mat1b>& images, const CodebookTrainingParams& params,
-                            Progress& progress) {
+PatchSet sample_patches(const std::vector<cv::Mat>& images, const PatchSampleParams& params,
+                        const core::WorkingResolution& resolution, Progress& progress) {
   params.validate();
-  return codebook_from_sample(sample_patches(images, params.sample, progress), params, progress);
+  std::vector<PatchSet> per_image(images.size());
+  const core::ImageParams image{resolution, core::min_image_side(params.dense)};
+  const std::vector<core::ImageFailure> failed = core::for_each_input(images.size(), "describing images", [&](std::size_t i) {
+    const cv::Mat1b gray = core::prepare_image(images[i], image, memory_image_name(i));
+    per_image[i] = sample_image_patches(core::dense_centrist(gray, params.dense), params, i);
+  }, progress);
+  if (!failed.empty()) throw InputError(memory_image_name(failed.front().index), failed.front().problem);
+  return concatenate_patch_sets(per_image);
+}
+
+KMeansResult train_codebook(const std::vector<cv::Mat>& images, const CodebookTrainingParams& params,
+                            const core::ResolutionChoice& resolution, Progress& progress) {
+  params.validate();
+  resolution.validate();
+  core::WorkingResolution working = resolution.fixed;
+  if (resolution.automatic && !images.empty()) {
+    std::vector<cv::Size> sizes;
+    for (const cv::Mat& m : images) sizes.push_back(m.size());
+    working = core::WorkingResolution::median_of(sizes);
+  }
+  return codebook_from_sample(sample_patches(images, params.sample, working, progress), params, working, progress);
 }
 
 }  // namespace centrist::codebook

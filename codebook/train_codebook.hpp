@@ -1,10 +1,10 @@
-// Training a codebook from images (files or decoded): dense CENTRIST patches of every
+// Training a codebook from image files: dense CENTRIST patches of every
 // image, a random fraction of each image's valid patches (SPEC 4: one
 // quarter of the training patches), k-means (kmeans.hpp).
 //
 //   CodebookTrainingParams p;                 // 16x16 / 8, l1 128, 1/4, K = 200
 //   p.kmeans.kernel = CodebookKernel::hik;
-//   KMeansResult r = train_codebook(files, p, progress);   // or decoded gray images
+//   KMeansResult r = train_codebook(files, p, progress);
 //   r.codebook.save("words.cnt");
 //
 // Images are described in parallel (one task per image); each keeps
@@ -19,11 +19,10 @@
 #include <filesystem>
 #include <vector>
 
-#include <opencv2/core.hpp>
-
 #include "codebook/kmeans.hpp"
 #include "codebook/patch_set.hpp"
 #include "core/dense_grid.hpp"
+#include "core/image_input.hpp"
 #include "core/progress.hpp"
 
 namespace centrist::codebook {
@@ -52,29 +51,35 @@ PatchSet sample_image_patches(const core::DenseDescriptors& d, const PatchSample
 /// The patch sets one after another (the parts are emptied).
 PatchSet concatenate_patch_sets(std::vector<PatchSet>& parts);
 
-/// Describes `files` and returns the sampled, preprocessed patches (in file
-/// order). @throws InputError naming the first file that cannot be read.
+/// Reads `files` at the working resolution `resolution` (core::read_image)
+/// and returns the sampled, preprocessed patches (in file order).
+/// @param failures receives the files that cannot be used (ascending); when
+///        null, the first of them is thrown as an InputError instead.
 PatchSet sample_patches(const std::vector<std::filesystem::path>& files, const PatchSampleParams& params,
-                        Progress& progress = no_progress());
+                        const core::WorkingResolution& resolution = {}, Progress& progress = no_progress(),
+                        std::vector<core::ImageFailure>* failures = nullptr);
 
-/// The same for decoded 8-bit gray images (image i takes the place of file
-/// i: the same sample as from files that decode to these images).
-/// @throws std::invalid_argument naming the first image smaller than one
-///         patch plus the census border.
-PatchSet sample_patches(const std::vector<cv::Mat1b>& images, const PatchSampleParams& params,
-                        Progress& progress = no_progress());
-
-/// sample_patches then kmeans; the codebook records the dense grid and the
-/// preprocessing used.
-/// @throws InputError for unreadable images; std::invalid_argument when the
-///         images give fewer patches than clusters.
+/// sample_patches at resolution.resolve(files), then kmeans; the codebook
+/// records the working resolution, the dense grid and the preprocessing.
+/// @throws InputError for unreadable images (unless `failures` collects
+///         them); std::invalid_argument when the images give fewer patches
+///         than clusters.
 KMeansResult train_codebook(const std::vector<std::filesystem::path>& files, const CodebookTrainingParams& params,
-                            Progress& progress = no_progress());
+                            const core::ResolutionChoice& resolution = {}, Progress& progress = no_progress(),
+                            std::vector<core::ImageFailure>* failures = nullptr);
 
-/// The same on decoded 8-bit gray images (the Python bindings' Codebook.train).
-/// @throws std::invalid_argument for an image smaller than one patch, or
-///         fewer patches than clusters.
-KMeansResult train_codebook(const std::vector<cv::Mat1b>& images, const CodebookTrainingParams& params,
-                            Progress& progress = no_progress());
+/// sample_patches for decoded images in memory (any type core::prepare_image
+/// takes; image i stands where file i would, so the sample is the one of
+/// files that decode to these images).
+/// @throws InputError naming the first unusable image ("image <i>", as
+///         pipeline::load_images names them).
+PatchSet sample_patches(const std::vector<cv::Mat>& images, const PatchSampleParams& params,
+                        const core::WorkingResolution& resolution = {}, Progress& progress = no_progress());
+
+/// train_codebook for decoded images in memory (the Python bindings'
+/// Codebook.train); automatic resolution: the median of their sizes.
+/// @throws InputError as sample_patches; std::invalid_argument as above.
+KMeansResult train_codebook(const std::vector<cv::Mat>& images, const CodebookTrainingParams& params,
+                            const core::ResolutionChoice& resolution = {}, Progress& progress = no_progress());
 
 }  // namespace centrist::codebook

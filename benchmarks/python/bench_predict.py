@@ -66,7 +66,7 @@ def cpu_name():
 
 def compare(model_file, files, program, rounds, reps, threads):
     model = centrist.Model.load(model_file)
-    images = [centrist.load_gray(f, model.min_image_side) for f in files]
+    images = [centrist.load_gray(f) for f in files]
     with tempfile.NamedTemporaryFile("w", suffix=".txt", delete=False) as listing:
         listing.write("".join(f"{f}\n" for f in files))
     try:

@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
     if (!list) throw std::runtime_error(std::string(argv[2]) + ": cannot open the image list");
     std::vector<cv::Mat> images;
     for (std::string line; std::getline(list, line);) {
-      if (!line.empty()) images.push_back(centrist::core::load_gray(line, model.min_image_side()));
+      if (!line.empty()) images.push_back(centrist::core::load_gray(line));
     }
     const int reps = argc > 3 ? std::atoi(argv[3]) : 3;
     std::unique_ptr<tbb::global_control> threads;

@@ -132,3 +132,14 @@ def test_thread_limit_does_not_change_results():
     np.testing.assert_array_equal(one, centrist.dense_centrist(g).histograms)
     with pytest.raises(ValueError, match="threads must be >= 1"):
         centrist.ThreadLimit(0)
+
+
+def test_prepare_image_brings_images_to_the_working_resolution():
+    g = synthetic_scene(0, 100, 400, seed=10)
+    assert centrist.prepare_image(g, 100).shape == (50, 200)  # sqrt(100 x 400) = 200 -> 100: half size
+    np.testing.assert_array_equal(centrist.prepare_image(g), g)  # 0: native
+    np.testing.assert_array_equal(centrist.prepare_image(colour_scene(1, 40, 50)), centrist.to_gray(colour_scene(1, 40, 50)))
+    with pytest.raises(centrist.InputError, match="^image: image is 10x12, smaller than the minimum 18x18"):
+        centrist.prepare_image(np.zeros((12, 10), np.uint8))
+    with pytest.raises(ValueError, match="resolution|side"):
+        centrist.prepare_image(g, 5)

@@ -26,7 +26,10 @@ def test_codebook_assign_save_load(dataset, tmp_path):
     assert cb.kernel == "euclidean" and cb.centres.shape == (5, 256) and cb.normalization == "sqrt"
     words = cb.assign(images[0])
     assert words.dtype == np.int32 and words.shape == (42,) and words.min() >= -1 and words.max() < 5
-    np.testing.assert_array_equal(cb.assign(centrist.dense_centrist(images[0])), words)
+    assert cb.resolution == 64  # the median sqrt(64 x 72) = 67.9, rounded to the 8 px grid step
+    at_resolution = centrist.prepare_image(images[0], cb.resolution)
+    assert at_resolution.shape == (60, 68)
+    np.testing.assert_array_equal(cb.assign(centrist.dense_centrist(at_resolution)), words)
     flat = np.full((40, 40), 77, np.uint8)
     assert (cb.assign(flat) == -1).all()  # variance 0 < 5: every patch left out
     cb.save(tmp_path / "w.cnt")
@@ -47,7 +50,7 @@ def test_bow_encoder(dataset, cli, tmp_path):
     assert enc.dimension == 6 * 31 and enc.words == 6 and enc.levels == 2
     v = enc.encode(images[0])
     assert v.shape == (186,) and v.dtype == np.float32
-    np.testing.assert_array_equal(enc.encode(centrist.dense_centrist(images[0])), v)
+    np.testing.assert_array_equal(enc.encode(centrist.dense_centrist(centrist.prepare_image(images[0], cb.resolution))), v)
     batch = enc.encode(images)
     assert batch.shape == (len(images), 186)
     np.testing.assert_array_equal(batch[0], v)

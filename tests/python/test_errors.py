@@ -29,7 +29,7 @@ def model(dataset):
         (np.zeros((0, 30), np.uint8), ValueError, "images\\[0\\]: empty image \\(shape \\(0, 30\\)\\)"),
         (np.zeros(30, np.uint8), ValueError, "expected a 2-D .* got shape \\(30,\\)"),
         (np.zeros((30, 30, 5), np.uint8), ValueError, "5 channels \\(expected 1 gray, 3 RGB or 4 RGBA\\)"),
-        (np.zeros((10, 40), np.uint8), ValueError, "images\\[0\\]: 40x10 is smaller than the 18 pixels per side"),
+        (np.zeros((10, 40), np.uint8), centrist.InputError, "images\\[0\\]: image is 40x10, smaller than the minimum 18x18"),
         (np.full((30, 30), np.nan, np.float32), ValueError, "contains NaN or infinity"),
     ],
 )
@@ -43,7 +43,7 @@ def test_bad_collections(model):
         model.predict("beach.jpg")
     with pytest.raises(TypeError, match="expected a sequence of images, got int"):
         model.predict(3)
-    with pytest.raises(ValueError, match="image: 12x12 is smaller"):
+    with pytest.raises(ValueError, match="^image: image is 12x12, smaller than the minimum 18x18"):
         model.predict(np.zeros((12, 12), np.uint8))
     with pytest.raises(ValueError, match="image 12x12 is smaller than one 16x16 patch"):
         centrist.dense_centrist(np.zeros((12, 12), np.uint8))
@@ -101,7 +101,7 @@ def test_unreadable_images_and_datasets(cli, dataset, tmp_path):
     bad.write_bytes(b"\x89PNG\r\n\x1a\n" + b"\0" * 40)
     with pytest.raises(centrist.InputError, match="bad.png: not a decodable image") as e:
         centrist.load_gray(bad)
-    assert isinstance(e.value, OSError)
+    assert isinstance(e.value, OSError) and isinstance(e.value, ValueError)
     one_class = tmp_path / "one"
     (one_class / "only").mkdir(parents=True)
     np.save(one_class / "only" / "x.npy", np.zeros(3))
@@ -126,12 +126,16 @@ def test_bad_options(dataset):
         centrist.train_images(images, labels, svm_probability=True)
     with pytest.raises(ValueError, match="3 images but 2 labels"):
         centrist.train_images(images[:3], labels[:2], ["a", "b", "c"])
-    with pytest.raises(ValueError, match="label 5 of images\\[1\\] is outside \\[0, 3\\)"):
+    with pytest.raises(ValueError, match="load_images: label 5 of image 1 is not in \\[0, 3\\)"):
         centrist.train_images(images[:3], [0, 5, 1], ["a", "b", "c"])
-    with pytest.raises(ValueError, match="class 'c' \\(label 2\\) has no usable image"):
+    with pytest.raises(ValueError, match="c: class has no readable image \\(0 images"):
         centrist.train_images(images[:2], [0, 1], ["a", "b", "c"])
-    with pytest.raises(ValueError, match="images\\[1\\]: image is 40x12, smaller than the minimum 18x18"):
+    with pytest.raises(ValueError, match="image 1: image is 40x12, smaller than the minimum 18x18"):
         centrist.train_images([images[0], np.zeros((12, 40), np.uint8)] + images[2:], labels, **FAST)
+    with pytest.raises(ValueError, match="image size"):
+        centrist.train_images(images, labels, image_size="huge")
+    with pytest.raises(TypeError, match="option image_size: expected a side in pixels, 'auto' or 'native'"):
+        centrist.train_images(images, labels, image_size=48.5)
     with pytest.raises(ValueError, match="at least two classes"):
         centrist.train_images(images[:2], [0, 0], **FAST)
 

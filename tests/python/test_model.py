@@ -48,10 +48,11 @@ def test_train_options_mean_the_cli_flags(cli, dataset, tmp_path):
     root, _, images, _ = dataset
     out = tmp_path / "pact.cnt"
     cli("train", "--data", root, "--out", out, "--encoder", "pact", "--levels", 1, "--no-mirror", "--C", 2,
-        "--train-per-class", 4, "--seed", 3, "--quiet")
-    model = centrist.train(root, encoder="pact", levels=1, mirror=False, C=2, train_per_class=4, seed=3)
+        "--train-per-class", 4, "--seed", 3, "--image-size", 48, "--quiet")
+    model = centrist.train(root, encoder="pact", levels=1, mirror=False, C=2, train_per_class=4, seed=3, image_size=48)
     np.testing.assert_array_equal(model.decision_function(images), centrist.Model.load(out).decision_function(images))
     assert model.provenance["training_images"] == 12 and model.provenance["train_per_class"] == 4
+    assert model.resolution == 48
 
 
 def test_train_images_equals_train_on_the_files(dataset):
@@ -136,6 +137,18 @@ def test_two_class_models(tmp_path):
     s = m.decision_function(images)
     np.testing.assert_array_equal(s[:, 0], -s[:, 1])  # one problem: (f, -f)
     np.testing.assert_array_equal(m.predict_labels(images), labels)
+
+
+def test_working_resolution(dataset):
+    _, _, images, labels = dataset
+    auto = centrist.train_images(images, labels, **FAST)
+    assert auto.resolution == 64  # sqrt(64 x 72) = 67.9, rounded to a multiple of the 8 px grid step
+    native = centrist.train_images(images, labels, image_size="native", **FAST)
+    assert native.resolution == 0
+    # Every image is brought to the working resolution: a 2x enlargement is
+    # described at the scale of the training images.
+    big = np.kron(images[0], np.ones((2, 2), np.uint8))
+    assert auto.predict(big) == auto.predict(images[0])
 
 
 def test_repr_and_properties(model):

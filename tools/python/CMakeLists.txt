@@ -17,15 +17,17 @@ pybind11_add_module(centrist_python MODULE NO_EXTRAS
   errors.cpp
   image_batch.cpp
   interrupt_progress.cpp
-  memory_images.cpp
   numpy_image.cpp
-  # The CLI's flag -> TrainParams mapping, shared so that options mean the same.
+  # The CLI's flag -> TrainParams mapping (and the --image-size check it
+  # uses), shared so that options mean the same.
+  ${PROJECT_SOURCE_DIR}/tools/cli_common.cpp
   ${PROJECT_SOURCE_DIR}/tools/pipeline_options.cpp
 )
 set_target_properties(centrist_python PROPERTIES
   OUTPUT_NAME _centrist
   LIBRARY_OUTPUT_DIRECTORY ${centrist_python_package})
 target_link_libraries(centrist_python PRIVATE centrist::pipeline TBB::tbb)
+target_compile_definitions(centrist_python PRIVATE CENTRIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # cli_common.cpp
 centrist_target_defaults(centrist_python)
 
 set(centrist_python_sources centrist/__init__.py centrist/sklearn.py)

@@ -1,7 +1,5 @@
 // centrist.Codebook (train / load / save / assign) and centrist.BowEncoder
 // (encode), keyword names as the `centrist codebook` / `train` flags.
-#include <tbb/parallel_for.h>
-
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
@@ -21,25 +19,40 @@ using codebook::Codebook;
 
 bool is_path(py::handle h) { return py::isinstance<py::str>(h) || py::hasattr(h, "__fspath__"); }
 
-Codebook train_codebook(py::handle images, const codebook::CodebookTrainingParams& params) {
+Codebook train_codebook(py::handle images, const codebook::CodebookTrainingParams& params,
+                        const std::string& image_size) {
+  const core::ResolutionChoice resolution = core::ResolutionChoice::parse(image_size);
   InterruptProgress progress;
   const py::list items = py::reinterpret_borrow<py::object>(images);
   if (items.size() > 0 && is_path(items[0])) {
+    // As `centrist codebook`: unreadable files are skipped, with a warning.
     const auto files = items.cast<std::vector<std::filesystem::path>>();
-    py::gil_scoped_release nogil;
-    return codebook::train_codebook(files, params, progress).codebook;
+    std::vector<core::ImageFailure> failures;
+    Codebook c;
+    {
+      py::gil_scoped_release nogil;
+      c = codebook::train_codebook(files, params, resolution, progress, &failures).codebook;
+    }
+    for (const auto& f : failures) warn_skipped(f.message);
+    return c;
   }
   const ImageBatch batch{array_images(items), false};
   py::gil_scoped_release nogil;
-  return codebook::train_codebook(gray_images(batch.images), params, progress).codebook;
+  return codebook::train_codebook(library_inputs(batch.images), params, resolution, progress).codebook;
 }
 
-// Dense descriptors of `x` (a DenseDescriptors, or an image described on `grid`).
-core::DenseDescriptors descriptors_of(py::handle x, const core::DenseParams& grid) {
+// An image as the codebook's own images were read: gray, at its working resolution.
+cv::Mat1b prepared(const Codebook& c, const cv::Mat& input) {
+  return core::prepare_image(input, core::ImageParams{c.resolution(), core::min_image_side(c.dense_params())},
+                             "image");
+}
+
+// Dense descriptors of `x`: a DenseDescriptors as it is, an image prepared for the codebook.
+core::DenseDescriptors descriptors_of(py::handle x, const Codebook& c) {
   if (py::isinstance<core::DenseDescriptors>(x)) return x.cast<core::DenseDescriptors>();
-  const GrayView g = gray_view(x);
+  const ArrayImage a = array_image(x, "image");
   py::gil_scoped_release nogil;
-  return core::dense_centrist(g.gray, grid);
+  return core::dense_centrist(prepared(c, model_input(a.mat)), c.dense_params());
 }
 
 py::array encode(const BowEncoder& encoder, py::handle x) {
@@ -53,8 +66,8 @@ py::array encode(const BowEncoder& encoder, py::handle x) {
     return py::array_t<float>(static_cast<py::ssize_t>(v.size()), v.data());
   }
   return rows_per_image(
-      x, encoder.dimension(), [](const ImageBatch& batch) { return gray_images(batch.images); },
-      [&](const cv::Mat1b& gray) { return encoder.encode_image(gray); });
+      x, encoder.dimension(), [](const ImageBatch& batch) { return library_inputs(batch.images); },
+      [&](const cv::Mat& image) { return encoder.encode_image(prepared(encoder.codebook(), image)); });
 }
 
 py::dict training_info(const Codebook& c) {
@@ -72,7 +85,7 @@ void bind_codebook_class(py::module_& m) {
           "train",
           [](py::handle images, int words, const std::string& kernel, double sample, std::uint64_t seed,
              const std::string& normalization, int scale, float min_variance, int patch, int step,
-             int max_iterations, double tolerance) {
+             int max_iterations, double tolerance, const std::string& image_size) {
             codebook::CodebookTrainingParams p;
             p.kmeans.k = words;
             p.kmeans.kernel = codebook::codebook_kernel_from_string(kernel);
@@ -85,22 +98,23 @@ void bind_codebook_class(py::module_& m) {
             p.sample.patch.scale = scale;
             p.sample.patch.min_variance = min_variance;
             p.sample.dense = core::DenseParams{patch, step};
-            return train_codebook(images, p);
+            return train_codebook(images, p, image_size);
           },
           "images"_a, "words"_a = d.kmeans.k, "kernel"_a = codebook::to_string(d.kmeans.kernel),
           "sample"_a = d.sample.fraction, "seed"_a = d.kmeans.seed,
           "normalization"_a = codebook::to_string(d.sample.patch.normalization), "scale"_a = d.sample.patch.scale,
           "min_variance"_a = d.sample.patch.min_variance, "patch"_a = d.sample.dense.patch_size,
           "step"_a = d.sample.dense.step, "max_iterations"_a = d.kmeans.max_iterations,
-          "tolerance"_a = d.kmeans.tolerance,
+          "tolerance"_a = d.kmeans.tolerance, "image_size"_a = "auto",
           "k-means on a `sample` fraction of each image's patches, as `centrist codebook`. `images`: NumPy "
-          "images or image files (paths).")
+          "images or image files (paths; unreadable ones are skipped with a UserWarning). image_size: the "
+          "working resolution, 'auto' (the images' median), 'native' or a side in pixels.")
       .def(
           "assign",
           [](const Codebook& c, py::handle x, const std::string& method) {
             codebook::AssignOptions options;
             options.method = codebook::assign_method_from_string(method);
-            const core::DenseDescriptors d = descriptors_of(x, c.dense_params());
+            const core::DenseDescriptors d = descriptors_of(x, c);
             std::vector<int> words;
             {
               py::gil_scoped_release nogil;
@@ -110,12 +124,14 @@ void bind_codebook_class(py::module_& m) {
           },
           "descriptors"_a, "method"_a = "exact",
           "Nearest codeword of every patch (int32, -1: patch left out) of a DenseDescriptors or of an image "
-          "(described on the codebook's grid); method: exact or flann.")
+          "(brought to the codebook's working resolution and described on its grid); method: exact or flann.")
       .def("__len__", &Codebook::size)
       .def_property_readonly("words", &Codebook::size)
       .def_property_readonly("kernel", [](const Codebook& c) { return codebook::to_string(c.kernel()); })
       .def_property_readonly("patch_size", [](const Codebook& c) { return c.dense_params().patch_size; })
       .def_property_readonly("step", [](const Codebook& c) { return c.dense_params().step; })
+      .def_property_readonly("resolution", [](const Codebook& c) { return c.resolution().side; },
+                             "working resolution: sqrt(width x height) of the images it describes (0: native)")
       .def_property_readonly("normalization", [](const Codebook& c) { return codebook::to_string(c.patch_params().normalization); })
       .def_property_readonly("centres",
                              [](py::object self) {
@@ -149,8 +165,8 @@ void bind_codebook(py::module_& m) {
            "codebook"_a, "levels"_a = bow.levels, "bow_norm"_a = codebook::to_string(bow.normalization),
            "level_weights"_a = codebook::to_string(bow.weighting), "assign"_a = "exact")
       .def("encode", &encode, "x"_a,
-           "The pyramid vector (float32, dimension values) of a DenseDescriptors or an image; of a list of "
-           "images, one row per image (computed in parallel).")
+           "The pyramid vector (float32, dimension values) of a DenseDescriptors or an image (at the codebook's "
+           "working resolution); of a list of images, one row per image (computed in parallel).")
       .def_property_readonly("dimension", &BowEncoder::dimension)
       .def_property_readonly("words", &BowEncoder::words)
       .def_property_readonly("levels", [](const BowEncoder& e) { return e.params().levels; })

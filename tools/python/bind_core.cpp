@@ -14,6 +14,7 @@
 #include "core/errors.hpp"
 #include "core/dense_grid.hpp"
 #include "core/image.hpp"
+#include "core/image_input.hpp"
 #include "tools/python/bindings.hpp"
 
 namespace py = pybind11;
@@ -102,7 +103,7 @@ void bind_dense(py::module_& m) {
 
 // Every image of a class-per-folder dataset (decoded in parallel) and the
 // class name of each; unreadable ones are skipped with a UserWarning.
-py::tuple load_dataset(const std::filesystem::path& root, int min_side) {
+py::tuple load_dataset(const std::filesystem::path& root) {
   core::Dataset data;
   std::vector<cv::Mat1b> gray;
   std::vector<std::string> errors;
@@ -113,7 +114,7 @@ py::tuple load_dataset(const std::filesystem::path& root, int min_side) {
     errors.resize(data.images.size());
     tbb::parallel_for(std::size_t{0}, data.images.size(), [&](std::size_t i) {
       try {
-        gray[i] = core::load_gray(data.images[i].path, min_side);
+        gray[i] = core::load_gray(data.images[i].path);
       } catch (const InputError& e) {
         errors[i] = e.what();
       }
@@ -122,7 +123,7 @@ py::tuple load_dataset(const std::filesystem::path& root, int min_side) {
   py::list images, labels;
   for (std::size_t i = 0; i < gray.size(); ++i) {
     if (!errors[i].empty()) {
-      if (PyErr_WarnEx(PyExc_UserWarning, ("skipped " + errors[i]).c_str(), 1) != 0) throw py::error_already_set();
+      warn_skipped(errors[i]);
       continue;
     }
     images.append(gray_to_numpy(gray[i]));
@@ -154,34 +155,51 @@ class ThreadLimit {
 void bind_core(py::module_& m) {
   m.def(
       "load_gray",
-      [](const std::filesystem::path& file, int min_side) {
+      [](const std::filesystem::path& file) {
         cv::Mat1b gray;
         {
           py::gil_scoped_release nogil;
-          gray = core::load_gray(file, min_side);
+          gray = core::load_gray(file);
         }
         return gray_to_numpy(gray);
       },
-      "path"_a, "min_side"_a = core::kMinImageSide,
-      "Reads an image file (any format OpenCV decodes) as an H x W uint8 gray array, as `centrist predict` does.\n"
-      "Raises FileNotFoundError, or InputError (an OSError) for an unreadable, truncated or too small image.");
+      "path"_a,
+      "Reads an image file (any format OpenCV decodes, EXIF orientation applied) as an H x W uint8 gray array at "
+      "its own size (a model brings it to its working resolution).\n"
+      "Raises FileNotFoundError, or InputError for an unreadable or truncated image.");
   m.def(
       "decode_gray",
-      [](const py::bytes& data, const std::filesystem::path& name, int min_side) {
+      [](const py::bytes& data, const std::filesystem::path& name) {
         const std::string_view view(data);
         const std::vector<unsigned char> bytes(view.begin(), view.end());
         cv::Mat1b gray;
         {
           py::gil_scoped_release nogil;
-          gray = core::decode_gray(bytes, name, min_side);
+          gray = core::decode_gray(bytes, name);
         }
         return gray_to_numpy(gray);
       },
-      "data"_a, "name"_a = "<bytes>", "min_side"_a = core::kMinImageSide,
+      "data"_a, "name"_a = "<bytes>",
       "load_gray for the bytes of an encoded image (`name` is used in errors).");
   m.def(
       "to_gray", [](py::handle image) { return gray_to_numpy(gray_view(image).gray.clone()); }, "image"_a,
       "The 8-bit gray image the library describes: RGB(A) to gray, uint16 / 257, float * 255.");
+  m.def(
+      "prepare_image",
+      [](py::handle image, int resolution, int min_side) {
+        const ArrayImage a = array_image(image, "image");
+        const core::ImageParams params{core::WorkingResolution{resolution}, min_side};
+        params.validate();
+        cv::Mat1b gray;
+        {
+          py::gil_scoped_release nogil;
+          gray = core::prepare_image(model_input(a.mat), params, "image");
+        }
+        return gray_to_numpy(gray.data == a.mat.data ? cv::Mat1b(gray.clone()) : gray);
+      },
+      "image"_a, "resolution"_a = 0, "min_side"_a = core::kMinImageSide,
+      "The gray image the library describes: 8-bit gray, resized so that sqrt(width x height) = resolution "
+      "(0: native; Model.resolution, Codebook.resolution), after the size checks.");
   m.def("census_transform", gray_function(core::census_transform), "image"_a,
         "Census transform (SPEC 1): (H-2) x (W-2) uint8, value (y, x) for image pixel (y+1, x+1), bit 1 when the "
         "pixel >= its neighbour, MSB first.");
@@ -190,7 +208,7 @@ void bind_core(py::module_& m) {
         "a region: a[y0:y1, x0:x1] is not copied).");
   m.def("sobel_magnitude", gray_function(core::sobel_magnitude), "image"_a,
         "Sobel gradient magnitude rescaled to a maximum of 255 (the Sobel variant's input).");
-  m.def("load_dataset", &load_dataset, "data_dir"_a, "min_side"_a = core::kMinImageSide,
+  m.def("load_dataset", &load_dataset, "data_dir"_a,
         "(images, labels): every image of a dataset folder (one sub-folder per class, files sorted by name) as "
         "uint8 gray arrays, and a NumPy array of their class names.");
   bind_dense(m);

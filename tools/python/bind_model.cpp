@@ -2,12 +2,11 @@
 // load / from_bytes / save / to_bytes / pickle, predict, predict_labels,
 // decision_function, predict_proba (models with probability output only),
 // features.
-#include <tbb/parallel_for.h>
-
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
 #include "classifiers/pipeline/model.hpp"
+#include "core/errors.hpp"
 #include "tools/python/bindings.hpp"
 
 namespace py = pybind11;
@@ -24,20 +23,17 @@ bool has_probability(const Model& model) {
   return svm != nullptr && svm->params().probability;
 }
 
-// The images as Model::predict takes them, checked against the model's
-// smallest side here so that the error names the image.
+// The images prepared as Model::predict prepares them (core::prepare_image
+// with the model's image_params(): gray, working resolution, size checks),
+// here so that an error names the image by its index; the model's own
+// preparation of them is then a no-op.
 std::vector<cv::Mat> model_inputs(const Model& model, const ImageBatch& batch) {
-  const int side = model.min_image_side();
-  for (std::size_t i = 0; i < batch.images.size(); ++i) {
-    const cv::Mat& m = batch.images[i].mat;
-    if (m.cols < side || m.rows < side) {
-      throw py::value_error((batch.single ? std::string("image") : "images[" + std::to_string(i) + "]") + ": " +
-                            std::to_string(m.cols) + "x" + std::to_string(m.rows) + " is smaller than the " +
-                            std::to_string(side) + " pixels per side this model needs");
-    }
-  }
-  std::vector<cv::Mat> inputs(batch.images.size());
-  tbb::parallel_for(std::size_t{0}, inputs.size(), [&](std::size_t i) { inputs[i] = model_input(batch.images[i].mat); });
+  const core::ImageParams params = model.image_params();
+  const auto name = [&](std::size_t i) { return batch.single ? std::string("image") : "images[" + std::to_string(i) + "]"; };
+  std::vector<cv::Mat> inputs = library_inputs(batch.images);
+  const std::vector<core::ImageFailure> failed = core::for_each_input(
+      inputs.size(), "preparing images", [&](std::size_t i) { inputs[i] = core::prepare_image(inputs[i], params, name(i)); });
+  if (!failed.empty()) throw InputError(name(failed.front().index), failed.front().problem);
   return inputs;
 }
 
@@ -163,6 +159,8 @@ void bind_model(py::module_& m) {
       .def_property_readonly("classifier", [](const Model& x) { return to_string(x.classifier().kind()); })
       .def_property_readonly("feature_dimension", &Model::feature_dimension)
       .def_property_readonly("min_image_side", &Model::min_image_side)
+      .def_property_readonly("resolution", [](const Model& x) { return x.resolution().side; },
+                             "working resolution: every image is resized to sqrt(width x height) = this (0: native)")
       .def_property_readonly("has_probability", &has_probability)
       .def_property_readonly("provenance", &provenance_of)
       .def_property_readonly("bow",

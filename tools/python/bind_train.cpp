@@ -13,7 +13,6 @@
 #include "tools/pipeline_options.hpp"
 #include "tools/python/bindings.hpp"
 #include "tools/python/interrupt_progress.hpp"
-#include "tools/python/memory_images.hpp"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -56,6 +55,7 @@ const OptionField kFields[] = {
     {"cv_folds", &PipelineOptions::cv_folds, false},
     {"gamma", &PipelineOptions::gamma, true},
     {"svm_probability", &PipelineOptions::svm_probability, true},
+    {"image_size", &PipelineOptions::image_size, false},
     {"seed", &PipelineOptions::seed, false},
 };
 
@@ -67,15 +67,20 @@ bool is_integer(py::handle v) { return !is_boolean(v) && !PyFloat_Check(v.ptr())
 bool is_number(py::handle v) { return is_integer(v) || PyFloat_Check(v.ptr()); }
 
 // The text a flag would be given: C takes a number or "auto",
-// svm_probability True / False or "on" / "off".
+// svm_probability True / False or "on" / "off", image_size a side in pixels
+// or "auto" / "native".
 std::string flag_text(const OptionField& f, py::handle value) {
   const std::string_view name = f.name;
   if (py::isinstance<py::str>(value)) return value.cast<std::string>();
   if (name == "svm_probability" && is_boolean(value)) return value.cast<bool>() ? "on" : "off";
   if (name == "C" && is_number(value)) return py::repr(py::float_(py::reinterpret_borrow<py::object>(value))).cast<std::string>();
-  throw py::type_error("option " + std::string(name) + ": expected " +
-                       (name == "C" ? "a number or 'auto'" : name == "svm_probability" ? "a bool, 'on' or 'off'" : "a string") +
-                       ", got " + py::repr(value).cast<std::string>());
+  if (name == "image_size" && is_integer(value)) return std::to_string(value.cast<long long>());
+  const char* expected = name == "C"                 ? "a number or 'auto'"
+                         : name == "svm_probability" ? "a bool, 'on' or 'off'"
+                         : name == "image_size"      ? "a side in pixels, 'auto' or 'native'"
+                                                     : "a string";
+  throw py::type_error("option " + std::string(name) + ": expected " + expected + ", got " +
+                       py::repr(value).cast<std::string>());
 }
 
 void set_field(PipelineOptions& o, const OptionField& f, py::handle value) {
@@ -123,12 +128,6 @@ py::dict default_options() {
   return d;
 }
 
-void warn_skipped(const std::vector<std::string>& failures) {
-  for (const std::string& f : failures) {
-    if (PyErr_WarnEx(PyExc_UserWarning, ("skipped " + f).c_str(), 1) != 0) throw py::error_already_set();
-  }
-}
-
 pipeline::Model train_dir(const std::filesystem::path& root, std::size_t train_per_class, const py::kwargs& kwargs) {
   const pipeline::TrainParams params = tools::to_train_params(options_from(kwargs));
   InterruptProgress progress;
@@ -146,16 +145,26 @@ pipeline::Model train_dir(const std::filesystem::path& root, std::size_t train_p
     } else {
       for (std::size_t i = 0; i < data.images.size(); ++i) train.push_back(i);
     }
-    const pipeline::LoadedImages images =
-        pipeline::load_images(data, pipeline::load_options_for(params), params.codebook.sample.dense, progress);
+    const core::WorkingResolution resolution = pipeline::training_resolution(params, data, train);
+    const pipeline::LoadedImages images = pipeline::load_images(data, pipeline::load_options_for(params, resolution),
+                                                                params.codebook.sample.dense, progress);
     failures = images.failures;
     pipeline::ModelProvenance provenance;
     provenance.data_path = std::filesystem::absolute(root).string();
     provenance.train_per_class = train_per_class;
     model = pipeline::train_model(images, train, params, provenance, progress);
   }
-  warn_skipped(failures);
+  for (const std::string& f : failures) warn_skipped(f);
   return model;
+}
+
+// params.resolution for images in memory: automatic, the median of their sizes
+// (pipeline::training_resolution's rule for files).
+core::WorkingResolution resolution_of(const pipeline::TrainParams& params, const std::vector<cv::Mat>& images) {
+  if (!params.resolution.automatic || images.empty()) return params.resolution.fixed;
+  std::vector<cv::Size> sizes;
+  for (const cv::Mat& m : images) sizes.push_back(m.size());
+  return core::WorkingResolution::median_of(sizes);
 }
 
 pipeline::Model train_images(py::handle images, const std::vector<int>& labels,
@@ -172,16 +181,14 @@ pipeline::Model train_images(py::handle images, const std::vector<int>& labels,
   if (names.size() < 2) throw py::value_error("train_images: a classifier needs at least two classes, got " + std::to_string(names.size()));
   InterruptProgress progress;
   py::gil_scoped_release nogil;
-  std::vector<cv::Mat> inputs(batch.images.size());
-  for (std::size_t i = 0; i < inputs.size(); ++i) inputs[i] = model_input(batch.images[i].mat);
-  const pipeline::LoadedImages loaded = load_images_in_memory(inputs, labels, names, pipeline::load_options_for(params),
-                                                              params.codebook.sample.dense, progress);
+  const std::vector<cv::Mat> inputs = library_inputs(batch.images);
+  const pipeline::LoadedImages loaded =
+      pipeline::load_images(inputs, labels, names, pipeline::load_options_for(params, resolution_of(params, inputs)),
+                            params.codebook.sample.dense, progress);
   if (!loaded.failures.empty()) throw std::invalid_argument(loaded.failures.front());
   std::vector<std::size_t> all(inputs.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-  pipeline::ModelProvenance provenance;
-  provenance.data_path = loaded.data.root.string();
-  return pipeline::train_model(loaded, all, params, provenance, progress);
+  return pipeline::train_model(loaded, all, params, {}, progress);
 }
 
 }  // namespace

@@ -45,6 +45,16 @@ ImageBatch image_batch(pybind11::handle images);
 /// without the GIL).
 std::vector<cv::Mat1b> gray_images(const std::vector<ArrayImage>& images);
 
+/// The images as the library's image functions take them (core::prepare_image,
+/// Model::predict): gray ones as they are, colour ones made gray by gray8 (in
+/// parallel; call without the GIL).
+std::vector<cv::Mat> library_inputs(const std::vector<ArrayImage>& images);
+
+/// warnings.warn("skipped <message>") (a UserWarning), as the CLI prints
+/// "centrist: skipped <message>". GIL held. @throws error_already_set when
+/// warnings are errors.
+void warn_skipped(const std::string& message);
+
 /// A rows x cols float32 array whose buffer the caller fills (GIL held to
 /// create it; filling needs no GIL).
 pybind11::array_t<float> float_matrix(std::size_t rows, std::size_t cols);

@@ -36,10 +36,9 @@ void raise_file_error(const E& e, PyObject* type) {
 }  // namespace
 
 void register_errors(py::module_& m) {
-  input_error = PyErr_NewExceptionWithDoc("centrist.InputError",
-                                          "An input file (image, dataset folder) that cannot be used.",
-                                          PyExc_OSError, nullptr);
   py::object bases = py::make_tuple(py::handle(PyExc_OSError), py::handle(PyExc_ValueError));
+  input_error = PyErr_NewExceptionWithDoc(
+      "centrist.InputError", "An image (file or array) or a dataset folder that cannot be used.", bases.ptr(), nullptr);
   model_file_error = PyErr_NewExceptionWithDoc(
       "centrist.ModelFileError",
       "A model or codebook file (or bytes) that is truncated, corrupt, of another kind or version, or inconsistent.",

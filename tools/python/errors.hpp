@@ -1,9 +1,11 @@
 // C++ exceptions as Python exceptions, with the messages the CLI prints
 // after "centrist: error: ":
 //
-//   InputError (image, dataset folder)  -> centrist.InputError (an OSError)
-//   ModelFileError (model, codebook)    -> centrist.ModelFileError (an OSError
-//                                          and a ValueError, as io.UnsupportedOperation)
+//   InputError (image file or array,    -> centrist.InputError
+//     dataset folder)
+//   ModelFileError (model, codebook)    -> centrist.ModelFileError
+//   (both an OSError and a ValueError, as io.UnsupportedOperation: a bad
+//   file is caught as OSError, a bad array as ValueError)
 //   either, for a file that does not exist -> FileNotFoundError
 //   ResourceError (memory limit)        -> MemoryError
 //   Cancelled (Ctrl-C in a long call)   -> KeyboardInterrupt

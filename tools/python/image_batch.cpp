@@ -30,6 +30,16 @@ std::vector<cv::Mat1b> gray_images(const std::vector<ArrayImage>& images) {
   return gray;
 }
 
+std::vector<cv::Mat> library_inputs(const std::vector<ArrayImage>& images) {
+  std::vector<cv::Mat> inputs(images.size());
+  tbb::parallel_for(std::size_t{0}, images.size(), [&](std::size_t i) { inputs[i] = model_input(images[i].mat); });
+  return inputs;
+}
+
+void warn_skipped(const std::string& message) {
+  if (PyErr_WarnEx(PyExc_UserWarning, ("skipped " + message).c_str(), 1) != 0) throw py::error_already_set();
+}
+
 py::array_t<float> float_matrix(std::size_t rows, std::size_t cols) {
   return py::array_t<float>({static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(cols)});
 }

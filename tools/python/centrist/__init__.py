@@ -8,7 +8,8 @@
     model.decision_function(images)                              # n x classes, in parallel
 
 Images are NumPy arrays: H x W gray or H x W x 3 / 4 RGB(A), uint8 (also
-uint16, or float in [0, 1]); a list of them (or a stacked N x H x W array)
+uint16, or float in [0, 1]), of any size (models and codebooks bring them
+to their working resolution); a list of them (or a stacked N x H x W array)
 for many. Arrays whose rows are contiguous are used without a copy.
 
 The functions are the C++ library's (the GIL is released while they run, TBB
@@ -18,10 +19,11 @@ Codebook (train / load / save / assign), BowEncoder, SpatialPact, Model,
 train (a dataset folder) and train_images (decoded images and labels).
 centrist.sklearn.CentristClassifier is a scikit-learn estimator.
 
-Errors: ValueError for bad arguments and images, FileNotFoundError for
-missing files, InputError (an OSError) for unusable images or dataset
-folders, ModelFileError (an OSError and a ValueError) for corrupt or foreign
-model files; the messages are the ones `centrist` prints.
+Errors: ValueError for bad arguments, TypeError for non-arrays and
+unsupported dtypes, FileNotFoundError for missing files, InputError for
+unusable images (files or arrays) or dataset folders, ModelFileError for
+corrupt or foreign model files (both an OSError and a ValueError); the
+messages are the ones `centrist` prints.
 """
 
 from ._centrist import (
@@ -40,6 +42,7 @@ from ._centrist import (
     dense_centrist,
     load_dataset,
     load_gray,
+    prepare_image,
     sobel_magnitude,
     to_gray,
     train,
@@ -63,6 +66,7 @@ __all__ = [
     "dense_centrist",
     "load_dataset",
     "load_gray",
+    "prepare_image",
     "sobel_magnitude",
     "to_gray",
     "train",

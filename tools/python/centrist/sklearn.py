@@ -101,6 +101,7 @@ class CentristClassifier(ClassifierMixin, BaseEstimator):
         cv_folds=5,
         gamma=None,
         svm_probability=None,
+        image_size="auto",
         seed=0,
     ):
         self.encoder = encoder
@@ -125,6 +126,7 @@ class CentristClassifier(ClassifierMixin, BaseEstimator):
         self.cv_folds = cv_folds
         self.gamma = gamma
         self.svm_probability = svm_probability
+        self.image_size = image_size
         self.seed = seed
 
     def fit(self, X, y):

@@ -2,20 +2,22 @@
 """Model.predict from Python against the C++ Model::predict, side by side.
 
     PYTHONPATH=build/tools/python /usr/bin/python3 benchmarks/python/bench_predict.py \
-        [--build build] [--images 300] [--encoders bow,pact] [--threads 1,2] [--rounds 5] [--reps 3] [--json FILE]
+        [--build build] [--images 300] [--encoders bow,pact] [--threads 1,0] [--rounds 20] [--json FILE]
 
 For each encoder: a model trained on 15-scene (100 random images per class,
 seed 0, the CLI's defaults otherwise; or --model FILE), `--images` images
 taken round-robin over the classes (as benchmarks/tools' scene15_sample) and
-decoded once with centrist.load_gray. Then, `--rounds` times alternately, the
-C++ program bench_python_predict (Model::predict(std::vector<cv::Mat>) on the
-same files, fastest of `--reps`) and model.predict(list of arrays) here
-(fastest of `--reps`); the fastest of each over all rounds is compared.
-Both run on the same number of TBB threads (each of `--threads`; 0: all
-cores). The predicted labels must agree.
+decoded once with centrist.load_gray (the C++ program bench_python_predict
+decodes the same files with core::load_gray). Then `--rounds` runs of each,
+alternating: one Model::predict(std::vector<cv::Mat>) in the C++ program (it
+stays up, driven through a pipe), one model.predict(list of arrays) here; the
+fastest run of each is compared. Both run on the same number of TBB threads
+(each of `--threads`; 0: all cores). The predicted labels must agree.
 
-Prints a Markdown table; --json FILE writes the rows in the comparison
-convention of benchmarks/README.md (ours: Python, peer: C++).
+Prints a Markdown table (with the median of the ratios of the runs made one
+after the other, steadier than the fastest runs on a loaded machine); --json
+FILE writes the rows in the comparison convention of benchmarks/README.md
+(ours: Python, peer: C++).
 """
 
 import argparse
@@ -64,29 +66,47 @@ def cpu_name():
     return f"{name} ({isa})"
 
 
-def compare(model_file, files, program, rounds, reps, threads):
+def compare(model_file, files, program, rounds, threads):
+    """Fastest of `rounds` runs of each, alternating one C++ run and one Python
+    run (in ABBA order, so that a drift in the machine's load hits both alike)."""
     model = centrist.Model.load(model_file)
     images = [centrist.load_gray(f) for f in files]
     with tempfile.NamedTemporaryFile("w", suffix=".txt", delete=False) as listing:
         listing.write("".join(f"{f}\n" for f in files))
+    cpp_side = subprocess.Popen([program, str(model_file), listing.name, str(threads)], stdin=subprocess.PIPE,
+                                stdout=subprocess.PIPE, text=True)
+    limit = centrist.ThreadLimit(threads) if threads else None
+
+    def run_cpp():
+        cpp_side.stdin.write("run\n")
+        cpp_side.stdin.flush()
+        return json.loads(cpp_side.stdout.readline())
+
+    def run_python():
+        if limit:
+            with limit:
+                return fastest(lambda: model.predict(images), 1)
+        return fastest(lambda: model.predict(images), 1)
+
     try:
-        cpp, py, labels = float("inf"), float("inf"), None
-        for _ in range(rounds):
-            command = [program, str(model_file), listing.name, str(reps)] + ([str(threads)] if threads else [])
-            result = json.loads(subprocess.run(command, check=True, capture_output=True, text=True).stdout)
-            cpp = min(cpp, result["seconds"])
-            if threads:
-                with centrist.ThreadLimit(threads):
-                    py = min(py, fastest(lambda: model.predict(images), reps))
+        labels = run_cpp()["labels"]  # warm-up of both
+        run_python()
+        cpp, py = [], []
+        for r in range(rounds):
+            if r % 2 == 0:
+                cpp.append(run_cpp()["seconds"])
+                py.append(run_python())
             else:
-                py = min(py, fastest(lambda: model.predict(images), reps))
-            labels = result["labels"]
+                py.append(run_python())
+                cpp.append(run_cpp()["seconds"])
     finally:
+        cpp_side.stdin.close()
+        cpp_side.wait()
         os.unlink(listing.name)
-    ours = model.predict_labels(images).tolist()
-    if ours != labels:
+    if model.predict_labels(images).tolist() != labels:
         sys.exit(f"bench_predict: Python and C++ predictions differ for {model_file}")
-    return py, cpp
+    paired = sorted(p / c for p, c in zip(py, cpp))
+    return min(py), min(cpp), paired[len(paired) // 2]
 
 
 def main():
@@ -96,9 +116,9 @@ def main():
     parser.add_argument("--images", type=int, default=300)
     parser.add_argument("--encoders", default="bow,pact")
     parser.add_argument("--model", help="use this model file (one encoder) instead of training")
+    parser.add_argument("--models-dir", help="keep the trained models here and reuse them on the next run")
     parser.add_argument("--threads", default="1,0", help="thread counts to compare at (0: all cores)")
-    parser.add_argument("--rounds", type=int, default=5)
-    parser.add_argument("--reps", type=int, default=3)
+    parser.add_argument("--rounds", type=int, default=20, help="timed runs of each (fastest kept)")
     parser.add_argument("--json", help="write the comparison rows here")
     args = parser.parse_args()
 
@@ -118,25 +138,27 @@ def main():
         for encoder in encoders:
             model_file = args.model
             if model_file is None:
-                model_file = pathlib.Path(tmp) / f"{encoder}.cnt"
-                centrist.train(data, train_per_class=100, encoder=encoder).save(model_file)
+                model_file = pathlib.Path(args.models_dir or tmp) / f"{encoder}.cnt"
+                if not model_file.exists():
+                    centrist.train(data, train_per_class=100, encoder=encoder).save(model_file)
             name = centrist.Model.load(model_file).encoder
             for threads in map(int, args.threads.split(",")):
-                py, cpp = compare(model_file, files, str(program), args.rounds, args.reps, threads)
+                py, cpp, paired = compare(model_file, files, str(program), args.rounds, threads)
                 on = f"{threads} thread{'s' if threads > 1 else ''}" if threads else f"all {os.cpu_count()} cores"
                 rows.append({"stage": f"Model.predict, {len(files)} decoded 15-scene images ({name}, {on})",
-                             "ours_s": py, "peer": "C++ Model::predict", "peer_s": cpp, "ratio": py / cpp})
+                             "ours_s": py, "peer": "C++ Model::predict", "peer_s": cpp, "ratio": py / cpp,
+                             "median_paired_ratio": paired})
 
     print(f"CPU: {cpu_name()}, {os.cpu_count()} logical cores, load average {os.getloadavg()[0]:.1f}; "
           f"centrist {centrist.__version__}, "
           f"Python {platform.python_version()}, numpy {np.__version__}")
     print()
-    print("| stage | Python | C++ | Python / C++ | Python images/s | C++ images/s |")
-    print("| --- | ---: | ---: | ---: | ---: | ---: |")
+    print("| stage | Python | C++ | Python / C++ | median of paired runs | Python images/s | C++ images/s |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
     for r in rows:
         n = len(files)
         print(f"| {r['stage']} | {1e3 * r['ours_s']:.1f} ms | {1e3 * r['peer_s']:.1f} ms | {r['ratio']:.3f} | "
-              f"{n / r['ours_s']:.0f} | {n / r['peer_s']:.0f} |")
+              f"{r['median_paired_ratio']:.3f} | {n / r['ours_s']:.0f} | {n / r['peer_s']:.0f} |")
     if args.json:
         pathlib.Path(args.json).write_text(json.dumps(rows, indent=1) + "\n")
 

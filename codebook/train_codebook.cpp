@@ -73,13 +73,11 @@ PatchSet sample_patches(const std::vector<std::filesystem::path>& files, const P
   return concatenate_patch_sets(per_image);
 }
 
-KMeansResult train_codebook(const std::vector<std::filesystem::path>& files, const CodebookTrainingParams& params,
-                            const core::ResolutionChoice& resolution, Progress& progress,
-                            std::vector<core::ImageFailure>* failures) {
-  params.validate();
-  resolution.validate();
-  const core::WorkingResolution working = resolution.resolve(files);
-  const PatchSet patches = sample_patches(files, params.sample, working, progress, failures);
+namespace {
+
+// k-means on the sample; the codebook records how its images were read.
+KMeansResult codebook_from_sample(const PatchSet& patches, const CodebookTrainingParams& params,
+                                  const core::WorkingResolution& working, Progress& progress) {
   if (patches.size() < static_cast<std::size_t>(params.kmeans.k))
     throw std::invalid_argument("train_codebook: the images gave " + std::to_string(patches.size()) +
                                 " usable patches, fewer than the " + std::to_string(params.kmeans.k) +
@@ -88,6 +86,46 @@ KMeansResult train_codebook(const std::vector<std::filesystem::path>& files, con
   r.codebook.set_dense_params(params.sample.dense);
   r.codebook.set_resolution(working);
   return r;
+}
+
+std::string memory_image_name(std::size_t i) { return "image " + std::to_string(i); }
+
+}  // namespace
+
+KMeansResult train_codebook(const std::vector<std::filesystem::path>& files, const CodebookTrainingParams& params,
+                            const core::ResolutionChoice& resolution, Progress& progress,
+                            std::vector<core::ImageFailure>* failures) {
+  params.validate();
+  resolution.validate();
+  const core::WorkingResolution working = resolution.resolve(files);
+  return codebook_from_sample(sample_patches(files, params.sample, working, progress, failures), params, working,
+                              progress);
+}
+
+PatchSet sample_patches(const std::vector<cv::Mat>& images, const PatchSampleParams& params,
+                        const core::WorkingResolution& resolution, Progress& progress) {
+  params.validate();
+  std::vector<PatchSet> per_image(images.size());
+  const core::ImageParams image{resolution, core::min_image_side(params.dense)};
+  const std::vector<core::ImageFailure> failed = core::for_each_input(images.size(), "describing images", [&](std::size_t i) {
+    const cv::Mat1b gray = core::prepare_image(images[i], image, memory_image_name(i));
+    per_image[i] = sample_image_patches(core::dense_centrist(gray, params.dense), params, i);
+  }, progress);
+  if (!failed.empty()) throw InputError(memory_image_name(failed.front().index), failed.front().problem);
+  return concatenate_patch_sets(per_image);
+}
+
+KMeansResult train_codebook(const std::vector<cv::Mat>& images, const CodebookTrainingParams& params,
+                            const core::ResolutionChoice& resolution, Progress& progress) {
+  params.validate();
+  resolution.validate();
+  core::WorkingResolution working = resolution.fixed;
+  if (resolution.automatic && !images.empty()) {
+    std::vector<cv::Size> sizes;
+    for (const cv::Mat& m : images) sizes.push_back(m.size());
+    working = core::WorkingResolution::median_of(sizes);
+  }
+  return codebook_from_sample(sample_patches(images, params.sample, working, progress), params, working, progress);
 }
 
 }  // namespace centrist::codebook

@@ -68,4 +68,18 @@ KMeansResult train_codebook(const std::vector<std::filesystem::path>& files, con
                             const core::ResolutionChoice& resolution = {}, Progress& progress = no_progress(),
                             std::vector<core::ImageFailure>* failures = nullptr);
 
+/// sample_patches for decoded images in memory (any type core::prepare_image
+/// takes; image i stands where file i would, so the sample is the one of
+/// files that decode to these images).
+/// @throws InputError naming the first unusable image ("image <i>", as
+///         pipeline::load_images names them).
+PatchSet sample_patches(const std::vector<cv::Mat>& images, const PatchSampleParams& params,
+                        const core::WorkingResolution& resolution = {}, Progress& progress = no_progress());
+
+/// train_codebook for decoded images in memory (the Python bindings'
+/// Codebook.train); automatic resolution: the median of their sizes.
+/// @throws InputError as sample_patches; std::invalid_argument as above.
+KMeansResult train_codebook(const std::vector<cv::Mat>& images, const CodebookTrainingParams& params,
+                            const core::ResolutionChoice& resolution = {}, Progress& progress = no_progress());
+
 }  // namespace centrist::codebook

@@ -38,8 +38,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS serialization)
 find_package(Flann REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(CLI11 CONFIG QUIET)
 find_package(nlohmann_json 3 REQUIRED)
+include(CentristPython)  # CENTRIST_PYTHON, the interpreter, pybind11
 
 # Libraries in dependency order (ARCHITECTURE.md): core <- kernels <-
 # codebook <- classifiers <- tools.
@@ -60,7 +62,7 @@ endif()
 
 # ---- install + package config: find_package(centrist) / centrist::centrist ----
 include(CMakePackageConfigHelpers)
-set(centrist_libraries centrist_core centrist_kernels centrist_codebook centrist_classifiers centrist_model)
+set(centrist_libraries centrist_core centrist_kernels centrist_codebook centrist_classifiers centrist_pipeline)
 add_library(centrist_all INTERFACE)
 set_target_properties(centrist_all PROPERTIES EXPORT_NAME centrist)
 target_link_libraries(centrist_all INTERFACE ${centrist_libraries})

@@ -1,12 +1,19 @@
 # centrist::classifiers: SMO and dual coordinate descent solvers, multi-class
-# SVMs (HIK with fast prediction, any kernel, linear), 1-NN, feature scaling,
-# metrics, the AnyClassifier holder, synthetic data. Model*.{hpp,cpp} (the
-# deployable Model) are the lead's and are listed by the lead.
+# SVMs (HIK with fast prediction, any kernel, linear, HIK feature map +
+# linear), 1-NN, feature scaling, metrics, the AnyClassifier holder,
+# synthetic data. The pipeline that joins encoders and classifiers (the
+# deployable Model) is in pipeline/.
 add_library(centrist_classifiers
   any_classifier.cpp
   classifier.cpp
+  classifier_choice.cpp
   cross_validation.cpp
+  dual_coordinate_descent.cpp
   feature_scaler.cpp
+  hik_feature_map.cpp
+  hik_linear_solver.cpp
+  hik_linear_svm.cpp
+  hik_postings.cpp
   hik_svm.cpp
   kernel_rows.cpp
   kernel_svm.cpp
@@ -19,19 +26,13 @@ add_library(centrist_classifiers
   synthetic_data.cpp
 )
 add_library(centrist::classifiers ALIAS centrist_classifiers)
+# Its lane loops are compiled again for AVX2 / AVX-512 (core/simd.hpp); no
+# FMA contraction, so every version gives the same bits.
+set_source_files_properties(hik_linear_solver.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(centrist_classifiers PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/centrist>)
 target_link_libraries(centrist_classifiers PUBLIC centrist::kernels centrist::core)
 centrist_target_defaults(centrist_classifiers)
 
-# centrist::model: the deployable Model and the training pipeline that joins
-# encoders (codebook/, core PACT) and classifiers (the lead's files).
-add_library(centrist_model
-  experiment.cpp
-  model.cpp
-  pipeline.cpp
-)
-add_library(centrist::model ALIAS centrist_model)
-target_link_libraries(centrist_model PUBLIC centrist::classifiers centrist::codebook centrist::core)
-centrist_target_defaults(centrist_model)
+add_subdirectory(pipeline)

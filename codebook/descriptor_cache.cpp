@@ -5,14 +5,14 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
-#include <boost/crc.hpp>
 #include <tbb/parallel_for.h>
 
 #include "core/atomic_file.hpp"
-#include "core/census_transform.hpp"
+#include "core/checksum.hpp"
 #include "core/errors.hpp"
 #include "core/image.hpp"
 
@@ -27,12 +27,6 @@ static_assert(std::endian::native == std::endian::little, "descriptor cache file
 
 constexpr char kMagic[8] = {'C', 'N', 'T', 'R', 'D', 'E', 'S', 'C'};
 constexpr std::uint32_t kCacheFormatVersion = 1;
-
-std::uint32_t crc32(const char* data, std::size_t n) {
-  boost::crc_32_type crc;
-  crc.process_bytes(data, n);
-  return crc.checksum();
-}
 
 template <typename T>
 void put(std::string& out, T value) {
@@ -91,7 +85,8 @@ bool read_file(const fs::path& file, std::string& bytes) {
 std::string DescriptorKey::to_string() const {
   std::ostringstream s;
   s << "path=" << path << "\nsize=" << file_size << "\nmtime_ns=" << mtime_ns << "\npatch=" << params.patch_size
-    << "\nstep=" << params.step << "\ndescriptor_version=" << descriptor_version << "\n";
+    << "\nstep=" << params.step << "\nworking_resolution=" << resolution.side
+    << "\ndescriptor_version=" << descriptor_version << "\n";
   return std::move(s).str();
 }
 
@@ -104,7 +99,8 @@ std::uint64_t DescriptorKey::hash() const {
   return h;
 }
 
-DescriptorKey descriptor_key(const fs::path& file, const core::DenseParams& params) {
+DescriptorKey descriptor_key(const fs::path& file, const core::DenseParams& params,
+                             const core::WorkingResolution& resolution) {
   std::error_code ec;
   const fs::path absolute = fs::absolute(file, ec).lexically_normal();
   if (ec) throw InputError(file, "cannot resolve path (" + ec.message() + ")");
@@ -119,6 +115,7 @@ DescriptorKey descriptor_key(const fs::path& file, const core::DenseParams& para
   if (ec) throw InputError(file, "cannot read modification time (" + ec.message() + ")");
   key.mtime_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(mtime.time_since_epoch()).count();
   key.params = params;
+  key.resolution = resolution;
   return key;
 }
 
@@ -140,7 +137,7 @@ std::string encode_cache_entry(const DescriptorKey& key, const PackedDescriptors
   put_array(out, image.nnz_minus_one());
   put_array(out, image.entries());
   put_array(out, image.variances());
-  put<std::uint32_t>(out, crc32(out.data(), out.size()));
+  put<std::uint32_t>(out, core::crc32(out.data(), out.size()));
   return out;
 }
 
@@ -148,7 +145,7 @@ std::shared_ptr<const PackedDescriptors> decode_cache_entry(const std::string& b
   if (bytes.size() < sizeof kMagic + 12 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) return nullptr;
   std::uint32_t stored_crc = 0;
   std::memcpy(&stored_crc, bytes.data() + bytes.size() - 4, 4);
-  if (crc32(bytes.data(), bytes.size() - 4) != stored_crc) return nullptr;
+  if (core::crc32(bytes.data(), bytes.size() - 4) != stored_crc) return nullptr;
   Reader in(bytes, bytes.size() - 4);
   std::string skip;
   std::uint32_t version = 0, key_length = 0;
@@ -201,77 +198,83 @@ fs::path DescriptorCache::file_for(const DescriptorKey& key) const {
   return directory_ / name;
 }
 
-DescribedSet DescriptorCache::describe(const std::vector<fs::path>& files, const core::DenseParams& params,
-                                       Progress& progress) {
-  params.validate();
-  const std::size_t n = files.size();
-  std::vector<std::shared_ptr<const PackedDescriptors>> found(n);
-  std::vector<std::string> errors(n);
-  std::vector<DescriptorKey> keys(n);
-  std::vector<char> have_key(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    try {
-      keys[i] = descriptor_key(files[i], params);
-      have_key[i] = 1;
-    } catch (const InputError& e) {
-      errors[i] = e.what();
-    }
-  }
-  std::vector<std::size_t> misses;
+// One describe() call's bookkeeping, per input file.
+struct DescriptorCache::Lookup {
+  std::vector<DescriptorKey> keys;
+  std::vector<std::shared_ptr<const PackedDescriptors>> found;
+  std::vector<std::optional<core::ImageFailure>> failed;
+  std::vector<std::size_t> misses;  // files with a key but no memory entry
+  std::vector<char> from_disk, written;
   std::size_t memory_hits = 0;
-  {
-    std::lock_guard lock(mutex_);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!have_key[i]) continue;
-      const auto it = memory_.find(keys[i]);
-      if (it != memory_.end()) {
-        found[i] = it->second;
-        ++memory_hits;
-      } else {
-        misses.push_back(i);
+  explicit Lookup(std::size_t n) : keys(n), found(n), failed(n), from_disk(n, 0), written(n, 0) {}
+};
+
+namespace {
+
+bool read_cache_file(const fs::path& file, const DescriptorKey& key, std::shared_ptr<const PackedDescriptors>& out) {
+  std::string bytes;
+  if (file.empty() || !read_file(file, bytes)) return false;
+  out = decode_cache_entry(bytes, key);
+  return out != nullptr;
+}
+
+}  // namespace
+
+DescribedSet DescriptorCache::describe(const std::vector<fs::path>& files, const core::ImageParams& image,
+                                       const core::DenseParams& params, Progress& progress) {
+  params.validate();
+  image.validate();
+  Lookup look(files.size());
+  // Keys first: a file that cannot even be examined is a failure like an unreadable one.
+  const std::vector<core::ImageFailure> unkeyed = core::for_each_input(files.size(), "examining images", [&](std::size_t i) {
+    look.keys[i] = descriptor_key(files[i], params, image.resolution);
+  });
+  for (const auto& f : unkeyed) look.failed[f.index] = f;
+  find_in_memory(look);
+  const std::vector<core::ImageFailure> unreadable = core::for_each_input(look.misses.size(), "describing images", [&](std::size_t m) {
+    const std::size_t i = look.misses[m];
+    const fs::path cache_file = directory_.empty() ? fs::path() : file_for(look.keys[i]);
+    if (read_cache_file(cache_file, look.keys[i], look.found[i])) {
+      look.from_disk[i] = 1;
+      return;
+    }
+    auto packed = std::make_shared<PackedDescriptors>();
+    packed->append(core::dense_centrist(core::read_image(files[i], image), params));
+    look.found[i] = packed;
+    if (!cache_file.empty()) {
+      try {
+        core::write_file_atomically(cache_file, encode_cache_entry(look.keys[i], *packed));
+        look.written[i] = 1;
+      } catch (const InputError&) {
+        // A read-only or full cache folder only costs speed.
       }
+    }
+  }, progress);
+  for (core::ImageFailure f : unreadable) {
+    f.index = look.misses[f.index];
+    look.failed[f.index] = std::move(f);
+  }
+  return assemble(look);
+}
+
+void DescriptorCache::find_in_memory(Lookup& look) const {
+  std::lock_guard lock(mutex_);
+  for (std::size_t i = 0; i < look.keys.size(); ++i) {
+    if (look.failed[i]) continue;
+    const auto it = memory_.find(look.keys[i]);
+    if (it != memory_.end()) {
+      look.found[i] = it->second;
+      ++look.memory_hits;
+    } else {
+      look.misses.push_back(i);
     }
   }
+}
 
-  ProgressTask task(progress, "describing images", n);
-  task.advance(n - misses.size());
-  std::vector<char> from_disk(n, 0), written(n, 0);
-  const int min_side = params.patch_size + 2 * core::kCensusBorder;
-  tbb::parallel_for(std::size_t{0}, misses.size(), [&](std::size_t m) {
-    const std::size_t i = misses[m];
-    const fs::path cache_file = directory_.empty() ? fs::path() : file_for(keys[i]);
-    if (!cache_file.empty()) {
-      std::string bytes;
-      if (read_file(cache_file, bytes)) {
-        if (auto entry = decode_cache_entry(bytes, keys[i])) {
-          found[i] = std::move(entry);
-          from_disk[i] = 1;
-        }
-      }
-    }
-    if (!found[i]) {
-      try {
-        auto packed = std::make_shared<PackedDescriptors>();
-        packed->append(core::dense_centrist(core::load_gray(files[i], min_side), params));
-        found[i] = packed;
-        if (!cache_file.empty()) {
-          try {
-            core::write_file_atomically(cache_file, encode_cache_entry(keys[i], *packed));
-            written[i] = 1;
-          } catch (const InputError&) {
-            // A read-only or full cache folder only costs speed.
-          }
-        }
-      } catch (const InputError& e) {
-        errors[i] = e.what();
-      }
-    }
-    task.advance();
-  });
-
+DescribedSet DescriptorCache::assemble(Lookup& look) {
   DescribedSet set;
   std::size_t patches = 0, entries = 0, images = 0;
-  for (const auto& p : found) {
+  for (const auto& p : look.found) {
     if (!p) continue;
     ++images;
     patches += p->patch_count();
@@ -280,24 +283,24 @@ DescribedSet DescriptorCache::describe(const std::vector<fs::path>& files, const
   set.descriptors.reserve(images, patches, entries);
   set.file_index.reserve(images);
   CacheStats delta;
-  delta.memory_hits = memory_hits;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (found[i]) {
-      set.descriptors.append(*found[i]);
+  delta.memory_hits = look.memory_hits;
+  for (std::size_t i = 0; i < look.found.size(); ++i) {
+    if (look.found[i]) {
+      set.descriptors.append(*look.found[i]);
       set.file_index.push_back(i);
     } else {
-      set.failures.push_back({i, std::move(errors[i])});
+      set.failures.push_back(std::move(*look.failed[i]));
       ++delta.failures;
     }
-    delta.disk_hits += static_cast<std::size_t>(from_disk[i]);
-    delta.disk_writes += static_cast<std::size_t>(written[i]);
+    delta.disk_hits += static_cast<std::size_t>(look.from_disk[i]);
+    delta.disk_writes += static_cast<std::size_t>(look.written[i]);
   }
-  for (const std::size_t m : misses) delta.computed += (found[m] && !from_disk[m]) ? 1 : 0;
+  for (const std::size_t m : look.misses) delta.computed += (look.found[m] && !look.from_disk[m]) ? 1 : 0;
 
   std::lock_guard lock(mutex_);
   if (keep_in_memory_) {
-    for (std::size_t m : misses) {
-      if (found[m]) memory_.emplace(keys[m], found[m]);
+    for (std::size_t m : look.misses) {
+      if (look.found[m]) memory_.emplace(look.keys[m], look.found[m]);
     }
   }
   stats_.memory_hits += delta.memory_hits;

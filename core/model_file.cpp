@@ -5,21 +5,15 @@
 #include <fstream>
 #include <iterator>
 
-#include <boost/crc.hpp>
 
 #include "centrist_version.hpp"
 #include "core/atomic_file.hpp"
+#include "core/checksum.hpp"
 
 namespace centrist::core {
 namespace {
 
 constexpr char kMagic[8] = {'C', 'E', 'N', 'T', 'R', 'I', 'S', 'T'};
-
-std::uint32_t crc32(const char* data, std::size_t n) {
-  boost::crc_32_type crc;
-  crc.process_bytes(data, n);
-  return crc.checksum();
-}
 
 template <typename U>
 void put_le(std::string& out, std::size_t offset, U value) {
@@ -125,9 +119,19 @@ std::string read_whole_file(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) throw ModelFileError(file, "no such file");
   if (std::filesystem::is_directory(file, ec)) throw ModelFileError(file, "is a folder, not a model file");
-  std::ifstream in(file, std::ios::binary);
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
   if (!in) throw ModelFileError(file, "cannot open for reading");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::streamoff size = in.tellg();
+  std::string bytes;
+  if (size >= 0) {
+    bytes.resize(static_cast<std::size_t>(size));
+    in.seekg(0);
+    in.read(bytes.data(), size);
+    bytes.resize(static_cast<std::size_t>(in.gcount()));
+  } else {  // not seekable (a pipe): read it as it comes
+    in.clear();
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   if (in.bad()) throw ModelFileError(file, "read error");
   return bytes;
 }

@@ -26,6 +26,7 @@ centrist_target_defaults(centrist_kernels)
 target_compile_options(centrist_kernels PRIVATE -ffp-contract=off)
 # The hot loops, once per instruction-set level (isa_kernels.hpp).
 centrist_isa_objects(centrist_kernels
+  isa/lane_kernels.cpp
   isa/level_table.cpp
   isa/pair_kernels.cpp
   isa/query_kernels.cpp

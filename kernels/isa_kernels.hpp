@@ -31,6 +31,10 @@ namespace centrist::kernels::detail {
 /// Outputs per block.
 inline constexpr int kBlock = 16;
 
+/// Weights per dimension of the lane-interleaved linear models (the binary
+/// problems classifiers/hik_linear_solver solves side by side).
+inline constexpr std::size_t kLinearLanes = 8;
+
 /// The tables of HikCountTables (hik_tables.hpp): row (bin * values_per_bin
 /// + value) holds mpad uint32 entries, one per output, at table + row * mpad.
 struct HikTableView {
@@ -99,6 +103,16 @@ struct IsaKernels {
                                 const std::uint32_t* const* minus, int n_minus, int mpad) noexcept;
   /// How many of d[0..mpad) are <= limit; *first = the first index holding `best`.
   int (*count_at_most)(const std::int32_t* d, int mpad, std::int32_t best, std::int32_t limit, int* first) noexcept;
+
+  // ---- lane-interleaved linear models (classifiers/hik_linear_solver.cpp): a sparse row
+  // (index[k], values[k]) against W, kLinearLanes float weights per dimension
+  /// g[t] = sum_k values[k] * W[index[k] * kLinearLanes + t] in double, four interleaved
+  /// partial sums added up in a fixed order (the same bits on every level).
+  void (*lanes_dot)(const std::uint32_t* index, const float* values, std::size_t n, const float* W,
+                    double* g) noexcept;
+  /// W[index[k] * kLinearLanes + t] += delta[t] * values[k] (computed in double).
+  void (*lanes_add)(const std::uint32_t* index, const float* values, std::size_t n, const double* delta,
+                    float* W) noexcept;
 };
 
 /// The table of the level chosen at start-up (core::isa_level()).

@@ -12,12 +12,15 @@ packages=(
   libflann-dev liblz4-dev  # approximate nearest-codeword search for large codebooks
   libtbb-dev             # all parallelism
   libboost-serialization-dev  # versioned model files
+  zlib1g-dev             # CRC-32 of model, codebook and feature files
   libcli11-dev           # command-line parsing
   nlohmann-json3-dev     # JSON reports
   libgtest-dev libgmock-dev  # tests
   libbenchmark-dev       # micro-benchmarks
   libvlfeat-dev libsvm-dev   # peers compared against in benchmarks/ only
   clang libclang-rt-14-dev   # libFuzzer targets
+  python3-dev pybind11-dev python3-numpy  # the centrist Python module
+  python3-pytest python3-sklearn           # its tests and centrist.sklearn
 )
 
 if [ "$(id -u)" = 0 ]; then

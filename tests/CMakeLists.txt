@@ -56,3 +56,7 @@ if(UNIX)
     endforeach()
   endforeach()
 endif()
+
+if(CENTRIST_PYTHON)
+  add_subdirectory(python)  # pytest suites of the Python module
+endif()

@@ -9,6 +9,7 @@
 #include "core/isa.hpp"
 
 namespace centrist::tools {
+using namespace centrist::pipeline;
 namespace {
 
 constexpr double kMiB = 1024.0 * 1024.0;

@@ -7,15 +7,15 @@
 #include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 
-#include "classifiers/model.hpp"
+#include "classifiers/pipeline/model.hpp"
 #include "core/dataset.hpp"
 #include "core/errors.hpp"
-#include "core/image.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/commands.hpp"
 #include "tools/terminal_progress.hpp"
 
 namespace centrist::tools {
+using namespace centrist::pipeline;
 namespace fs = std::filesystem;
 namespace {
 
@@ -67,7 +67,7 @@ int run_predict(const PredictOptions& o) {
     ProgressTask task(progress, "predicting", files.size());
     tbb::parallel_for(std::size_t{0}, files.size(), [&](std::size_t i) {
       try {
-        predictions[i] = model.predict(core::load_gray(files[i], model.min_image_side()));
+        predictions[i] = model.predict_file(files[i]);
       } catch (const InputError& e) {
         errors[i] = e.what();
       }

@@ -6,6 +6,7 @@
 #include <variant>
 
 namespace centrist::tools {
+using namespace centrist::pipeline;
 
 void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
   c.add_option("--encoder", o.encoder, "bow (bag of visual words) or pact (spatial PACT)")
@@ -34,20 +35,21 @@ void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
   c.add_option("--assign", o.assign, "nearest-codeword search: exact or flann (approximate, for large K)")
       ->check(CLI::IsMember({"exact", "flann"}))->capture_default_str();
   c.add_flag("--sobel", o.sobel, "pact: also describe the Sobel magnitude image (paper: +1.9 points)");
-  c.add_flag("--mirror,!--no-mirror", o.mirror,
-             "also train the classifier on the left-right mirror image of every training image (default on; "
-             "15-scene: +1.5 points for PACT, +0.7 for bag of words)");
+  add_mirror_flags(c, o.mirror);
   c.add_option("--components", o.components, "pact: PCA components per block")->check(CLI::Range(1, 253))->capture_default_str();
   c.add_option("--classifier", o.classifier,
-               "hik-svm, kernel-svm (RBF), linear-svm or 1nn (default: hik-svm for bow, kernel-svm for pact)")
-      ->check(CLI::IsMember({"hik-svm", "kernel-svm", "linear-svm", "1nn"}));
+               "hik-svm, kernel-svm (RBF), linear-svm, 1nn, hik-linear (HIK feature map + linear SVM, training "
+               "linear in the number of images) or auto (the encoder's exact kernel SVM when its Gram matrix fits "
+               "in memory, else hik-linear for bow, linear-svm for pact) (default: hik-svm for bow, kernel-svm for pact)")
+      ->check(CLI::IsMember({"hik-svm", "kernel-svm", "linear-svm", "1nn", "hik-linear", "auto"}));
   c.add_option("--C,--c", o.C,
-               "SVM cost C: a number (default: the classifier's: HIK 8, RBF 8, linear 2^-5) or auto (chosen by "
+               "SVM cost C: a number (default: the classifier's: HIK 8, RBF 8, linear 2^-5, hik-linear 4) or auto (chosen by "
                "cross-validation on the training set; for RBF also gamma, unless --gamma is given)")
       ->check(c_value_validator());
   c.add_option("--cv-folds", o.cv_folds, "folds of the cross-validation of --C auto")->check(CLI::Range(2, 100))->capture_default_str();
   c.add_option("--gamma", o.gamma, "RBF gamma (default 2^-7 * 1302 / feature length, on [-1, 1]-scaled features)")->check(CLI::Range(1e-12, 1e6));
   add_svm_probability_option(c, o.svm_probability);
+  add_image_size_option(c, o.image_size);
   c.add_option("--seed", o.seed, "random seed (splits, patch sample, k-means)")->capture_default_str();
 }
 
@@ -107,15 +109,21 @@ TrainParams to_train_params(const PipelineOptions& o) {
   p.pact.levels = o.levels;
   p.pact.sobel = o.sobel;
   p.pact.components = o.components;
+  p.resolution = core::ResolutionChoice::parse(o.image_size);
 
   const std::optional<double> c_value = o.C.empty() ? std::optional<double>(0.0) : parse_c_value(o.C);
   p.auto_C = !c_value.has_value();
   p.cv.folds = o.cv_folds;
   // An explicit gamma stays fixed; --C auto then searches C only.
   if (o.gamma > 0) p.cv.gamma_factors = {1.0};
+  p.auto_classifier = o.classifier == "auto";
+  if (p.auto_classifier && c_value && *c_value > 0) {
+    throw std::invalid_argument("--classifier auto chooses the classifier and keeps its default C: give --C auto or no --C");
+  }
   classifiers::ClassifierParams cp =
-      o.classifier.empty() ? default_classifier(p.encoder)
-                           : classifiers::default_params(classifiers::classifier_kind_from_string(o.classifier));
+      o.classifier.empty() || p.auto_classifier
+          ? default_classifier(p.encoder)
+          : classifiers::default_params(classifiers::classifier_kind_from_string(o.classifier));
   std::visit(
       [&](auto& params) {
         using T = std::decay_t<decltype(params)>;

@@ -4,8 +4,11 @@ find_path(CENTRIST_TEST_LIBSVM_INCLUDE_DIR NAMES libsvm/svm.h svm.h)
 find_library(CENTRIST_TEST_LIBSVM_LIBRARY svm)
 
 centrist_add_test_suite(centrist_classifiers_tests
+  classifier_choice_test.cpp
   cross_validation_test.cpp
   feature_scaler_test.cpp
+  hik_feature_map_test.cpp
+  hik_linear_svm_test.cpp
   hik_svm_test.cpp
   kernel_svm_test.cpp
   libsvm_agreement_test.cpp
@@ -27,5 +30,4 @@ else()
   target_compile_definitions(centrist_classifiers_tests PRIVATE CENTRIST_HAVE_LIBSVM=0)
 endif()
 
-# The deployable Model and the training pipeline (centrist::model).
-centrist_add_test_suite(centrist_model_tests model_test.cpp pact_experiment_test.cpp pipeline_test.cpp LIBS centrist_model)
+add_subdirectory(pipeline)

@@ -1,10 +1,13 @@
 centrist_add_test_suite(centrist_core_tests
+  clock_test.cpp
   dataset_test.cpp
+  image_input_test.cpp
   image_test.cpp
   memory_test.cpp
   model_file_test.cpp
   spatial_pyramid_test.cpp
   truncated_jpeg_test.cpp
+  working_resolution_test.cpp
   LIBS centrist::core)
 
 # The hot loops of core (census transform, dense CENTRIST), also run once

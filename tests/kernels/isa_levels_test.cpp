@@ -3,6 +3,7 @@
 // random inputs of awkward sizes. Levels the machine cannot run are skipped.
 #include "kernels/isa_kernels.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -248,6 +249,37 @@ TEST_F(IsaLevels, MinValueAndRunningSums) {
   };
   const std::vector<std::uint32_t> expected = run(base());
   for (IsaLevel l : levels_) EXPECT_EQ(run(isa_kernels(l)), expected) << core::to_string(l);
+}
+
+TEST_F(IsaLevels, LinearModelLanes) {
+  const std::size_t dims = 300;
+  std::vector<float> weights(dims * kLinearLanes);
+  std::normal_distribution<float> normal;
+  for (float& w : weights) w = normal(rng_);
+  for (std::size_t n : {0u, 1u, 3u, 4u, 7u, 64u, 203u}) {
+    std::vector<std::uint32_t> index(n);
+    std::vector<float> values(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      index[k] = static_cast<std::uint32_t>(rng_() % dims);
+      values[k] = std::abs(normal(rng_));
+    }
+    std::vector<double> delta(kLinearLanes);
+    for (double& d : delta) d = normal(rng_);
+    delta[3] = 0.0;  // a lane whose problem is not updated
+    const auto run = [&](const IsaKernels& t) {
+      std::vector<double> g(kLinearLanes);
+      t.lanes_dot(index.data(), values.data(), n, weights.data(), g.data());
+      std::vector<float> w = weights;
+      t.lanes_add(index.data(), values.data(), n, delta.data(), w.data());
+      return std::make_pair(g, w);
+    };
+    const auto expected = run(base());
+    for (IsaLevel l : levels_) {
+      const auto got = run(isa_kernels(l));
+      EXPECT_TRUE(same_bits(got.first, expected.first)) << core::to_string(l) << " n " << n;
+      EXPECT_TRUE(same_bits(got.second, expected.second)) << core::to_string(l) << " n " << n;
+    }
+  }
 }
 
 TEST(IsaSelection, ClampsAndWarns) {

@@ -7,8 +7,9 @@ centrist_add_test_suite(centrist_tools_tests
   experiment_cli_test.cpp
   cv_cli_test.cpp
   bench_cli_test.cpp
+  hik_linear_cli_test.cpp
   isa_cli_test.cpp
-  LIBS centrist::codebook centrist::model)
+  LIBS centrist::codebook centrist::pipeline)
 add_dependencies(centrist_tools_tests centrist)
 # Reliability: bad inputs, interrupts and failing output locations,
 # determinism, through the CLI.
@@ -16,5 +17,5 @@ centrist_add_test_suite(centrist_reliability_tests
   bad_input_cli_test.cpp
   determinism_cli_test.cpp
   fault_tolerance_cli_test.cpp
-  LIBS centrist::codebook centrist::model)
+  LIBS centrist::codebook centrist::pipeline)
 add_dependencies(centrist_reliability_tests centrist)

@@ -17,7 +17,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "classifiers/model.hpp"
+#include "classifiers/pipeline/model.hpp"
 #include "core/model_file.hpp"
 #include "support/test_support.hpp"
 
@@ -94,7 +94,7 @@ TEST_F(TrainedCli, TrainWritesALoadableModelAndReports) {
   EXPECT_NE(train_output_->find("trained bow model on 48 images of 4 classes"), std::string::npos) << *train_output_;
   EXPECT_NE(train_output_->find("training mean per-class accuracy"), std::string::npos) << *train_output_;
   const Model m = Model::load(model());
-  EXPECT_EQ(m.encoder(), EncoderKind::bow);
+  EXPECT_EQ(m.encoder(), pipeline::EncoderKind::bow);
   EXPECT_EQ(m.num_classes(), kClasses);
   EXPECT_EQ(m.bow()->words(), 16);
   EXPECT_EQ(m.provenance().seed, 2u);
@@ -219,6 +219,16 @@ TEST_F(TrainedCli, ModelInfoDescribesTheModel) {
   EXPECT_EQ(fs::path(m["provenance"]["data"].get<std::string>()), fs::absolute(data()));
   EXPECT_FALSE(m["provenance"]["created"].get<std::string>().empty());
   EXPECT_GT(m["provenance"]["training_mean_per_class_accuracy"].get<double>(), 0.5);
+  // How it will treat images: the working resolution (the training images' median), mirroring, probability output.
+  const int side = Model::load(model()).resolution().side;
+  EXPECT_GT(side, 0);
+  EXPECT_EQ(m["working_resolution"], std::to_string(side) + " px (sqrt of width x height)");
+  EXPECT_EQ(m["codebook"]["working_resolution"], m["working_resolution"]);
+  EXPECT_EQ(m["provenance"]["image_size"], "auto");
+  EXPECT_TRUE(m["provenance"]["mirror_training"].is_boolean());
+  EXPECT_EQ(m["probability_output"], false);
+  for (const char* text : {"working_resolution", "mirror_training", "probability_output"})
+    EXPECT_NE(table.find(text), std::string::npos) << text << "\n" << table;
 }
 
 TEST_F(TrainedCli, TruncatedModelIsRejected) {
@@ -306,7 +316,7 @@ TEST(TrainCli, PactTrainsAndPredicts) {
       << output;
   EXPECT_NE(output.find("trained pact model"), std::string::npos) << output;
   const Model m = Model::load(dir / "pact.cnt");
-  EXPECT_EQ(m.encoder(), EncoderKind::pact);
+  EXPECT_EQ(m.encoder(), pipeline::EncoderKind::pact);
   EXPECT_EQ(m.classifier().kind(), classifiers::ClassifierKind::kernel_svm);
   ASSERT_EQ(run_command(stdout_only(centrist_cmd({"predict -q --format json --model", quote(dir / "pact.cnt"),
                                                   quote(dir / "data")})),
@@ -326,6 +336,7 @@ TEST(TrainCli, PactTrainsAndPredicts) {
   EXPECT_EQ(info["model"]["encoder"], "pact");
   EXPECT_EQ(info["model"]["pact"]["levels"], 2);
   EXPECT_EQ(info["model"]["classifier"], "kernel-svm");
+  EXPECT_EQ(info["model"]["probability_output"], true);  // PACT's default RBF SVM: LIBSVM -b 1
 }
 
 TEST(TrainCli, ModelInfoNamesOtherKinds) {

@@ -1,0 +1,167 @@
+#include "classifiers/pipeline/loaded_images.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <stdexcept>
+
+#include "core/errors.hpp"
+#include "core/pact_levels.hpp"
+
+namespace centrist::pipeline {
+
+LoadOptions load_options_for(const TrainParams& params, const core::WorkingResolution& resolution) {
+  LoadOptions load;
+  load.descriptors = params.encoder == EncoderKind::bow;
+  load.mirrored = load.descriptors && params.mirror_training;
+  load.gray = params.encoder == EncoderKind::pact;
+  load.image.resolution = resolution;
+  load.image.min_side = load.gray ? core::pact_min_image_side(params.pact.levels)
+                                  : core::min_image_side(params.codebook.sample.dense);
+  return load;
+}
+
+core::WorkingResolution training_resolution(const TrainParams& params, const core::Dataset& data,
+                                            const std::vector<std::size_t>& train) {
+  std::vector<std::filesystem::path> files;
+  files.reserve(train.size());
+  for (std::size_t i : train) files.push_back(data.images.at(i).path);
+  return params.resolution.resolve(files);
+}
+
+std::size_t LoadedImages::usable_count() const {
+  return static_cast<std::size_t>(std::count(usable.begin(), usable.end(), true));
+}
+
+std::vector<std::size_t> LoadedImages::packed_rows(const std::vector<std::size_t>& images) const {
+  std::vector<std::size_t> rows;
+  rows.reserve(images.size());
+  for (std::size_t i : images) rows.push_back(packed_index.at(i));
+  return rows;
+}
+
+std::vector<std::size_t> LoadedImages::usable_only(const std::vector<std::size_t>& indices) const {
+  std::vector<std::size_t> out;
+  out.reserve(indices.size());
+  for (std::size_t i : indices)
+    if (usable.at(i)) out.push_back(i);
+  return out;
+}
+
+namespace {
+
+// Describes image i (already at the working resolution) into the per-image stores.
+struct ImageSink {
+  const LoadOptions& options;
+  const core::DenseParams& dense;
+  LoadedImages& loaded;
+  std::vector<codebook::PackedDescriptors> packed, mirrored;
+
+  ImageSink(const LoadOptions& o, const core::DenseParams& d, LoadedImages& l, std::size_t n)
+      : options(o), dense(d), loaded(l), packed(o.descriptors ? n : 0),
+        mirrored(o.descriptors && o.mirrored ? n : 0) {
+    if (options.gray) loaded.gray.resize(n);
+  }
+  void operator()(std::size_t i, const cv::Mat1b& gray) {
+    if (options.descriptors) packed[i].append(core::dense_centrist(gray, dense));
+    if (!mirrored.empty()) mirrored[i].append(core::dense_centrist(core::mirror_image(gray), dense));
+    if (options.gray) loaded.gray[i] = gray;
+  }
+};
+
+// One allocation for a whole store: growing it image by image copied the
+// ~660 MB of 15-scene several times over.
+void gather(codebook::PackedDescriptors& store, std::vector<codebook::PackedDescriptors>& parts,
+            const std::vector<bool>& usable) {
+  std::size_t patches = 0, entries = 0;
+  for (const auto& p : parts) {
+    patches += p.patch_count();
+    entries += p.entries().size();
+  }
+  store.reserve(parts.size(), patches, entries);
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (!usable[i]) continue;
+    store.append(parts[i]);
+    parts[i] = codebook::PackedDescriptors();
+  }
+}
+
+// Marks the usable images, numbers them in the packed stores and checks
+// that every class kept one.
+void finish(LoadedImages& loaded, ImageSink& sink, const std::vector<core::ImageFailure>& failures) {
+  const core::Dataset& data = loaded.data;
+  loaded.usable.assign(data.images.size(), true);
+  for (const auto& f : failures) {
+    loaded.usable[f.index] = false;
+    loaded.failures.push_back(f.message);
+  }
+  loaded.packed_index.assign(data.images.size(), 0);
+  std::vector<std::size_t> usable_per_class(data.class_names.size(), 0);
+  for (std::size_t i = 0, next = 0; i < data.images.size(); ++i) {
+    if (!loaded.usable[i]) continue;
+    loaded.packed_index[i] = next++;
+    ++usable_per_class[static_cast<std::size_t>(data.images[i].label)];
+  }
+  if (sink.options.descriptors) gather(loaded.descriptors, sink.packed, loaded.usable);
+  if (!sink.mirrored.empty()) gather(loaded.mirrored_descriptors, sink.mirrored, loaded.usable);
+  for (std::size_t c = 0; c < usable_per_class.size(); ++c) {
+    if (usable_per_class[c] == 0) {
+      throw InputError(data.root / data.class_names[c], "class has no readable image (" +
+                                                            std::to_string(data.class_counts()[c]) +
+                                                            " images, none could be used)");
+    }
+  }
+}
+
+// The images as they will be read: the descriptors need one patch per image
+// whatever the options ask.
+LoadedImages start_loading(const core::Dataset& data, LoadOptions& options, const core::DenseParams& dense) {
+  dense.validate();
+  if (options.descriptors) options.image.min_side = std::max(options.image.min_side, core::min_image_side(dense));
+  options.image.validate();
+  LoadedImages loaded;
+  loaded.data = data;
+  loaded.image = options.image;
+  loaded.dense = dense;
+  return loaded;
+}
+
+}  // namespace
+
+LoadedImages load_images(const core::Dataset& data, LoadOptions options, const core::DenseParams& dense,
+                         Progress& progress) {
+  LoadedImages loaded = start_loading(data, options, dense);
+  std::vector<std::filesystem::path> files;
+  files.reserve(data.images.size());
+  for (const auto& im : data.images) files.push_back(im.path);
+  ImageSink sink(options, dense, loaded, files.size());
+  const auto failures = core::for_each_image(files, options.image, "loading images", std::ref(sink), progress);
+  finish(loaded, sink, failures);
+  return loaded;
+}
+
+LoadedImages load_images(const std::vector<cv::Mat>& images, const std::vector<int>& labels,
+                         std::vector<std::string> class_names, LoadOptions options,
+                         const core::DenseParams& dense, Progress& progress) {
+  if (images.size() != labels.size()) {
+    throw std::invalid_argument("load_images: " + std::to_string(images.size()) + " images but " +
+                                std::to_string(labels.size()) + " labels");
+  }
+  core::Dataset data;
+  data.class_names = std::move(class_names);
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    if (labels[i] < 0 || static_cast<std::size_t>(labels[i]) >= data.class_names.size()) {
+      throw std::invalid_argument("load_images: label " + std::to_string(labels[i]) + " of image " + std::to_string(i) +
+                                  " is not in [0, " + std::to_string(data.class_names.size()) + ")");
+    }
+    data.images.push_back({"image " + std::to_string(i), labels[i]});
+  }
+  LoadedImages loaded = start_loading(data, options, dense);
+  ImageSink sink(options, dense, loaded, images.size());
+  const auto failures = core::for_each_input(images.size(), "loading images", [&](std::size_t i) {
+    sink(i, core::prepare_image(images[i], options.image, data.images[i].path));
+  }, progress);
+  finish(loaded, sink, failures);
+  return loaded;
+}
+
+}  // namespace centrist::pipeline

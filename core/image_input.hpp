@@ -13,8 +13,8 @@
 //
 // Sizes: an image is refused when either side is below params.min_side
 // (what the encoder needs: one patch plus the census border, or a level-2
-// PACT pyramid), as it arrives (a thumbnail enlarged to the working
-// resolution has nothing to describe) or at the working resolution.
+// PACT pyramid), as it arrives or at the working resolution (a panorama
+// shrunk to the working area can lose its short side).
 #pragma once
 
 #include <cstddef>

@@ -12,6 +12,7 @@ namespace centrist::core {
 cv::Size WorkingResolution::size_for(cv::Size input) const {
   if (native() || input.area() == 0) return input;
   const double scale = side / std::sqrt(static_cast<double>(input.width) * input.height);
+  if (scale >= 1.0) return input;  // never enlarged (working_resolution.hpp says why)
   return {std::max(1, static_cast<int>(std::lround(input.width * scale))),
           std::max(1, static_cast<int>(std::lround(input.height * scale)))};
 }
@@ -20,8 +21,7 @@ cv::Mat1b WorkingResolution::apply(const cv::Mat1b& gray) const {
   const cv::Size target = size_for(gray.size());
   if (target == gray.size()) return gray;
   cv::Mat1b out;
-  const bool shrinking = target.area() < gray.size().area();
-  cv::resize(gray, out, target, 0, 0, shrinking ? cv::INTER_AREA : cv::INTER_LINEAR);
+  cv::resize(gray, out, target, 0, 0, cv::INTER_AREA);
   return out;
 }
 

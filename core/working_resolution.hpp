@@ -1,9 +1,9 @@
 // The working resolution: the pixel scale every image is brought to before
-// its census transform, so that a model sees a user's 4000x3000 phone photo,
-// a 2x enlargement or a thumbnail at the scale of its training images.
+// its census transform, so that a model sees a user's 4000x3000 phone photo
+// or a 2x enlargement at the scale of its training images (no larger).
 // CENTRIST counts local intensity orderings of neighbouring pixels, which
 // change with the pixel scale: without it, a model trained on 15-scene
-// (about 256x256) fails on the same images at half or twice the size
+// (about 256x256) fails on the same images at twice the size or more
 // (docs/robustness.md measures it).
 //
 //   WorkingResolution r{256};                          // sqrt(width * height) -> 256 px
@@ -13,11 +13,16 @@
 // The measure is the square root of the pixel area, so that every image at
 // working resolution has about side^2 pixels whatever its aspect ratio (the
 // cost of describing it is bounded, and a panorama is not enlarged to a
-// huge image as a shorter-side rule would do). Shrinking uses area
-// interpolation (the average of the covered pixels, no aliasing);
-// enlarging uses bilinear interpolation. An image already at the working
-// size is returned as it is. side = 0 is the native resolution (no
-// resizing): what model files of older versions mean.
+// huge image as a shorter-side rule would do). Larger images are shrunk
+// with area interpolation (the average of the covered pixels, no
+// aliasing); smaller ones are described as they are, never enlarged:
+// interpolation cannot restore the detail, and the census transform of an
+// interpolated image is a different texture (on a validation split inside
+// the 15-scene training images, half- and three-quarter-size copies scored
+// 48 and 74 points as they are, 31 and 49 enlarged: docs/robustness.md).
+// An image at or below the working size is returned as it is. side = 0 is
+// the native resolution (no resizing): what model files of older versions
+// mean.
 // Cost: one cv::resize, O(input pixels + output pixels).
 #pragma once
 
@@ -32,8 +37,8 @@ struct WorkingResolution {
   int side = 0;
 
   bool native() const noexcept { return side == 0; }
-  /// The size `input` is resized to (input itself when native()); each side
-  /// at least 1 pixel.
+  /// The size `input` is resized to: input itself when native() or when it
+  /// has at most side^2 pixels; each side at least 1 pixel.
   cv::Size size_for(cv::Size input) const;
   /// `gray` at the working resolution (shared, not copied, when the size is unchanged).
   cv::Mat1b apply(const cv::Mat1b& gray) const;

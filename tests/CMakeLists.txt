@@ -12,6 +12,7 @@ target_include_directories(centrist_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(centrist_test_support PUBLIC centrist::core GTest::gtest)
 target_compile_definitions(centrist_test_support PRIVATE
   CENTRIST_SCENE15_DIR="${CENTRIST_SCENE15_DIR}"
+  CENTRIST_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   CENTRIST_BINARY_DIR="${PROJECT_BINARY_DIR}")
 centrist_target_defaults(centrist_test_support)
 

@@ -19,9 +19,9 @@ void add_mirror_flags(CLI::App& c, bool& mirror) {
 
 void add_image_size_option(CLI::App& c, std::string& value) {
   c.add_option("--image-size", value,
-               "working resolution: every image is resized so that sqrt(width x height) is this many pixels "
-               "before it is described, here and wherever the model is used; auto: the median of the training "
-               "images; native: no resizing")
+               "working resolution: every larger image is shrunk so that sqrt(width x height) is this many "
+               "pixels before it is described (smaller ones are used as they are), here and wherever the model "
+               "is used; auto: the median of the training images; native: no resizing")
       ->check([](const std::string& v) {
         try {
           (void)core::ResolutionChoice::parse(v);

@@ -15,7 +15,8 @@ TEST(WorkingResolution, SizeKeepsTheAspectRatioAndTheArea) {
   EXPECT_EQ(r.size_for({512, 512}), cv::Size(256, 256));
   EXPECT_EQ(r.size_for({4000, 3000}), cv::Size(296, 222));  // sqrt(12e6) = 3464.1: x 0.0739
   EXPECT_EQ(r.size_for({128, 512}), cv::Size(128, 512));    // already 256^2 pixels
-  EXPECT_EQ(r.size_for({100, 25}), cv::Size(512, 128));
+  EXPECT_EQ(r.size_for({100, 25}), cv::Size(100, 25));     // smaller: never enlarged
+  EXPECT_EQ(r.size_for({255, 256}), cv::Size(255, 256));
   EXPECT_EQ(WorkingResolution{}.size_for({123, 45}), cv::Size(123, 45));
 }
 
@@ -27,7 +28,7 @@ TEST(WorkingResolution, UnchangedSizeSharesThePixelsAndOtherSizesResize) {
   const cv::Mat1b shrunk = WorkingResolution{200}.apply(flat);
   EXPECT_EQ(shrunk.size(), cv::Size(200, 200));
   EXPECT_EQ(cv::countNonZero(shrunk != 77), 0);  // area interpolation keeps a flat image flat
-  EXPECT_EQ(WorkingResolution{800}.apply(flat).size(), cv::Size(800, 800));
+  EXPECT_EQ(WorkingResolution{800}.apply(flat).data, flat.data);  // never enlarged: the pixels as they are
 }
 
 TEST(WorkingResolution, ShrinkingAveragesTheCoveredPixels) {

@@ -23,6 +23,8 @@ std::vector<int> blocks_containing(const std::vector<core::PyramidBlock>& blocks
 }
 namespace fs = std::filesystem;
 
+fs::path test_data_dir() { return CENTRIST_TEST_DATA_DIR; }
+
 std::optional<fs::path> scene15_dir() {
   fs::path dir = CENTRIST_SCENE15_DIR;
   if (const char* env = std::getenv("CENTRIST_SCENE15"); env && *env) dir = env;

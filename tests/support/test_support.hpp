@@ -26,6 +26,9 @@
 
 namespace centrist::testing {
 
+/// tests/data in the source tree: files written by older versions (tests/data/README.md).
+std::filesystem::path test_data_dir();
+
 /// The 15-scene folder (CENTRIST_SCENE15 env var, else the CMake default),
 /// or nullopt when it is absent.
 std::optional<std::filesystem::path> scene15_dir();

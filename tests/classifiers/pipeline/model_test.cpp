@@ -4,11 +4,13 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/core.hpp>
 
 #include "classifiers/pipeline/model.hpp"
@@ -73,6 +75,9 @@ struct Fixture {
     options.descriptors = true;
     options.gray = true;
     options.image.min_side = core::pact_min_image_side(2);
+    std::vector<fs::path> files;
+    for (const core::LabeledImage& image : data.images) files.push_back(image.path);
+    options.image.resolution = core::median_resolution(files);  // what training chooses by default
     loaded = load_images(data, options, core::DenseParams{});
     std::vector<std::size_t> all;
     for (std::size_t i = 0; i < data.images.size(); ++i) all.push_back(i);
@@ -309,6 +314,50 @@ TEST(ModelPredict, ColourAndSixteenBitImagesGiveTheGrayPrediction) {
     EXPECT_TRUE(bit_identical(m.predict(alpha), reference));
     EXPECT_TRUE(bit_identical(m.predict(deep), reference));
   }
+}
+
+// A photo at a multiple of the training images' size is brought back to
+// their scale before it is described: a pixel-replicated 2x, 3x or 8x copy
+// shrinks (area interpolation) to exactly the original pixels, so every
+// model gives the same scores to the copy as to the original.
+TEST(ModelPredict, EnlargedCopiesGiveTheOriginalsPrediction) {
+  for (const Model& m : fixture().models) {
+    ASSERT_FALSE(m.resolution().native());
+    for (const cv::Mat& probe : fixture().probe_images) {
+      const Prediction reference = m.predict(probe);
+      for (const int factor : {2, 3, 8}) {
+        cv::Mat big;
+        cv::resize(probe, big, cv::Size(), factor, factor, cv::INTER_NEAREST);
+        EXPECT_TRUE(bit_identical(m.predict(big), reference)) << "factor " << factor;
+      }
+    }
+  }
+}
+
+// A model file written before the working resolution (format version 0)
+// still loads, describes images at their native size, and gives the
+// decision values it gave when it was written.
+TEST(ModelFile, VersionZeroFilesPredictAsTheyDid) {
+  const fs::path dir = testing::test_data_dir() / "model-v0";
+  const Model m = Model::load(dir / "bow.cmodel");
+  EXPECT_TRUE(m.resolution().native());
+  testing::ScratchDir scratch("model-v0");
+  testing::write_synthetic_dataset(scratch / "data", 3, 6, 96, 112, 21);
+  std::ifstream expected(dir / "bow-predictions.txt");
+  std::string line;
+  int checked = 0;
+  while (std::getline(expected, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string file, class_name;
+    double score = 0;
+    ASSERT_TRUE(fields >> file >> class_name >> score) << line;
+    const Prediction p = m.predict_file(scratch / "data" / file);
+    EXPECT_EQ(p.class_name, class_name) << file;
+    EXPECT_EQ(p.score, static_cast<float>(score)) << file;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 18);
 }
 
 TEST(ModelEnums, EncoderNamesRoundTrip) {

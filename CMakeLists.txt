@@ -42,6 +42,16 @@ find_package(ZLIB REQUIRED)
 find_package(CLI11 CONFIG QUIET)
 find_package(nlohmann_json 3 REQUIRED)
 include(CentristPython)  # CENTRIST_PYTHON, the interpreter, pybind11
+# MPI (Open MPI from libopenmpi-dev): the `centrist` program splits its work
+# over the ranks of an mpirun / srun job (tools/mpi). Off: one process, as
+# every run without mpirun is anyway.
+# Only the C API (the deprecated C++ bindings stay out).
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX QUIET)
+option(CENTRIST_MPI "Run the centrist program's commands over MPI ranks (needs MPI)" ${MPI_CXX_FOUND})
+if(CENTRIST_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "CENTRIST_MPI=ON but no MPI was found (Debian: apt-get install libopenmpi-dev openmpi-bin)")
+endif()
 
 # Libraries in dependency order (ARCHITECTURE.md): core <- kernels <-
 # codebook <- classifiers <- tools.

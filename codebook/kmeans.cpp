@@ -123,7 +123,7 @@ std::vector<std::size_t> kmeanspp_seeds(const PatchSet& data, int k, CodebookKer
 }
 
 KMeansResult kmeans(const PatchSet& data, const KMeansParams& params, const PatchParams& patch_params,
-                    Progress& progress, const std::vector<std::size_t>& seeds) {
+                    Progress& progress, const std::vector<std::size_t>& seeds, core::Collective& world) {
   params.validate();
   patch_params.validate();
   if (data.size() < static_cast<std::size_t>(params.k))
@@ -140,11 +140,11 @@ KMeansResult kmeans(const PatchSet& data, const KMeansParams& params, const Patc
   KMeansResult result;
   if (params.kernel == CodebookKernel::euclidean) {
     detail::EuclideanSpace space(data, params.k, init);
-    result = detail::lloyd(data, params, space, progress);
+    result = detail::lloyd(data, params, space, progress, world);
     result.codebook = space.make_codebook(patch_params);
   } else {
     detail::HikSpace space(data, params.k, init);
-    result = detail::lloyd(data, params, space, progress);
+    result = detail::lloyd(data, params, space, progress, world);
     result.codebook = space.make_codebook(patch_params, result.labels);
   }
   result.seeds = std::move(init);

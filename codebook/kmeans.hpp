@@ -70,6 +70,7 @@
 
 #include "codebook/codebook.hpp"
 #include "codebook/patch_set.hpp"
+#include "core/collective.hpp"
 #include "core/progress.hpp"
 
 namespace centrist::codebook {
@@ -118,9 +119,14 @@ std::vector<std::size_t> kmeanspp_seeds(const PatchSet& data, int k, CodebookKer
 /// Clusters `data` into params.k clusters. `patch_params` is recorded in
 /// the codebook (the preprocessing the data went through).
 /// @param seeds initial centres (k distinct patch indices); empty: k-means++.
+/// @param world over several ranks, each holding all of `data`: each rank
+///        assigns its block of points every iteration and the labels are
+///        shared (8 N bytes per rank and iteration), the rest runs on every
+///        rank; the result is the one-process result, bit for bit.
 /// @throws std::invalid_argument for bad params, fewer patches than k, bad
 ///         seeds, or (hik) N * max_row_sum >= 2^32.
 KMeansResult kmeans(const PatchSet& data, const KMeansParams& params, const PatchParams& patch_params,
-                    Progress& progress = no_progress(), const std::vector<std::size_t>& seeds = {});
+                    Progress& progress = no_progress(), const std::vector<std::size_t>& seeds = {},
+                    core::Collective& world = core::single_process());
 
 }  // namespace centrist::codebook

@@ -55,9 +55,10 @@ struct PointState {
 template <class Space>
 class Lloyd {
  public:
-  Lloyd(const PatchSet& data, const KMeansParams& params, Space& space)
+  Lloyd(const PatchSet& data, const KMeansParams& params, Space& space, core::Collective& world)
       : data_(data), params_(params), space_(space), layout_(space.layout()), n_(data.size()),
-        groups_(static_cast<std::size_t>(layout_.groups)), bounds_(params.accelerated) {
+        groups_(static_cast<std::size_t>(layout_.groups)), bounds_(params.accelerated), world_(world),
+        mine_(core::shard_of(n_, world)) {
     next_.assign(n_, -1);
     upper_.assign(bounds_ ? n_ : 0, kInf);
     lower_.assign(bounds_ ? n_ * groups_ : 0, 0.0f);
@@ -83,6 +84,7 @@ class Lloyd {
   };
 
   std::uint64_t assign_step();
+  std::uint64_t share_labels(std::uint64_t evaluations);
   void assign_chunk(Chunk& c, typename Space::Scratch& scratch);
   void filter_point(Chunk& c, std::size_t r, typename Space::Scratch& scratch);
   void compute_groups(Chunk& c);
@@ -98,6 +100,8 @@ class Lloyd {
   const SlotLayout& layout_;
   const std::size_t n_, groups_;
   const bool bounds_;
+  core::Collective& world_;
+  const core::Shard mine_;  // the points this rank assigns
   std::vector<int> label_, next_;
   std::vector<double> upper_;
   std::vector<float> lower_;
@@ -252,10 +256,13 @@ void Lloyd<Space>::assign_chunk(Chunk& c, typename Space::Scratch& scratch) {
 }
 
 // Assignment step: every point independently (thread-count independent).
+// Each point's label depends on its own bounds and the centres only, so the
+// ranks' blocks give the labels of one process.
 template <class Space>
 std::uint64_t Lloyd<Space>::assign_step() {
   std::atomic<std::uint64_t> evaluations{0};
-  parallel_blocks(n_, kGrain, [&](std::size_t begin, std::size_t end) {
+  parallel_blocks(mine_.size(), kGrain, [&](std::size_t first, std::size_t last) {
+    const std::size_t begin = mine_.begin + first, end = mine_.begin + last;
     auto scratch = space_.scratch();
     Chunk c;
     c.dist.resize(static_cast<std::size_t>(layout_.kpad));
@@ -265,7 +272,20 @@ std::uint64_t Lloyd<Space>::assign_step() {
     }
     evaluations += c.evals;
   });
-  return evaluations.load();
+  return share_labels(evaluations.load());
+}
+
+// Every rank's new labels (label + 1 in its block, 0 elsewhere, summed) and
+// the total of the distance evaluations.
+template <class Space>
+std::uint64_t Lloyd<Space>::share_labels(std::uint64_t evaluations) {
+  if (!world_.distributed()) return evaluations;
+  std::vector<std::int64_t> all(n_ + 1, 0);
+  for (std::size_t i = mine_.begin; i < mine_.end; ++i) all[i] = next_[i] + 1;
+  all[n_] = static_cast<std::int64_t>(evaluations);
+  world_.sum(all);
+  for (std::size_t i = 0; i < n_; ++i) next_[i] = static_cast<int>(all[i] - 1);
+  return static_cast<std::uint64_t>(all[n_]);
 }
 
 // Applies the changes (integer statistics: the order does not matter).
@@ -362,12 +382,14 @@ KMeansResult Lloyd<Space>::run(Progress& progress) {
 
 }  // namespace
 
-KMeansResult lloyd(const PatchSet& data, const KMeansParams& params, EuclideanSpace& space, Progress& progress) {
-  return Lloyd<EuclideanSpace>(data, params, space).run(progress);
+KMeansResult lloyd(const PatchSet& data, const KMeansParams& params, EuclideanSpace& space, Progress& progress,
+                   core::Collective& world) {
+  return Lloyd<EuclideanSpace>(data, params, space, world).run(progress);
 }
 
-KMeansResult lloyd(const PatchSet& data, const KMeansParams& params, HikSpace& space, Progress& progress) {
-  return Lloyd<HikSpace>(data, params, space).run(progress);
+KMeansResult lloyd(const PatchSet& data, const KMeansParams& params, HikSpace& space, Progress& progress,
+                   core::Collective& world) {
+  return Lloyd<HikSpace>(data, params, space, world).run(progress);
 }
 
 }  // namespace centrist::codebook::detail

@@ -13,11 +13,17 @@
 
 #include "codebook/kmeans.hpp"
 #include "codebook/kmeans_spaces.hpp"
+#include "core/collective.hpp"
 
 namespace centrist::codebook::detail {
 
 /// Runs the iterations from the space's initial centres; the codebook is left to the caller.
-KMeansResult lloyd(const PatchSet& data, const KMeansParams& params, EuclideanSpace& space, Progress& progress);
-KMeansResult lloyd(const PatchSet& data, const KMeansParams& params, HikSpace& space, Progress& progress);
+/// Over several ranks (every rank holds all of `data`), each rank assigns its
+/// block of points (core::shard_of) and the new labels are summed (8 N bytes
+/// per rank and iteration); everything else is the same on every rank.
+KMeansResult lloyd(const PatchSet& data, const KMeansParams& params, EuclideanSpace& space, Progress& progress,
+                   core::Collective& world);
+KMeansResult lloyd(const PatchSet& data, const KMeansParams& params, HikSpace& space, Progress& progress,
+                   core::Collective& world);
 
 }  // namespace centrist::codebook::detail

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <exception>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -58,31 +60,128 @@ PatchSet concatenate_patch_sets(std::vector<PatchSet>& parts) {
   return all;
 }
 
+namespace {
+
+// The sample of files[shard]: each image's stream is its index in `files`,
+// failures are indexed in `files`.
+PatchSet sample_shard(const std::vector<std::filesystem::path>& files, const core::Shard& shard,
+                      const PatchSampleParams& params, const core::WorkingResolution& resolution, Progress& progress,
+                      std::vector<core::ImageFailure>& failed) {
+  const std::vector<std::filesystem::path> mine(files.begin() + static_cast<std::ptrdiff_t>(shard.begin),
+                                                files.begin() + static_cast<std::ptrdiff_t>(shard.end));
+  std::vector<PatchSet> per_image(mine.size());
+  const core::ImageParams image{resolution, core::min_image_side(params.dense)};
+  failed = core::for_each_image(mine, image, "describing images", [&](std::size_t f, const cv::Mat1b& gray) {
+    per_image[f] = sample_image_patches(core::dense_centrist(gray, params.dense), params, shard.begin + f);
+  }, progress);
+  for (auto& f : failed) f.index += shard.begin;
+  return concatenate_patch_sets(per_image);
+}
+
+void put_bytes(std::vector<std::byte>& out, const void* data, std::size_t n) {
+  const auto* p = static_cast<const std::byte*>(data);
+  out.insert(out.end(), p, p + n);
+}
+
+// A rank's sample and failures as bytes: rows, nnz per row, bins, values, then the failures.
+std::vector<std::byte> pack_sample(const PatchSet& patches, const std::vector<core::ImageFailure>& failed) {
+  std::vector<std::byte> out;
+  const std::uint64_t rows = patches.size(), failures = failed.size();
+  put_bytes(out, &rows, sizeof rows);
+  for (std::size_t i = 0; i < patches.size(); ++i) {
+    const auto z = static_cast<std::uint16_t>(patches.nnz(i));
+    put_bytes(out, &z, sizeof z);
+    put_bytes(out, patches.bins(i), z);
+    put_bytes(out, patches.values(i), z * sizeof(std::uint16_t));
+  }
+  put_bytes(out, &failures, sizeof failures);
+  for (const auto& f : failed) {
+    for (const std::string* text : {&f.message, &f.problem}) {
+      const std::uint64_t header[2] = {f.index, text->size()};
+      put_bytes(out, header, sizeof header);
+      put_bytes(out, text->data(), text->size());
+    }
+  }
+  return out;
+}
+
+// Appends a pack_sample message to `patches` and `failed`.
+void unpack_sample(const std::vector<std::byte>& in, PatchSet& patches, std::vector<core::ImageFailure>& failed) {
+  std::size_t at = 0;
+  const auto take = [&](void* out, std::size_t n) {
+    if (n > in.size() - at) throw std::logic_error("train_codebook: a rank's sample message is truncated");
+    if (n != 0) std::memcpy(out, in.data() + at, n);
+    at += n;
+  };
+  std::uint64_t rows = 0, failures = 0;
+  take(&rows, sizeof rows);
+  std::uint8_t bins[kPatchDims];
+  std::uint16_t values[kPatchDims];
+  for (std::uint64_t i = 0; i < rows; ++i) {
+    std::uint16_t z = 0;
+    take(&z, sizeof z);
+    take(bins, z);
+    take(values, z * sizeof(std::uint16_t));
+    patches.push_back(bins, values, z);
+  }
+  take(&failures, sizeof failures);
+  for (std::uint64_t k = 0; k < failures; ++k) {
+    core::ImageFailure f;
+    for (std::string* text : {&f.message, &f.problem}) {
+      std::uint64_t header[2];
+      take(header, sizeof header);
+      f.index = header[0];
+      text->resize(header[1]);
+      take(text->data(), text->size());
+    }
+    failed.push_back(std::move(f));
+  }
+}
+
+// Every rank samples its block of the files; all samples on every rank, in file order.
+PatchSet sample_over_ranks(const std::vector<std::filesystem::path>& files, const PatchSampleParams& params,
+                           const core::WorkingResolution& resolution, Progress& progress,
+                           std::vector<core::ImageFailure>& failed, core::Collective& world) {
+  PatchSet mine;
+  std::vector<core::ImageFailure> mine_failed;
+  core::run_stage(world, [&] {
+    mine = sample_shard(files, core::shard_of(files.size(), world), params, resolution, progress, mine_failed);
+  });
+  std::vector<std::vector<std::byte>> parts = core::all_gather(world, pack_sample(mine, mine_failed));
+  mine = PatchSet();
+  PatchSet all;
+  failed.clear();
+  for (auto& part : parts) {
+    unpack_sample(part, all, failed);
+    std::vector<std::byte>().swap(part);
+  }
+  return all;
+}
+
+}  // namespace
+
 PatchSet sample_patches(const std::vector<std::filesystem::path>& files, const PatchSampleParams& params,
                         const core::WorkingResolution& resolution, Progress& progress,
                         std::vector<core::ImageFailure>* failures) {
   params.validate();
-  std::vector<PatchSet> per_image(files.size());
-  const core::ImageParams image{resolution, core::min_image_side(params.dense)};
-  std::vector<core::ImageFailure> failed =
-      core::for_each_image(files, image, "describing images", [&](std::size_t f, const cv::Mat1b& gray) {
-        per_image[f] = sample_image_patches(core::dense_centrist(gray, params.dense), params, f);
-      }, progress);
+  std::vector<core::ImageFailure> failed;
+  PatchSet patches = sample_shard(files, {0, files.size()}, params, resolution, progress, failed);
   if (!failed.empty() && failures == nullptr) throw InputError(files[failed.front().index], failed.front().problem);
   if (failures) *failures = std::move(failed);
-  return concatenate_patch_sets(per_image);
+  return patches;
 }
 
 namespace {
 
 // k-means on the sample; the codebook records how its images were read.
 KMeansResult codebook_from_sample(const PatchSet& patches, const CodebookTrainingParams& params,
-                                  const core::WorkingResolution& working, Progress& progress) {
+                                  const core::WorkingResolution& working, Progress& progress,
+                                  core::Collective& world = core::single_process()) {
   if (patches.size() < static_cast<std::size_t>(params.kmeans.k))
     throw std::invalid_argument("train_codebook: the images gave " + std::to_string(patches.size()) +
                                 " usable patches, fewer than the " + std::to_string(params.kmeans.k) +
                                 " codewords asked for");
-  KMeansResult r = kmeans(patches, params.kmeans, params.sample.patch, progress);
+  KMeansResult r = kmeans(patches, params.kmeans, params.sample.patch, progress, {}, world);
   r.codebook.set_dense_params(params.sample.dense);
   r.codebook.set_resolution(working);
   return r;
@@ -94,12 +193,21 @@ std::string memory_image_name(std::size_t i) { return "image " + std::to_string(
 
 KMeansResult train_codebook(const std::vector<std::filesystem::path>& files, const CodebookTrainingParams& params,
                             const core::ResolutionChoice& resolution, Progress& progress,
-                            std::vector<core::ImageFailure>* failures) {
+                            std::vector<core::ImageFailure>* failures, core::Collective& world) {
   params.validate();
   resolution.validate();
   const core::WorkingResolution working = resolution.resolve(files);
-  return codebook_from_sample(sample_patches(files, params.sample, working, progress, failures), params, working,
-                              progress);
+  if (!world.distributed())
+    return codebook_from_sample(sample_patches(files, params.sample, working, progress, failures), params, working,
+                                progress);
+  params.sample.validate();
+  std::vector<core::ImageFailure> failed;
+  const PatchSet patches = sample_over_ranks(files, params.sample, working, progress, failed, world);
+  if (!failed.empty() && failures == nullptr) throw InputError(files[failed.front().index], failed.front().problem);
+  if (failures) *failures = std::move(failed);
+  std::optional<KMeansResult> r;
+  core::run_stage(world, [&] { r = codebook_from_sample(patches, params, working, progress, world); });
+  return std::move(*r);
 }
 
 PatchSet sample_patches(const std::vector<cv::Mat>& images, const PatchSampleParams& params,

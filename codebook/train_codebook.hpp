@@ -21,6 +21,7 @@
 
 #include "codebook/kmeans.hpp"
 #include "codebook/patch_set.hpp"
+#include "core/collective.hpp"
 #include "core/dense_grid.hpp"
 #include "core/image_input.hpp"
 #include "core/progress.hpp"
@@ -61,12 +62,17 @@ PatchSet sample_patches(const std::vector<std::filesystem::path>& files, const P
 
 /// sample_patches at resolution.resolve(files), then kmeans; the codebook
 /// records the working resolution, the dense grid and the preprocessing.
+/// Over several ranks (`world`), each samples its block of the files
+/// (core::shard_of), the samples are gathered on every rank in file order
+/// (the one-process sample) and k-means shares the assignment step; every
+/// rank returns the one-process result, and `failures` lists every rank's.
 /// @throws InputError for unreadable images (unless `failures` collects
 ///         them); std::invalid_argument when the images give fewer patches
 ///         than clusters.
 KMeansResult train_codebook(const std::vector<std::filesystem::path>& files, const CodebookTrainingParams& params,
                             const core::ResolutionChoice& resolution = {}, Progress& progress = no_progress(),
-                            std::vector<core::ImageFailure>* failures = nullptr);
+                            std::vector<core::ImageFailure>* failures = nullptr,
+                            core::Collective& world = core::single_process());
 
 /// sample_patches for decoded images in memory (any type core::prepare_image
 /// takes; image i stands where file i would, so the sample is the one of

@@ -6,6 +6,7 @@ add_library(centrist_core
   centrist.cpp
   checksum.cpp
   clock.cpp
+  collective.cpp
   dataset.cpp
   dense_grid.cpp
   describe.cpp

@@ -1,6 +1,8 @@
 # The `centrist` program: one thin file per command (parse the options, call
 # the libraries, print), plus the drawing of reports and the terminal
 # progress bar.
+add_subdirectory(mpi)  # centrist::mpi, the program's place in an MPI job
+
 add_executable(centrist
   main.cpp
   bench_chart.cpp
@@ -18,9 +20,10 @@ add_executable(centrist
   draw_confusion.cpp
   draw_sheet.cpp
   pipeline_options.cpp
+  rank_bytes.cpp
   terminal_progress.cpp
 )
-target_link_libraries(centrist PRIVATE centrist::pipeline nlohmann_json::nlohmann_json)
+target_link_libraries(centrist PRIVATE centrist::pipeline centrist::mpi nlohmann_json::nlohmann_json)
 target_compile_definitions(centrist PRIVATE CENTRIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 centrist_target_defaults(centrist)
 install(TARGETS centrist RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -26,8 +26,10 @@ struct CodebookOptions {
   CommonOptions common;
 };
 
-int run_codebook(CodebookOptions& o) {
+int run_codebook(CodebookOptions& o, core::Collective& world) {
   ThreadLimit threads(o.common.threads);
+  // Rank 0 speaks for the job.
+  if (world.rank() != 0) o.common.quiet = true;
   TerminalProgress progress(o.common.quiet);
   auto& p = o.params;
   p.kmeans.kernel = codebook::codebook_kernel_from_string(o.kernel);
@@ -36,8 +38,12 @@ int run_codebook(CodebookOptions& o) {
   const core::ArchiveFormat archive = core::archive_format_from_string(o.archive);
   p.validate();
 
-  const auto root = resolve_data_dir(o.data);
-  const core::Dataset data = core::scan_dataset(root);
+  std::filesystem::path root;
+  core::Dataset data;
+  core::run_stage(world, [&] {
+    root = resolve_data_dir(o.data);
+    data = core::scan_dataset(root);
+  });
   std::vector<std::filesystem::path> files;
   if (o.train_per_class > 0) {
     // The experiment's training images: a random split with the same seed.
@@ -53,11 +59,14 @@ int run_codebook(CodebookOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<core::ImageFailure> failures;
   const codebook::KMeansResult r =
-      codebook::train_codebook(files, p, core::ResolutionChoice::parse(o.image_size), progress, &failures);
+      codebook::train_codebook(files, p, core::ResolutionChoice::parse(o.image_size), progress, &failures, world);
   // Skipped images are warnings: printed even with --quiet, and exit code 3.
-  for (const auto& f : failures) std::fprintf(stderr, "centrist: skipped %s\n", f.message.c_str());
+  if (world.rank() == 0)
+    for (const auto& f : failures) std::fprintf(stderr, "centrist: skipped %s\n", f.message.c_str());
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  r.codebook.save(o.out, archive);
+  core::run_stage(world, [&] {
+    if (world.rank() == 0) r.codebook.save(o.out, archive);
+  });
   if (!o.common.quiet)
     std::fprintf(stderr, "codebook: %zu patches, %d iterations%s, objective %.6g, %.2f s; wrote %s\n",
                  static_cast<std::size_t>(r.codebook.training_info().patches), r.iterations(),
@@ -67,7 +76,7 @@ int run_codebook(CodebookOptions& o) {
 
 }  // namespace
 
-void add_codebook_command(CLI::App& app) {
+void add_codebook_command(CLI::App& app, core::Collective& world) {
   auto o = std::make_shared<CodebookOptions>();
   CLI::App* cmd = app.add_subcommand("codebook", "train a visual-word codebook (k-means on dense CENTRIST patches)");
   cmd->add_option("--data", o->data, "dataset folder, one sub-folder per class (default ../shared/datasets/scene15)");
@@ -97,8 +106,8 @@ void add_codebook_command(CLI::App& app) {
       ->capture_default_str()->check(CLI::IsMember({"binary", "text", "xml"}));
   add_image_size_option(*cmd, o->image_size);
   add_common_options(*cmd, o->common);
-  cmd->callback([o] {
-    const int code = run_codebook(*o);
+  cmd->callback([o, &world] {
+    const int code = run_codebook(*o, world);
     if (code != 0) throw CLI::RuntimeError(code);
   });
 }

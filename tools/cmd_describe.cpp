@@ -11,6 +11,7 @@
 #include "core/describe.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/commands.hpp"
+#include "tools/rank_bytes.hpp"
 #include "tools/terminal_progress.hpp"
 
 namespace centrist::tools {
@@ -25,11 +26,54 @@ struct DescribeOptions {
   CommonOptions common;
 };
 
-int run_describe(const DescribeOptions& o) {
+// Statistics per class: images, patches, summed sizes, nearly uniform
+// patches (pixel variance < 5, the libHIK threshold), and the CT value
+// counts overall; integers, so the ranks' partial counts add up exactly.
+struct DescribeCounts {
+  explicit DescribeCounts(std::size_t classes) : images(classes), patches(classes), flat(classes), width(classes), height(classes), bins(256) {}
+  std::vector<std::uint64_t> images, patches, flat, width, height, bins;
+  std::vector<core::ImageFailure> failures;
+  void add(const core::BatchDescriptors& batch, const std::vector<int>& labels, std::size_t first);
+  void combine(core::Collective& world);
+};
+
+void DescribeCounts::add(const core::BatchDescriptors& batch, const std::vector<int>& labels, std::size_t first) {
+  for (std::size_t i = 0; i < batch.images.size(); ++i) {
+    const auto& d = batch.images[i];
+    if (d.count() == 0) continue;
+    const auto c = static_cast<std::size_t>(labels[first + i]);
+    ++images[c];
+    patches[c] += d.count();
+    width[c] += static_cast<std::uint64_t>(d.image_width);
+    height[c] += static_cast<std::uint64_t>(d.image_height);
+    flat[c] += static_cast<std::size_t>(std::count_if(d.variances.begin(), d.variances.end(), [](float v) { return v < 5.0f; }));
+    for (std::size_t p = 0; p < d.count(); ++p)
+      for (int b = 0; b < 256; ++b) bins[static_cast<std::size_t>(b)] += d.row(p)[b];
+  }
+  for (const auto& f : batch.failures) failures.push_back({f.index + first, f.message, f.problem});
+}
+
+void DescribeCounts::combine(core::Collective& world) {
+  if (!world.distributed()) return;
+  for (auto* v : {&images, &patches, &flat, &width, &height, &bins}) world.sum(*v);
+  ByteWriter w;
+  put_failures(w, failures, 0);
+  failures.clear();
+  for (const auto& part : world.gather(w.bytes(), 0)) {
+    ByteReader r(part);
+    get_failures(r, failures);
+  }
+}
+
+int run_describe(const DescribeOptions& o, core::Collective& world) {
   ThreadLimit threads(o.common.threads);
-  TerminalProgress progress(o.common.quiet);
-  const auto root = resolve_data_dir(o.data);
-  const core::Dataset data = core::scan_dataset(root);
+  TerminalProgress progress(o.common.quiet || world.rank() != 0);
+  std::filesystem::path root;
+  core::Dataset data;
+  core::run_stage(world, [&] {
+    root = resolve_data_dir(o.data);
+    data = core::scan_dataset(root);
+  });
   std::vector<std::filesystem::path> files;
   std::vector<int> labels;
   std::vector<std::size_t> taken(data.class_names.size(), 0);
@@ -42,29 +86,21 @@ int run_describe(const DescribeOptions& o) {
     }
   }
   const auto start = std::chrono::steady_clock::now();
-  const core::ImageParams image{core::ResolutionChoice::parse(o.image_size).resolve(files), core::min_image_side(o.dense)};
-  const core::BatchDescriptors batch = core::describe_files(files, image, o.dense, progress);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  // Statistics per class: images, patches, mean size, share of nearly
-  // uniform patches (pixel variance < 5, the libHIK threshold), and the CT
-  // values most frequent overall.
   const std::size_t classes = data.class_names.size();
-  std::vector<std::size_t> images(classes, 0), patches(classes, 0), flat(classes, 0);
-  std::vector<double> width(classes, 0), height(classes, 0);
-  std::vector<std::uint64_t> bins(256, 0);
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    const auto& d = batch.images[i];
-    if (d.count() == 0) continue;
-    const auto c = static_cast<std::size_t>(labels[i]);
-    ++images[c];
-    patches[c] += d.count();
-    width[c] += d.image_width;
-    height[c] += d.image_height;
-    flat[c] += static_cast<std::size_t>(std::count_if(d.variances.begin(), d.variances.end(), [](float v) { return v < 5.0f; }));
-    for (std::size_t p = 0; p < d.count(); ++p)
-      for (int b = 0; b < 256; ++b) bins[static_cast<std::size_t>(b)] += d.row(p)[b];
-  }
+  DescribeCounts counts(classes);
+  core::run_stage(world, [&] {
+    const core::ImageParams image{core::ResolutionChoice::parse(o.image_size).resolve(files), core::min_image_side(o.dense)};
+    const core::Shard mine = core::shard_of(files.size(), world);
+    counts.add(core::describe_files(shard_items(files, mine), image, o.dense, progress), labels, mine.begin);
+  });
+  counts.combine(world);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (world.rank() != 0) return 0;  // rank 0 prints and sets the job's status
+  const auto& images = counts.images;
+  const auto& patches = counts.patches;
+  const auto& flat = counts.flat;
+  const auto& bins = counts.bins;
+  std::vector<double> width(counts.width.begin(), counts.width.end()), height(counts.height.begin(), counts.height.end());
   const std::size_t total_images = std::accumulate(images.begin(), images.end(), std::size_t{0});
   const std::size_t total_patches = std::accumulate(patches.begin(), patches.end(), std::size_t{0});
   std::vector<int> order(256);
@@ -80,7 +116,7 @@ int run_describe(const DescribeOptions& o) {
     j["images"] = total_images;
     j["patches"] = total_patches;
     j["failures"] = nlohmann::json::array();
-    for (const auto& f : batch.failures) j["failures"].push_back(f.message);
+    for (const auto& f : counts.failures) j["failures"].push_back(f.message);
     j["seconds"] = seconds;
     j["images_per_second"] = total_images / seconds;
     for (std::size_t c = 0; c < classes; ++c) {
@@ -104,13 +140,13 @@ int run_describe(const DescribeOptions& o) {
     for (int k = 0; k < 5; ++k) std::printf(" %d (%.1f%%)", order[static_cast<std::size_t>(k)], 100.0 * bins[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] / all_bins);
     std::printf("\ndescribed %zu images in %.2f s (%.0f images/s, decode included)\n", total_images, seconds, total_images / seconds);
   }
-  for (const auto& f : batch.failures) std::fprintf(stderr, "centrist: skipped %s\n", f.message.c_str());
-  return batch.failures.empty() ? 0 : 3;
+  for (const auto& f : counts.failures) std::fprintf(stderr, "centrist: skipped %s\n", f.message.c_str());
+  return counts.failures.empty() ? 0 : 3;
 }
 
 }  // namespace
 
-void add_describe_command(CLI::App& app) {
+void add_describe_command(CLI::App& app, core::Collective& world) {
   auto options = std::make_shared<DescribeOptions>();
   CLI::App* cmd = app.add_subcommand("describe", "compute dense CENTRIST descriptors of a dataset and print their statistics");
   cmd->add_option("--data", options->data, "dataset folder, one sub-folder per class (default ../shared/datasets/scene15)");
@@ -120,8 +156,8 @@ void add_describe_command(CLI::App& app) {
   cmd->add_option("--format", options->format, "table or json")->check(CLI::IsMember({"table", "json"}))->capture_default_str();
   add_image_size_option(*cmd, options->image_size);
   add_common_options(*cmd, options->common);
-  cmd->callback([options] {
-    const int code = run_describe(*options);
+  cmd->callback([options, &world] {
+    const int code = run_describe(*options, world);
     if (code != 0) throw CLI::RuntimeError(code);
   });
 }

@@ -3,6 +3,7 @@
 // labels and image paths (docs/formats.md).
 #include <chrono>
 #include <cstdio>
+#include <optional>
 
 #include "centrist_version.hpp"
 #include "codebook/bow_encoder.hpp"
@@ -12,6 +13,7 @@
 #include "core/errors.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/commands.hpp"
+#include "tools/rank_bytes.hpp"
 #include "tools/terminal_progress.hpp"
 
 namespace centrist::tools {
@@ -31,40 +33,20 @@ struct EncodeOptions {
   CommonOptions common;
 };
 
-int run_encode(EncodeOptions o) {
-  ThreadLimit threads(o.common.threads);
-  TerminalProgress progress(o.common.quiet);
-  o.bow.normalization = codebook::bow_normalization_from_string(o.normalization);
-  o.bow.weighting = codebook::level_weighting_from_string(o.weighting);
-  codebook::AssignOptions assign;
-  assign.method = codebook::assign_method_from_string(o.assign);
-  const codebook::FeatureFormat format =
-      !o.format.empty() ? codebook::feature_format_from_string(o.format)
-                        : codebook::feature_format_from_extension(o.out).value_or(codebook::FeatureFormat::binary);
+// This rank's shard of the files, described and encoded.
+struct EncodedShard {
+  codebook::RowMatrixXf features;
+  std::vector<std::size_t> file_index;  // into all files
+  std::vector<core::ImageFailure> failures;
+};
 
-  const codebook::Codebook book = codebook::Codebook::load(o.codebook);
-  const codebook::BowEncoder encoder(book, o.bow, assign);
-  const auto root = resolve_data_dir(o.data);
-  const core::Dataset data = core::scan_dataset(root);
-  std::vector<std::filesystem::path> files;
-  std::vector<int> labels;
-  std::vector<std::size_t> taken(data.class_names.size(), 0);
-  for (const auto& image : data.images) {
-    auto& n = taken[static_cast<std::size_t>(image.label)];
-    if (o.limit != 0 && n >= o.limit) continue;
-    files.push_back(image.path);
-    labels.push_back(image.label);
-    ++n;
-  }
-
-  const auto start = std::chrono::steady_clock::now();
-  codebook::DescriptorCache cache = o.cache.empty() ? codebook::DescriptorCache() : codebook::DescriptorCache(o.cache, false);
-  const core::ImageParams image{book.resolution(), core::min_image_side(book.dense_params())};
-  const codebook::DescribedSet described = cache.describe(files, image, book.dense_params(), progress);
+// Rank 0: the features file and the summary.
+int write_encoded(const EncodeOptions& o, const codebook::Codebook& book, const codebook::AssignOptions& assign,
+                  const std::filesystem::path& root, const core::Dataset& data,
+                  const std::vector<std::filesystem::path>& files, const std::vector<int>& labels,
+                  const EncodedShard& described, codebook::FeatureFormat format, double seconds) {
   codebook::FeatureTable table;
-  table.features = encoder.encode_all(described.descriptors, progress);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
+  table.features = described.features;
   table.class_names = data.class_names;
   for (const std::size_t i : described.file_index) {
     table.paths.push_back(files[i].string());
@@ -98,9 +80,100 @@ int run_encode(EncodeOptions o) {
   return described.failures.empty() ? 0 : 3;
 }
 
+
+EncodedShard encode_shard(const std::vector<std::filesystem::path>& files, const core::Shard& shard,
+                          const codebook::Codebook& book, const codebook::BowEncoder& encoder, const std::string& cache_dir,
+                          Progress& progress) {
+  codebook::DescriptorCache cache = cache_dir.empty() ? codebook::DescriptorCache() : codebook::DescriptorCache(cache_dir, false);
+  const core::ImageParams image{book.resolution(), core::min_image_side(book.dense_params())};
+  codebook::DescribedSet described = cache.describe(shard_items(files, shard), image, book.dense_params(), progress);
+  EncodedShard out;
+  out.features = encoder.encode_all(described.descriptors, progress);
+  for (const std::size_t i : described.file_index) out.file_index.push_back(i + shard.begin);
+  out.failures = std::move(described.failures);
+  for (auto& f : out.failures) f.index += shard.begin;
+  return out;
+}
+
+// Every rank's shard on rank 0, in rank order: the rows one process makes.
+EncodedShard gather_shards(core::Collective& world, EncodedShard mine) {
+  if (!world.distributed()) return mine;
+  ByteWriter w;
+  w.put<std::uint64_t>(static_cast<std::uint64_t>(mine.features.cols()));
+  w.put_vector(mine.file_index);
+  w.raw(mine.features.data(), static_cast<std::size_t>(mine.features.size()) * sizeof(float));
+  put_failures(w, mine.failures, 0);
+  mine = EncodedShard();
+  const auto parts = world.gather(w.bytes(), 0);
+  EncodedShard all;
+  std::vector<codebook::RowMatrixXf> blocks;
+  std::size_t rows = 0, cols = 0;
+  for (const auto& part : parts) {
+    ByteReader r(part);
+    cols = r.get<std::uint64_t>();
+    const auto index = r.get_vector<std::size_t>();
+    all.file_index.insert(all.file_index.end(), index.begin(), index.end());
+    blocks.emplace_back(static_cast<Eigen::Index>(index.size()), static_cast<Eigen::Index>(cols));
+    r.raw(blocks.back().data(), index.size() * cols * sizeof(float));
+    rows += index.size();
+    get_failures(r, all.failures);
+  }
+  all.features.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+  Eigen::Index at = 0;
+  for (const auto& b : blocks) {
+    if (b.rows() > 0) all.features.middleRows(at, b.rows()) = b;
+    at += b.rows();
+  }
+  return all;
+}
+
+int run_encode(EncodeOptions o, core::Collective& world) {
+  ThreadLimit threads(o.common.threads);
+  TerminalProgress progress(o.common.quiet || world.rank() != 0);
+  o.bow.normalization = codebook::bow_normalization_from_string(o.normalization);
+  o.bow.weighting = codebook::level_weighting_from_string(o.weighting);
+  codebook::AssignOptions assign;
+  assign.method = codebook::assign_method_from_string(o.assign);
+  const codebook::FeatureFormat format =
+      !o.format.empty() ? codebook::feature_format_from_string(o.format)
+                        : codebook::feature_format_from_extension(o.out).value_or(codebook::FeatureFormat::binary);
+
+  std::optional<codebook::Codebook> book;
+  std::optional<core::Dataset> scanned;
+  std::filesystem::path root;
+  core::run_stage(world, [&] {
+    book = codebook::Codebook::load(o.codebook);
+    root = resolve_data_dir(o.data);
+    scanned = core::scan_dataset(root);
+  });
+  const codebook::BowEncoder encoder(*book, o.bow, assign);
+  const core::Dataset& data = *scanned;
+  std::vector<std::filesystem::path> files;
+  std::vector<int> labels;
+  std::vector<std::size_t> taken(data.class_names.size(), 0);
+  for (const auto& image : data.images) {
+    auto& n = taken[static_cast<std::size_t>(image.label)];
+    if (o.limit != 0 && n >= o.limit) continue;
+    files.push_back(image.path);
+    labels.push_back(image.label);
+    ++n;
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  EncodedShard mine;
+  core::run_stage(world, [&] { mine = encode_shard(files, core::shard_of(files.size(), world), *book, encoder, o.cache, progress); });
+  const EncodedShard described = gather_shards(world, std::move(mine));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  int code = 0;
+  core::run_stage(world, [&] {
+    if (world.rank() == 0) code = write_encoded(o, *book, assign, root, data, files, labels, described, format, seconds);
+  });
+  return code;
+}
+
 }  // namespace
 
-void add_encode_command(CLI::App& app) {
+void add_encode_command(CLI::App& app, core::Collective& world) {
   auto o = std::make_shared<EncodeOptions>();
   CLI::App* cmd = app.add_subcommand(
       "encode", "encode every image of a dataset as a spatial pyramid of codeword histograms (bag of visual words)");
@@ -124,8 +197,8 @@ void add_encode_command(CLI::App& app) {
   cmd->add_option("--cache", o->cache, "folder of the descriptor cache (reused across runs; default: none)");
   cmd->add_option("--limit", o->limit, "at most this many images per class (0: all)")->capture_default_str();
   add_common_options(*cmd, o->common);
-  cmd->callback([o] {
-    const int code = run_encode(*o);
+  cmd->callback([o, &world] {
+    const int code = run_encode(*o, world);
     if (code != 0) throw CLI::RuntimeError(code);
   });
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <numeric>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
@@ -12,6 +13,7 @@
 #include "core/errors.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/commands.hpp"
+#include "tools/rank_bytes.hpp"
 #include "tools/terminal_progress.hpp"
 
 namespace centrist::tools {
@@ -56,16 +58,50 @@ std::string csv_quote(const std::string& s) {
   return out + "\"";
 }
 
-int run_predict(const PredictOptions& o) {
+// Every rank's block of predictions and errors on rank 0.
+void gather_predictions(core::Collective& world, std::vector<Prediction>& predictions, std::vector<std::string>& errors) {
+  if (!world.distributed()) return;
+  const core::Shard mine = core::shard_of(predictions.size(), world);
+  ByteWriter w;
+  for (std::size_t i = mine.begin; i < mine.end; ++i) {
+    const Prediction& p = predictions[i];
+    w.put<std::int32_t>(p.label);
+    w.put_string(p.class_name);
+    w.put<float>(p.score);
+    w.put_vector(p.scores);
+    w.put_string(errors[i]);
+  }
+  const auto parts = world.gather(w.bytes(), 0);
+  for (std::size_t r = 0; r < parts.size(); ++r) {
+    const core::Shard theirs = core::shard_of(predictions.size(), static_cast<int>(r), world.size());
+    ByteReader in(parts[r]);
+    for (std::size_t i = theirs.begin; i < theirs.end; ++i) {
+      Prediction& p = predictions[i];
+      p.label = in.get<std::int32_t>();
+      p.class_name = in.get_string();
+      p.score = in.get<float>();
+      p.scores = in.get_vector<float>();
+      errors[i] = in.get_string();
+    }
+  }
+}
+
+int run_predict(const PredictOptions& o, core::Collective& world) {
   ThreadLimit threads(o.common.threads);
-  TerminalProgress progress(o.common.quiet);
-  const Model model = Model::load(o.model);
-  const std::vector<fs::path> files = collect_inputs(o.inputs);
+  TerminalProgress progress(o.common.quiet || world.rank() != 0);
+  std::optional<Model> loaded;
+  std::vector<fs::path> files;
+  core::run_stage(world, [&] {
+    loaded.emplace(Model::load(o.model));
+    files = collect_inputs(o.inputs);
+  });
+  const Model& model = *loaded;
   std::vector<Prediction> predictions(files.size());
   std::vector<std::string> errors(files.size());
-  {
-    ProgressTask task(progress, "predicting", files.size());
-    tbb::parallel_for(std::size_t{0}, files.size(), [&](std::size_t i) {
+  core::run_stage(world, [&] {
+    const core::Shard mine = core::shard_of(files.size(), world);
+    ProgressTask task(progress, "predicting", mine.size());
+    tbb::parallel_for(mine.begin, mine.end, [&](std::size_t i) {
       try {
         predictions[i] = model.predict_file(files[i]);
       } catch (const InputError& e) {
@@ -73,7 +109,9 @@ int run_predict(const PredictOptions& o) {
       }
       task.advance();
     });
-  }
+  });
+  gather_predictions(world, predictions, errors);
+  if (world.rank() != 0) return 0;  // rank 0 prints and sets the job's status
   const int k = std::min(o.top, model.num_classes());
   auto top_k = [&](const Prediction& p) {
     std::vector<int> order(p.scores.size());
@@ -125,7 +163,7 @@ int run_predict(const PredictOptions& o) {
 
 }  // namespace
 
-void add_predict_command(CLI::App& app) {
+void add_predict_command(CLI::App& app, core::Collective& world) {
   auto o = std::make_shared<PredictOptions>();
   CLI::App* cmd = app.add_subcommand("predict", "classify images (files or folders) with a trained model");
   cmd->add_option("--model,-m", o->model, "model file written by `centrist train`")->required();
@@ -134,8 +172,8 @@ void add_predict_command(CLI::App& app) {
   cmd->add_option("--format", o->format, "table, json (one object per line) or csv")->check(format_validator())->capture_default_str();
   add_common_options(*cmd, o->common);
   cmd->footer("Exit status: 0 all images predicted, 3 some images could not be read (the others are predicted), 1 error.");
-  cmd->callback([o] {
-    const int code = run_predict(*o);
+  cmd->callback([o, &world] {
+    const int code = run_predict(*o, world);
     if (code != 0) throw CLI::RuntimeError(code);
   });
 }

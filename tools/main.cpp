@@ -8,9 +8,11 @@
 #include <CLI/CLI.hpp>
 
 #include "centrist_version.hpp"
+#include "core/collective.hpp"
 #include "core/errors.hpp"
 #include "core/isa.hpp"
 #include "tools/commands.hpp"
+#include "tools/mpi/session.hpp"
 #include "tools/terminal_progress.hpp"
 
 namespace {
@@ -18,11 +20,13 @@ namespace {
 // Usage errors exit with status 2, as Unix tools do (CLI11 has a code per
 // error kind); --help and --version exit 0. Unexpected arguments are
 // named as unknown options of the command that got them.
-int usage_error(const CLI::App& app, const CLI::ParseError& e) {
-  if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+// Under MPI only rank 0 speaks (speak = false: the status alone).
+int usage_error(const CLI::App& app, const CLI::ParseError& e, bool speak = true) {
+  if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return speak ? app.exit(e) : 0;
   // A command that ran and reported its own problems (exit 3: some inputs
   // were skipped) ends with CLI11's RuntimeError carrying the status.
   if (dynamic_cast<const CLI::RuntimeError*>(&e) != nullptr) return e.get_exit_code();
+  if (!speak) return 2;
   std::string command = "centrist";
   for (const CLI::App* sub : app.get_subcommands()) command += " " + sub->get_name();
   if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
@@ -38,9 +42,40 @@ int usage_error(const CLI::App& app, const CLI::ParseError& e) {
   return 2;
 }
 
+// Commands whose work is split over the ranks of an MPI job; the others
+// run on rank 0 alone (the other ranks would write the same files).
+bool distributed_command(const std::string& name) {
+  return name == "describe" || name == "codebook" || name == "encode" || name == "predict";
+}
+
+// The end of a command that failed on some rank: rank 0 names it.
+int rank_failure(const centrist::core::Collective& world, const centrist::core::RankFailure& e) {
+  if (world.rank() != 0) return e.cancelled() ? 130 : 1;
+  if (e.cancelled()) {
+    std::fprintf(stderr, "\ncentrist: interrupted (%s); no partial output was written\n", e.what());
+    return 130;
+  }
+  std::fprintf(stderr, "centrist: error: %s\n", e.what());
+  return 1;
+}
+
+int run(int argc, char** argv, centrist::tools::mpi::Session& session);
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  try {
+    centrist::tools::mpi::Session session(argc, argv);
+    return run(argc, argv, session);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "centrist: error: %s\n", e.what());
+    return 1;
+  }
+}
+
+namespace {
+
+int run(int argc, char** argv, centrist::tools::mpi::Session& session) {
   using namespace centrist::tools;
   // Keep freed large blocks in the heap for reuse. By default glibc returns
   // every block above a few MB to the kernel (mmap / munmap), so each
@@ -55,12 +90,13 @@ int main(int argc, char** argv) {
   });
   app.require_subcommand(1);
   app.fallthrough(false);
-  add_describe_command(app);
-  add_codebook_command(app);
-  add_encode_command(app);
+  centrist::core::Collective& world = session.world();
+  add_describe_command(app, world);
+  add_codebook_command(app, world);
+  add_encode_command(app, world);
   add_visualize_command(app);
   add_train_command(app);
-  add_predict_command(app);
+  add_predict_command(app, world);
   add_model_command(app);
   add_experiment_command(app);
   add_bench_command(app);
@@ -80,17 +116,32 @@ int main(int argc, char** argv) {
   // A CENTRIST_ISA the machine cannot honour runs at another level: say so.
   if (const std::string& warning = centrist::core::isa_selection().warning; !warning.empty())
     std::fprintf(stderr, "centrist: warning: %s\n", warning.c_str());
+  if (world.distributed() && argv[1][0] != '-' && !distributed_command(argv[1])) {
+    if (world.rank() != 0) return 0;
+    std::fprintf(stderr, "centrist %s: not split over MPI ranks; rank 0 runs it alone\n", argv[1]);
+  }
   install_interrupt_handlers();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return usage_error(app, e);
+    return usage_error(app, e, world.rank() == 0);
+  } catch (const centrist::core::RankFailure& e) {
+    return rank_failure(world, e);
   } catch (const centrist::Cancelled&) {
-    std::fprintf(stderr, "\ncentrist: interrupted; no partial output was written\n");
+    if (world.rank() == 0) std::fprintf(stderr, "\ncentrist: interrupted; no partial output was written\n");
     return 130;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "centrist: error: %s\n", e.what());
+    if (!world.distributed()) {
+      std::fprintf(stderr, "centrist: error: %s\n", e.what());
+      return 1;
+    }
+    // A failure outside the agreed stages: the other ranks may wait for
+    // this one in a collective, so the whole job ends here.
+    std::fprintf(stderr, "centrist: error: rank %d: %s\n", world.rank(), e.what());
+    session.abort(1);
     return 1;
   }
   return 0;
 }
+
+}  // namespace

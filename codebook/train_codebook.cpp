@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <exception>
 #include <optional>
 #include <stdexcept>
@@ -10,6 +9,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "core/byte_packing.hpp"
 #include "core/errors.hpp"
 #include "core/image.hpp"
 #include "core/random.hpp"
@@ -78,64 +78,34 @@ PatchSet sample_shard(const std::vector<std::filesystem::path>& files, const cor
   return concatenate_patch_sets(per_image);
 }
 
-void put_bytes(std::vector<std::byte>& out, const void* data, std::size_t n) {
-  const auto* p = static_cast<const std::byte*>(data);
-  out.insert(out.end(), p, p + n);
-}
-
-// A rank's sample and failures as bytes: rows, nnz per row, bins, values, then the failures.
+// A rank's sample and failures as bytes: rows, then nnz, bins and values
+// of each row, then the failures.
 std::vector<std::byte> pack_sample(const PatchSet& patches, const std::vector<core::ImageFailure>& failed) {
-  std::vector<std::byte> out;
-  const std::uint64_t rows = patches.size(), failures = failed.size();
-  put_bytes(out, &rows, sizeof rows);
+  core::ByteWriter w;
+  w.put<std::uint64_t>(patches.size());
   for (std::size_t i = 0; i < patches.size(); ++i) {
     const auto z = static_cast<std::uint16_t>(patches.nnz(i));
-    put_bytes(out, &z, sizeof z);
-    put_bytes(out, patches.bins(i), z);
-    put_bytes(out, patches.values(i), z * sizeof(std::uint16_t));
+    w.put(z);
+    w.raw(patches.bins(i), z);
+    w.raw(patches.values(i), z * sizeof(std::uint16_t));
   }
-  put_bytes(out, &failures, sizeof failures);
-  for (const auto& f : failed) {
-    for (const std::string* text : {&f.message, &f.problem}) {
-      const std::uint64_t header[2] = {f.index, text->size()};
-      put_bytes(out, header, sizeof header);
-      put_bytes(out, text->data(), text->size());
-    }
-  }
-  return out;
+  core::put_failures(w, failed, 0);
+  return w.bytes();
 }
 
 // Appends a pack_sample message to `patches` and `failed`.
 void unpack_sample(const std::vector<std::byte>& in, PatchSet& patches, std::vector<core::ImageFailure>& failed) {
-  std::size_t at = 0;
-  const auto take = [&](void* out, std::size_t n) {
-    if (n > in.size() - at) throw std::logic_error("train_codebook: a rank's sample message is truncated");
-    if (n != 0) std::memcpy(out, in.data() + at, n);
-    at += n;
-  };
-  std::uint64_t rows = 0, failures = 0;
-  take(&rows, sizeof rows);
+  core::ByteReader r(in);
+  const auto rows = r.get<std::uint64_t>();
   std::uint8_t bins[kPatchDims];
   std::uint16_t values[kPatchDims];
   for (std::uint64_t i = 0; i < rows; ++i) {
-    std::uint16_t z = 0;
-    take(&z, sizeof z);
-    take(bins, z);
-    take(values, z * sizeof(std::uint16_t));
+    const auto z = r.get<std::uint16_t>();
+    r.raw(bins, z);
+    r.raw(values, z * sizeof(std::uint16_t));
     patches.push_back(bins, values, z);
   }
-  take(&failures, sizeof failures);
-  for (std::uint64_t k = 0; k < failures; ++k) {
-    core::ImageFailure f;
-    for (std::string* text : {&f.message, &f.problem}) {
-      std::uint64_t header[2];
-      take(header, sizeof header);
-      f.index = header[0];
-      text->resize(header[1]);
-      take(text->data(), text->size());
-    }
-    failed.push_back(std::move(f));
-  }
+  core::get_failures(r, failed);
 }
 
 // Every rank samples its block of the files; all samples on every rank, in file order.

@@ -20,7 +20,6 @@ add_executable(centrist
   draw_confusion.cpp
   draw_sheet.cpp
   pipeline_options.cpp
-  rank_bytes.cpp
   terminal_progress.cpp
 )
 target_link_libraries(centrist PRIVATE centrist::pipeline centrist::mpi nlohmann_json::nlohmann_json)

@@ -223,9 +223,12 @@ std::string report_markdown(const ExperimentResult& r, const fs::path& root, dou
 }
 
 // Returns 3 when unusable images were skipped (named on stderr), else 0.
-int run_experiment_command(ExperimentOptions o) {
+int write_experiment(const ExperimentOptions& o, const ExperimentResult& result, const fs::path& root,
+                     const core::Dataset& data, double total);
+
+int run_experiment_command(ExperimentOptions o, core::Collective& world) {
   ThreadLimit threads(o.common.threads);
-  TerminalProgress progress(o.common.quiet);
+  TerminalProgress progress(o.common.quiet || world.rank() != 0);
   const auto start = std::chrono::steady_clock::now();
   std::vector<ExperimentConfig> configs = standard_configs(o.configs);
   apply_overrides(o, configs);
@@ -235,20 +238,31 @@ int run_experiment_command(ExperimentOptions o) {
   params.seed = o.seed;
   params.validate();
 
-  const fs::path root = resolve_data_dir(o.data);
-  const core::Dataset data = core::scan_dataset(root);
-  if (data.class_names.size() < 2) {
-    throw InputError(root, "only one class folder ('" + data.class_names[0] + "'): a classifier needs at least two");
-  }
-  // Fail before the long work when the output folder cannot be made.
-  std::error_code ec;
-  fs::create_directories(o.out, ec);
-  if (ec) throw InputError(o.out, "cannot create output folder (" + ec.message() + ")");
+  fs::path root;
+  core::Dataset data;
+  core::run_stage(world, [&] {
+    root = resolve_data_dir(o.data);
+    data = core::scan_dataset(root);
+    if (data.class_names.size() < 2) {
+      throw InputError(root, "only one class folder ('" + data.class_names[0] + "'): a classifier needs at least two");
+    }
+    // Fail before the long work when the output folder cannot be made.
+    std::error_code ec;
+    if (world.rank() == 0) fs::create_directories(o.out, ec);
+    if (ec) throw InputError(o.out, "cannot create output folder (" + ec.message() + ")");
+  });
 
-  const ExperimentResult result = run_experiment(data, configs, params, progress);
+  const ExperimentResult result = run_experiment(data, configs, params, progress, world);
+  if (world.rank() != 0) return 0;  // rank 0 reports for the job
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return write_experiment(o, result, root, data, total);
+}
+
+// The summary table and the report files (rank 0).
+int write_experiment(const ExperimentOptions& o, const ExperimentResult& result, const fs::path& root,
+                     const core::Dataset& data, double total) {
   // Skipped images are warnings: printed even with --quiet, and exit code 3.
   for (const auto& f : result.failures) std::fprintf(stderr, "centrist: skipped %s\n", f.c_str());
-  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::printf("\n%-16s %-58s %8s %6s %8s %7s\n", "configuration", "description", "mean %", "std", "overall", "paper");
   for (const auto& c : result.configs) {
@@ -285,7 +299,7 @@ int run_experiment_command(ExperimentOptions o) {
 
 }  // namespace
 
-void add_experiment_command(CLI::App& app) {
+void add_experiment_command(CLI::App& app, core::Collective& world) {
   auto o = std::make_shared<ExperimentOptions>();
   CLI::App* cmd = app.add_subcommand("experiment", "run the paper's evaluation protocol (random splits) and report accuracies");
   cmd->add_option("--data", o->data, "dataset folder (default ../shared/datasets/scene15)");
@@ -318,8 +332,8 @@ void add_experiment_command(CLI::App& app) {
   add_image_size_option(*cmd, o->image_size);
   add_mirror_flags(*cmd, o->mirror);
   add_common_options(*cmd, o->common);
-  cmd->callback([o] {
-    const int code = run_experiment_command(*o);
+  cmd->callback([o, &world] {
+    const int code = run_experiment_command(*o, world);
     if (code != 0) throw CLI::RuntimeError(code);
   });
 }

@@ -17,7 +17,7 @@ void add_visualize_command(CLI::App& app);
 void add_train_command(CLI::App& app);
 void add_predict_command(CLI::App& app, core::Collective& world);
 void add_model_command(CLI::App& app);
-void add_experiment_command(CLI::App& app);
+void add_experiment_command(CLI::App& app, core::Collective& world);
 void add_bench_command(CLI::App& app);
 
 }  // namespace centrist::tools

@@ -45,7 +45,7 @@ int usage_error(const CLI::App& app, const CLI::ParseError& e, bool speak = true
 // Commands whose work is split over the ranks of an MPI job; the others
 // run on rank 0 alone (the other ranks would write the same files).
 bool distributed_command(const std::string& name) {
-  return name == "describe" || name == "codebook" || name == "encode" || name == "predict";
+  return name == "describe" || name == "codebook" || name == "encode" || name == "predict" || name == "experiment";
 }
 
 // The end of a command that failed on some rank: rank 0 names it.
@@ -98,7 +98,7 @@ int run(int argc, char** argv, centrist::tools::mpi::Session& session) {
   add_train_command(app);
   add_predict_command(app, world);
   add_model_command(app);
-  add_experiment_command(app);
+  add_experiment_command(app, world);
   add_bench_command(app);
 
   // No command, or one that does not exist: the list of commands.

@@ -6,6 +6,7 @@ add_library(centrist_pipeline
   bow_features.cpp
   experiment.cpp
   experiment_configs.cpp
+  experiment_exchange.cpp
   feature_rows.cpp
   loaded_images.cpp
   model.cpp

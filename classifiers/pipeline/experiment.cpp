@@ -10,19 +10,15 @@
 #include <stdexcept>
 
 #include "classifiers/pipeline/bow_features.hpp"
+#include "classifiers/pipeline/experiment_exchange.hpp"
 #include "classifiers/pipeline/feature_rows.hpp"
 #include "classifiers/pipeline/pact_features.hpp"
 #include "core/clock.hpp"
 #include "core/random.hpp"
 
 namespace centrist::pipeline {
-namespace {
 
-using Clock = std::chrono::steady_clock;
-
-// Settings that determine an encoder's features: configurations with the
-// same key share them within a split.
-std::string encoder_key(const TrainParams& p) {
+std::string detail::encoder_key(const TrainParams& p) {
   std::ostringstream key;
   key << to_string(p.encoder);
   if (p.encoder == EncoderKind::bow) {
@@ -39,6 +35,11 @@ std::string encoder_key(const TrainParams& p) {
   key << "/mirror" << p.mirror_training;
   return key.str();
 }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using detail::encoder_key;
 
 // Features of every usable image of one split, for one encoder.
 struct SplitFeatures {
@@ -263,7 +264,7 @@ namespace {
 // each configuration's splits).
 void run_split(const LoadedImages& images, const std::vector<ExperimentConfig>& configs,
                const std::map<int, PactBlockCache>& pact_caches, const ExperimentParams& params, int s,
-               ExperimentResult& result, Progress& progress) {
+               const detail::UnitOwners& owners, ExperimentResult& result, Progress& progress) {
   const auto& data = images.data;
   const std::uint64_t seed = result.split_seeds[static_cast<std::size_t>(s)];
   const core::Split split = core::random_split(data, params.train_per_class, seed);
@@ -272,6 +273,7 @@ void run_split(const LoadedImages& images, const std::vector<ExperimentConfig>& 
   std::map<std::string, std::shared_ptr<const SplitFeatures>> features;  // by encoder_key
   for (std::size_t ci = 0; ci < configs.size(); ++ci) {
     const ExperimentConfig& config = configs[ci];
+    if (!owners.mine(s, ci)) continue;  // another rank's
     progress.note("split " + std::to_string(s + 1) + "/" + std::to_string(params.splits) + ": " + config.name);
     SplitResult& sr = result.configs[ci].splits[static_cast<std::size_t>(s)];
     sr.seed = seed;
@@ -308,11 +310,11 @@ ExperimentResult start_experiment(const core::Dataset& data, const std::vector<E
 
 // Runs the splits `splits` on images loaded at one working resolution.
 void run_splits(const LoadedImages& images, const std::vector<ExperimentConfig>& configs, const std::vector<int>& splits,
-                ExperimentResult& result, Progress& progress) {
+                const detail::UnitOwners& owners, ExperimentResult& result, Progress& progress) {
   const auto t_blocks = Clock::now();
   const std::map<int, PactBlockCache> pact_caches = pact_block_caches(images, configs, progress);
   if (!pact_caches.empty()) result.stage_seconds["pact blocks"] += core::seconds_since(t_blocks);
-  for (int s : splits) run_split(images, configs, pact_caches, result.params, s, result, progress);
+  for (int s : splits) run_split(images, configs, pact_caches, result.params, s, owners, result, progress);
 }
 
 }  // namespace
@@ -322,7 +324,7 @@ ExperimentResult run_experiment(const LoadedImages& images, const std::vector<Ex
   ExperimentResult result = start_experiment(images.data, configs, params);
   std::vector<int> all(static_cast<std::size_t>(params.splits));
   std::iota(all.begin(), all.end(), 0);
-  run_splits(images, configs, all, result, progress);
+  run_splits(images, configs, all, detail::UnitOwners(configs, core::single_process()), result, progress);
   result.failures = images.failures;
   return result;
 }
@@ -343,7 +345,7 @@ LoadOptions experiment_load_options(const std::vector<ExperimentConfig>& configs
 }
 
 ExperimentResult run_experiment(const core::Dataset& data, const std::vector<ExperimentConfig>& configs,
-                                const ExperimentParams& params, Progress& progress) {
+                                const ExperimentParams& params, Progress& progress, core::Collective& world) {
   if (configs.empty()) throw std::invalid_argument("run_experiment: no configuration");
   const core::ResolutionChoice& choice = configs.front().params.resolution;
   for (const auto& c : configs) {
@@ -364,14 +366,18 @@ ExperimentResult run_experiment(const core::Dataset& data, const std::vector<Exp
     splits_at[side].push_back(s);
   }
   std::set<std::string> failures;
-  for (int side : order) {
-    const LoadedImages images =
-        load_images(data, experiment_load_options(configs, core::WorkingResolution{side}), core::DenseParams{}, progress);
-    for (const auto& f : images.failures) {
-      if (failures.insert(f).second) result.failures.push_back(f);
+  const detail::UnitOwners owners(configs, world);
+  core::run_stage(world, [&] {
+    for (int side : order) {
+      const LoadedImages images =
+          load_images(data, experiment_load_options(configs, core::WorkingResolution{side}), core::DenseParams{}, progress);
+      for (const auto& f : images.failures) {
+        if (failures.insert(f).second) result.failures.push_back(f);
+      }
+      run_splits(images, configs, splits_at[side], owners, result, progress);
     }
-    run_splits(images, configs, splits_at[side], result, progress);
-  }
+  });
+  detail::exchange_results(world, owners, result);
   return result;
 }
 

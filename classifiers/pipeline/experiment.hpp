@@ -24,6 +24,7 @@
 #include "classifiers/metrics.hpp"
 #include "classifiers/pipeline/experiment_configs.hpp"
 #include "classifiers/pipeline/loaded_images.hpp"
+#include "core/collective.hpp"
 
 namespace centrist::pipeline {
 
@@ -76,11 +77,17 @@ ExperimentResult run_experiment(const LoadedImages& images, const std::vector<Ex
 /// (TrainParams::resolution, which every configuration must share), and the
 /// images are loaded and described once per distinct resolution (once on
 /// 15-scene, whose splits all choose 256 px).
+/// Over several ranks (`world`), every rank loads the images and runs its
+/// share of the (split, encoder) units (experiment_exchange.hpp); the
+/// results are exchanged, and every rank returns the one-process result
+/// (timings aside).
 /// @throws std::invalid_argument as above, or for configurations that
 ///         choose the resolution differently; InputError for a class without
-///         a usable image.
+///         a usable image; over several ranks, core::RankFailure naming the
+///         first rank that failed.
 ExperimentResult run_experiment(const core::Dataset& data, const std::vector<ExperimentConfig>& configs,
-                                const ExperimentParams& params, Progress& progress = no_progress());
+                                const ExperimentParams& params, Progress& progress = no_progress(),
+                                core::Collective& world = core::single_process());
 
 /// What every configuration needs, together (load_options_for of each), at `resolution`.
 LoadOptions experiment_load_options(const std::vector<ExperimentConfig>& configs,

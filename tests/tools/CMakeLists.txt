@@ -19,3 +19,11 @@ centrist_add_test_suite(centrist_reliability_tests
   fault_tolerance_cli_test.cpp
   LIBS centrist::codebook centrist::pipeline)
 add_dependencies(centrist_reliability_tests centrist)
+
+# The commands under mpirun with 2 and 3 ranks against one process
+# (CENTRIST_MPI only: tools/mpi).
+if(CENTRIST_MPI)
+  centrist_add_test_suite(centrist_mpi_tests mpi_cli_test.cpp)
+  add_dependencies(centrist_mpi_tests centrist)
+  target_compile_definitions(centrist_mpi_tests PRIVATE CENTRIST_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()

@@ -21,6 +21,7 @@ packages=(
   clang libclang-rt-14-dev   # libFuzzer targets
   python3-dev pybind11-dev python3-numpy  # the centrist Python module
   python3-pytest python3-sklearn           # its tests and centrist.sklearn
+  libopenmpi-dev openmpi-bin               # the commands over MPI ranks (mpirun, srun)
 )
 
 if [ "$(id -u)" = 0 ]; then

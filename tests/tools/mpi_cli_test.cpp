@@ -165,12 +165,15 @@ TEST_F(MpiCli, KilledRankLeavesNoOutput) {
   fs::remove_all(out_dir);
   fs::create_directories(out_dir);
   const fs::path out = out_dir / "words.cnt";
-  // Rank 1 replaces its shell by centrist (same pid) and is killed 1 s
-  // later, long before k-means with no tolerance and a high cap ends.
+  // Larger images: ~100k patches, whose k-means with no tolerance and a
+  // high cap takes far longer than the second after which rank 1 (its
+  // shell replaced by centrist, same pid) is killed.
+  const fs::path big = file("big");
+  if (!fs::exists(big)) testing::write_synthetic_dataset(big, 4, 8, 400, 480, 43);
   const std::string rank_command =
       "if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then (sleep 1; kill -9 $$) & fi; exec " +
       testing::centrist_command("", {"codebook -q --words 200 --sample 1 --tolerance 0 --max-iterations 100000 --threads 1",
-                                     "--min-variance 0 --data", quote(data()), "--out", quote(out)});
+                                     "--min-variance 0 --data", quote(big), "--out", quote(out)});
   std::string log;
   const int code = run_command(mpirun(2) + "sh -c '" + rank_command + "'", &log);
   EXPECT_NE(code, 0) << log;

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# 2 MPI ranks x 1 thread against 1 process x 1 thread, side by side in one
+# run: `centrist encode` (describe + encode + gather on rank 0, from its
+# "encoded ... in X s" line) and the k-means iterations of `centrist
+# codebook` (its "iteration N: ..., X s" lines, as rank 0 sees them: the
+# assignment step of its block, the label exchange and the update).
+#
+#   bash benchmarks/mpi/mpi_scaling.sh [build/tools/centrist] [DATA] [REPEATS]
+#
+# DATA defaults to ../shared/datasets/scene15. Encode takes 40 images per
+# class (--limit 40, 600 images); the codebook the training images of one
+# 100-per-class split (1500 images, the experiment's codebook stage). Runs
+# alternate 1 rank and 2 ranks REPEATS times (default 2); the fastest of
+# each is kept. Prints a Markdown table with the CPU, ISA level and load.
+set -euo pipefail
+centrist=${1:-build/tools/centrist}
+data=${2:-../shared/datasets/scene15}
+repeats=${3:-2}
+[ -x "$centrist" ] || { echo "no centrist program at $centrist (build it first)"; exit 1; }
+[ -d "$data" ] || { echo "no dataset at $data: skipped"; exit 0; }
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+run() {  # ranks, then the command's arguments; output (stdout + stderr) to stdout
+  local ranks=$1
+  shift
+  if [ "$ranks" = 1 ]; then "$centrist" "$@" 2>&1; else mpirun --oversubscribe -np "$ranks" "$centrist" "$@" 2>&1; fi
+}
+
+"$centrist" codebook --data "$data" --train-per-class 100 --out "$tmp/words.cnt" -q
+min() { sort -g | head -1; }
+declare -A encode first mean
+for r in $(seq "$repeats"); do
+  for ranks in 1 2; do
+    e=$(run "$ranks" encode --codebook "$tmp/words.cnt" --data "$data" --limit 40 --threads 1 -q --out "$tmp/f$ranks.cfeat" |
+        sed -n 's/.* in \([0-9.]*\) s (.*/\1/p')
+    encode[$ranks]+="$e "
+    run "$ranks" codebook --data "$data" --train-per-class 100 --threads 1 --out "$tmp/w$ranks.cnt" > "$tmp/log$ranks"
+    it=$(sed -n 's/.*iteration *\([0-9]*\): .*, \([0-9.]*\) s$/\1 \2/p' "$tmp/log$ranks")
+    first[$ranks]+="$(echo "$it" | awk '$1 == 1 {print $2}') "
+    mean[$ranks]+="$(echo "$it" | awk '{s += $2; n++} END {printf "%.4f", s / n}') "
+  done
+  cmp -s "$tmp/f1.cfeat" "$tmp/f2.cfeat" || { echo "encode: 2 ranks wrote other bytes than 1"; exit 1; }
+  cmp -s "$tmp/w1.cnt" "$tmp/w2.cnt" || { echo "codebook: 2 ranks wrote other bytes than 1"; exit 1; }
+done
+
+cpu=$(sed -n 's/^model name[^:]*: //p' /proc/cpuinfo | head -1)
+isa=$("$centrist" --version | sed -n 's/^instruction set: //p')
+echo "CPU: $cpu ($(nproc) cores), $isa; load before: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo
+echo "| stage | 1 rank x 1 thread (s) | 2 ranks x 1 thread (s) | speed-up |"
+echo "| --- | --- | --- | --- |"
+row() {
+  local one two
+  one=$(echo $2 | tr ' ' '\n' | min)
+  two=$(echo $3 | tr ' ' '\n' | min)
+  echo "| $1 | $one | $two | $(awk -v a="$one" -v b="$two" 'BEGIN {printf "%.2fx", a / b}') |"
+}
+row "encode, 600 images (describe + encode + gather)" "${encode[1]}" "${encode[2]}"
+row "k-means iteration 1 (every distance), K = 200" "${first[1]}" "${first[2]}"
+row "k-means iteration, mean of all" "${mean[1]}" "${mean[2]}"
+echo
+echo "Outputs byte-identical between 1 and 2 ranks. Load after: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -52,7 +52,7 @@ bool distributed_command(const std::string& name) {
 int rank_failure(const centrist::core::Collective& world, const centrist::core::RankFailure& e) {
   if (world.rank() != 0) return e.cancelled() ? 130 : 1;
   if (e.cancelled()) {
-    std::fprintf(stderr, "\ncentrist: interrupted (%s); no partial output was written\n", e.what());
+    std::fprintf(stderr, "\ncentrist: interrupted; no partial output was written\n");
     return 130;
   }
   std::fprintf(stderr, "centrist: error: %s\n", e.what());

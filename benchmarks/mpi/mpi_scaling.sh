@@ -62,3 +62,11 @@ row "k-means iteration 1 (every distance), K = 200" "${first[1]}" "${first[2]}"
 row "k-means iteration, mean of all" "${mean[1]}" "${mean[2]}"
 echo
 echo "Outputs byte-identical between 1 and 2 ranks. Load after: $(cut -d' ' -f1-3 /proc/loadavg)"
+
+# MPI_Init without a starter (why tools/mpi initialises MPI only under mpirun / srun).
+if command -v mpicxx > /dev/null && command -v hyperfine > /dev/null; then
+  mpicxx -O2 "$(dirname "$0")/singleton_init.cpp" -o "$tmp/singleton"
+  echo
+  hyperfine -N -w 2 -r 10 --export-markdown "$tmp/init.md" "$tmp/singleton" "env INIT=1 $tmp/singleton" > /dev/null
+  sed "s|$tmp/||g" "$tmp/init.md"
+fi

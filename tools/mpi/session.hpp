@@ -6,9 +6,10 @@
 //
 // Built without MPI (CENTRIST_MPI=OFF), Session is always one process.
 //
-// Cost: MPI_Init only when launched by a starter (singleton initialisation
-// starts Open MPI's runtime, which we measured at tens of milliseconds per
-// command: benchmarks/README.md); nothing otherwise.
+// Cost: MPI_Init only when launched by a starter. Without one, Open MPI's
+// singleton initialisation starts its runtime first, about a second per
+// command on the project machine (benchmarks/mpi/singleton_init.cpp,
+// benchmarks/README.md "MPI"); not launched, the program pays nothing.
 #pragma once
 
 #include <memory>

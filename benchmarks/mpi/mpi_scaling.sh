@@ -12,6 +12,11 @@
 # 100-per-class split (1500 images, the experiment's codebook stage). Runs
 # alternate 1 rank and 2 ranks REPEATS times (default 2); the fastest of
 # each is kept. Prints a Markdown table with the CPU, ISA level and load.
+# On a loaded machine the wall times cannot show the split (each process
+# gets a share of the cores whatever the ranks), so the CPU seconds of each
+# process (GNU time, user + system) are measured too: the busiest rank's
+# against the single process is the speed-up that free cores would give,
+# replicated work (start-up, k-means++ seeding, the centre update) included.
 set -euo pipefail
 centrist=${1:-build/tools/centrist}
 data=${2:-../shared/datasets/scene15}
@@ -22,21 +27,25 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-run() {  # ranks, then the command's arguments; output (stdout + stderr) to stdout
+load_before=$(cut -d' ' -f1-3 /proc/loadavg)
+run() {  # ranks, then the command's arguments; output (stdout + stderr) to stdout, "cpu S" lines per process
   local ranks=$1
   shift
-  if [ "$ranks" = 1 ]; then "$centrist" "$@" 2>&1; else mpirun --oversubscribe -np "$ranks" "$centrist" "$@" 2>&1; fi
+  local timed=(/usr/bin/time -f "cpu %U %S" "$centrist")
+  if [ "$ranks" = 1 ]; then "${timed[@]}" "$@" 2>&1; else mpirun --oversubscribe -np "$ranks" "${timed[@]}" "$@" 2>&1; fi
 }
+busiest() { sed -n 's/^cpu \([0-9.]*\) \([0-9.]*\)$/\1 \2/p' | awk '{c = $1 + $2; if (c > m) m = c} END {printf "%.2f", m}'; }
 
 "$centrist" codebook --data "$data" --train-per-class 100 --out "$tmp/words.cnt" -q
 min() { sort -g | head -1; }
-declare -A encode first mean
+declare -A encode first mean encode_cpu codebook_cpu
 for r in $(seq "$repeats"); do
   for ranks in 1 2; do
-    e=$(run "$ranks" encode --codebook "$tmp/words.cnt" --data "$data" --limit 40 --threads 1 -q --out "$tmp/f$ranks.cfeat" |
-        sed -n 's/.* in \([0-9.]*\) s (.*/\1/p')
-    encode[$ranks]+="$e "
+    run "$ranks" encode --codebook "$tmp/words.cnt" --data "$data" --limit 40 --threads 1 -q --out "$tmp/f$ranks.cfeat" > "$tmp/enc$ranks"
+    encode[$ranks]+="$(sed -n 's/.* in \([0-9.]*\) s (.*/\1/p' "$tmp/enc$ranks") "
+    encode_cpu[$ranks]+="$(busiest < "$tmp/enc$ranks") "
     run "$ranks" codebook --data "$data" --train-per-class 100 --threads 1 --out "$tmp/w$ranks.cnt" > "$tmp/log$ranks"
+    codebook_cpu[$ranks]+="$(busiest < "$tmp/log$ranks") "
     it=$(sed -n 's/.*iteration *\([0-9]*\): .*, \([0-9.]*\) s$/\1 \2/p' "$tmp/log$ranks")
     first[$ranks]+="$(echo "$it" | awk '$1 == 1 {print $2}') "
     mean[$ranks]+="$(echo "$it" | awk '{s += $2; n++} END {printf "%.4f", s / n}') "
@@ -47,7 +56,7 @@ done
 
 cpu=$(sed -n 's/^model name[^:]*: //p' /proc/cpuinfo | head -1)
 isa=$("$centrist" --version | sed -n 's/^instruction set: //p')
-echo "CPU: $cpu ($(nproc) cores), $isa; load before: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "CPU: $cpu ($(nproc) cores), $isa; load average before: $load_before"
 echo
 echo "| stage | 1 rank x 1 thread (s) | 2 ranks x 1 thread (s) | speed-up |"
 echo "| --- | --- | --- | --- |"
@@ -60,8 +69,10 @@ row() {
 row "encode, 600 images (describe + encode + gather)" "${encode[1]}" "${encode[2]}"
 row "k-means iteration 1 (every distance), K = 200" "${first[1]}" "${first[2]}"
 row "k-means iteration, mean of all" "${mean[1]}" "${mean[2]}"
+row "encode: CPU s of the busiest process" "${encode_cpu[1]}" "${encode_cpu[2]}"
+row "codebook (sample + seeding + k-means): CPU s of the busiest process" "${codebook_cpu[1]}" "${codebook_cpu[2]}"
 echo
-echo "Outputs byte-identical between 1 and 2 ranks. Load after: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "Outputs byte-identical between 1 and 2 ranks. Load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
 
 # MPI_Init without a starter (why tools/mpi initialises MPI only under mpirun / srun).
 if command -v mpicxx > /dev/null && command -v hyperfine > /dev/null; then

@@ -49,6 +49,11 @@ foreach(module core kernels codebook classifiers tools)
   add_subdirectory(${module})
 endforeach()
 
+# Synthetic data sets shared by the tests and the benchmarks (not part of
+# the installed libraries).
+if(CENTRIST_BUILD_TESTS OR CENTRIST_BUILD_BENCHMARKS)
+  add_subdirectory(tests/support)
+endif()
 if(CENTRIST_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

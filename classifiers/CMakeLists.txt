@@ -1,8 +1,8 @@
 # centrist::classifiers: SMO and dual coordinate descent solvers, multi-class
 # SVMs (HIK with fast prediction, any kernel, linear, HIK feature map +
-# linear), 1-NN, feature scaling, metrics, the AnyClassifier holder,
-# synthetic data. The pipeline that joins encoders and classifiers (the
-# deployable Model) is in pipeline/.
+# linear), 1-NN, feature scaling, metrics, the AnyClassifier holder.
+# The pipeline that joins encoders and classifiers (the deployable Model) is
+# in pipeline/.
 add_library(centrist_classifiers
   any_classifier.cpp
   classifier.cpp
@@ -23,7 +23,6 @@ add_library(centrist_classifiers
   probability.cpp
   nearest_neighbor.cpp
   smo_solver.cpp
-  synthetic_data.cpp
 )
 add_library(centrist::classifiers ALIAS centrist_classifiers)
 # Its lane loops are compiled again for AVX2 / AVX-512 (core/simd.hpp); no

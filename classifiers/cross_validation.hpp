@@ -29,10 +29,10 @@
 // results do not depend on the number of threads.
 // Cost: k x |C grid| x |gamma grid| trainings on (k - 1) / k of the samples
 // (about |grid| x k x 0.8^2 times one training for SMO, whose cost grows
-// faster than linearly in n), plus one Gram matrix per gamma. Measured on
-// 15-scene (one split, 1500 training images, 2 cores shared with other jobs,
-// load ~8): HIK on 6200-dim BoW, 11 C x 5 folds, 6.9 s (the final training
-// 2.7 s); RBF on 1302-dim PACT, 5 C x 3 gamma x 5 folds, 8.0 s (0.2 s).
+// faster than linearly in n), plus one Gram matrix per gamma. The jobs run
+// in parallel, so with more cores than jobs the wall time is that of the
+// slowest fold and grid point; an experiment's report.json gives the time
+// per split (stage "classifier").
 // Memory: the Gram matrix (n^2 floats, 9 MB for n = 1500) plus one fold
 // training block per running job ((1 - 1/k)^2 n^2 floats, 5.8 MB for
 // n = 1500, k = 5) and the out-of-fold predictions (n ints per grid point);

@@ -54,7 +54,7 @@ std::string to_string(MulticlassStrategy strategy);
 MulticlassStrategy multiclass_strategy_from_string(std::string_view name);
 
 struct MulticlassParams {
-  MulticlassStrategy strategy = MulticlassStrategy::one_vs_rest;  ///< the issue's default
+  MulticlassStrategy strategy = MulticlassStrategy::one_vs_rest;  ///< shares one kernel matrix among the C problems (file comment)
   /// Per-class factors on C (a sample of class c gets C * class_weights[c]);
   /// empty means 1 for every class (LIBSVM's -wi).
   std::vector<double> class_weights;

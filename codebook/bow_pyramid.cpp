@@ -5,42 +5,30 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/enum_names.hpp"
 #include "core/spatial_pyramid.hpp"
 
 namespace centrist::codebook {
 
-std::string to_string(BowNormalization normalization) {
-  switch (normalization) {
-    case BowNormalization::none: return "none";
-    case BowNormalization::block: return "block";
-    case BowNormalization::level: return "level";
-    case BowNormalization::global: return "global";
-  }
-  return "unknown";
-}
+namespace {
+constexpr core::EnumName<BowNormalization> kNormalizationNames[] = {{BowNormalization::none, "none"},
+                                                                    {BowNormalization::block, "block"},
+                                                                    {BowNormalization::level, "level"},
+                                                                    {BowNormalization::global, "global"}};
+constexpr core::EnumName<LevelWeighting> kWeightingNames[] = {
+    {LevelWeighting::uniform, "uniform"}, {LevelWeighting::spm, "spm"}, {LevelWeighting::power2, "power2"}};
+}  // namespace
+
+std::string to_string(BowNormalization normalization) { return core::name_of(kNormalizationNames, normalization); }
 
 BowNormalization bow_normalization_from_string(std::string_view name) {
-  for (auto n : {BowNormalization::none, BowNormalization::block, BowNormalization::level, BowNormalization::global}) {
-    if (name == to_string(n)) return n;
-  }
-  throw std::invalid_argument("BoW normalisation must be none, block, level or global, got '" + std::string(name) +
-                              "'");
+  return core::value_of(kNormalizationNames, name, "BoW normalisation");
 }
 
-std::string to_string(LevelWeighting weighting) {
-  switch (weighting) {
-    case LevelWeighting::uniform: return "uniform";
-    case LevelWeighting::spm: return "spm";
-    case LevelWeighting::power2: return "power2";
-  }
-  return "unknown";
-}
+std::string to_string(LevelWeighting weighting) { return core::name_of(kWeightingNames, weighting); }
 
 LevelWeighting level_weighting_from_string(std::string_view name) {
-  for (auto w : {LevelWeighting::uniform, LevelWeighting::spm, LevelWeighting::power2}) {
-    if (name == to_string(w)) return w;
-  }
-  throw std::invalid_argument("level weighting must be uniform, spm or power2, got '" + std::string(name) + "'");
+  return core::value_of(kWeightingNames, name, "level weighting");
 }
 
 void BowParams::validate() const {

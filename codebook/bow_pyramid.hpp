@@ -60,12 +60,12 @@ LevelWeighting level_weighting_from_string(std::string_view name);
 
 struct BowParams {
   int levels = 2;  ///< Wu & Rehg VI / SPEC 2: level 2 pyramid, 31 blocks
-  /// Our choice, pending the lead's 5-split measurement: per-level L1 with
-  /// the spm weights is the normalisation of the spatial pyramid matching
-  /// papers that Wu & Rehg follow (Lazebnik et al. normalise every level by
-  /// the number of features); it makes vectors of images of different sizes
-  /// comparable under HIK while keeping the within-level spatial
-  /// distribution, which per-block L1 discards.
+  /// Our choice: per-level L1 with the spm weights is the normalisation of
+  /// the spatial pyramid matching papers that Wu & Rehg follow (Lazebnik et
+  /// al. normalise every level by the number of features); it makes vectors
+  /// of images of different sizes comparable under HIK while keeping the
+  /// within-level spatial distribution, which per-block L1 discards.
+  /// Comparison of the normalisations: benchmarks/README.md.
   BowNormalization normalization = BowNormalization::level;
   LevelWeighting weighting = LevelWeighting::spm;  ///< Lazebnik et al. 2006 (see the file comment)
   /// @throws std::invalid_argument unless 0 <= levels <= 4.

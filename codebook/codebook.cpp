@@ -11,23 +11,26 @@
 
 #include "codebook/assign_engine.hpp"
 #include "codebook/parallel_blocks.hpp"
+#include "core/enum_names.hpp"
 
 namespace centrist::codebook {
 
-std::string to_string(CodebookKernel kernel) { return kernel == CodebookKernel::hik ? "hik" : "euclidean"; }
+namespace {
+constexpr core::EnumName<CodebookKernel> kKernelNames[] = {{CodebookKernel::euclidean, "euclidean"},
+                                                           {CodebookKernel::hik, "hik"}};
+constexpr core::EnumName<AssignMethod> kMethodNames[] = {{AssignMethod::exact, "exact"}, {AssignMethod::flann, "flann"}};
+}  // namespace
+
+std::string to_string(CodebookKernel kernel) { return core::name_of(kKernelNames, kernel); }
 
 CodebookKernel codebook_kernel_from_string(std::string_view name) {
-  if (name == "euclidean") return CodebookKernel::euclidean;
-  if (name == "hik") return CodebookKernel::hik;
-  throw std::invalid_argument("codebook kernel must be euclidean or hik, not '" + std::string(name) + "'");
+  return core::value_of(kKernelNames, name, "codebook kernel");
 }
 
-std::string to_string(AssignMethod method) { return method == AssignMethod::flann ? "flann" : "exact"; }
+std::string to_string(AssignMethod method) { return core::name_of(kMethodNames, method); }
 
 AssignMethod assign_method_from_string(std::string_view name) {
-  if (name == "exact") return AssignMethod::exact;
-  if (name == "flann") return AssignMethod::flann;
-  throw std::invalid_argument("assignment method must be exact or flann, not '" + std::string(name) + "'");
+  return core::value_of(kMethodNames, name, "assignment method");
 }
 
 void AssignOptions::validate() const {

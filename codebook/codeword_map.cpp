@@ -13,6 +13,7 @@
 #include <tbb/parallel_for.h>
 
 #include "core/census_transform.hpp"
+#include "core/patch_variance.hpp"
 #include "core/random.hpp"
 #include "kernels/argmin.hpp"
 
@@ -21,14 +22,6 @@ namespace {
 
 constexpr int kLanes = 16;
 constexpr std::int32_t kPadDistance = std::numeric_limits<std::int32_t>::max() / 2;
-
-// Variance of `count` pixels from exact integer sums, written exactly as
-// core/dense_grid.cpp computes patch variances (so the low-variance test
-// agrees bit for bit).
-float variance_of(double sum, double sum_sq, double count) {
-  const double mean = sum / count;
-  return static_cast<float>(std::max(0.0, sum_sq / count - mean * mean));
-}
 
 // Window geometry for a patch of side p: pixel x is valid when its window
 // [x - p/2, x - p/2 + p) lies within image columns [1, W - 1), the pixels
@@ -334,7 +327,7 @@ void CodewordMapper::map_row(const cv::Mat1b& gray, const cv::Mat1b& ct, const c
       const int x0 = x - w.half;
       const double s = static_cast<double>(sums(y0 + p, x0 + p)) - sums(y0, x0 + p) - sums(y0 + p, x0) + sums(y0, x0);
       const double q = squares(y0 + p, x0 + p) - squares(y0, x0 + p) - squares(y0 + p, x0) + squares(y0, x0);
-      if (variance_of(s, q, area) < min_variance) {
+      if (core::patch_variance(s, q, area) < min_variance) {
         line[x] = kMapExcluded;
         ++stats.excluded;
         continue;
@@ -400,7 +393,7 @@ int codeword_at(const Codebook& codebook, const cv::Mat1b& gray, const cv::Mat1b
       sum_sq += v * v;
     }
   }
-  const float variance = variance_of(sum, sum_sq, static_cast<double>(side) * side);
+  const float variance = core::patch_variance(sum, sum_sq, static_cast<double>(side) * side);
   std::vector<int> words;
   codebook.assign_histograms(hist, 1, words, &variance);
   return words[0] < 0 ? kMapExcluded : words[0];

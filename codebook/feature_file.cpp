@@ -5,7 +5,6 @@
 #include <charconv>
 #include <deque>
 #include <cstring>
-#include <fstream>
 #include <iterator>
 #include <limits>
 #include <sstream>
@@ -14,7 +13,9 @@
 
 #include "core/atomic_file.hpp"
 #include "core/checksum.hpp"
+#include "core/enum_names.hpp"
 #include "core/errors.hpp"
+#include "core/file_bytes.hpp"
 
 namespace centrist::codebook {
 namespace fs = std::filesystem;
@@ -79,17 +80,6 @@ class Reader {
   std::size_t pos_ = 0;
   const fs::path& file_;
 };
-
-std::string read_all(const fs::path& file) {
-  std::error_code ec;
-  if (!fs::exists(file, ec)) throw InputError(file, "no such file");
-  if (fs::is_directory(file, ec)) throw InputError(file, "is a directory, not a features file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file, "cannot open for reading");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(file, "read error");
-  return bytes;
-}
 
 // ---- CSV helpers ----------------------------------------------------------
 
@@ -428,7 +418,7 @@ FeatureTable read_npy(const std::string& bytes, const fs::path& file) {
   const fs::path labels_file = npy_labels_path(file);
   std::error_code ec;
   if (!fs::exists(labels_file, ec)) throw InputError(labels_file, "labels file of " + file.string() + " is missing");
-  const std::string text = read_all(labels_file);
+  const std::string text = core::read_file_text(labels_file, "a labels file");
   FeatureTable t;
   const std::size_t pos = parse_metadata(text, labels_file, t);
   const std::size_t header_line_no = count_lines(text, pos) + 1;
@@ -458,20 +448,15 @@ FeatureTable read_npy(const std::string& bytes, const fs::path& file) {
 
 }  // namespace
 
-std::string to_string(FeatureFormat format) {
-  switch (format) {
-    case FeatureFormat::binary: return "binary";
-    case FeatureFormat::csv: return "csv";
-    case FeatureFormat::npy: return "npy";
-  }
-  return "unknown";
-}
+namespace {
+constexpr core::EnumName<FeatureFormat> kFormatNames[] = {
+    {FeatureFormat::binary, "binary"}, {FeatureFormat::csv, "csv"}, {FeatureFormat::npy, "npy"}};
+}  // namespace
+
+std::string to_string(FeatureFormat format) { return core::name_of(kFormatNames, format); }
 
 FeatureFormat feature_format_from_string(std::string_view name) {
-  if (name == "binary") return FeatureFormat::binary;
-  if (name == "csv") return FeatureFormat::csv;
-  if (name == "npy") return FeatureFormat::npy;
-  throw std::invalid_argument("feature format must be binary, csv or npy, got '" + std::string(name) + "'");
+  return core::value_of(kFormatNames, name, "feature format");
 }
 
 std::optional<FeatureFormat> feature_format_from_extension(const fs::path& file) {
@@ -529,7 +514,7 @@ void write_features(const fs::path& file, const FeatureTable& table, FeatureForm
 }
 
 FeatureTable read_features(const fs::path& file) {
-  const std::string bytes = read_all(file);
+  const std::string bytes = core::read_file_text(file, "a features file");
   FeatureTable t;
   if (bytes.size() >= sizeof kMagic && std::memcmp(bytes.data(), kMagic, sizeof kMagic) == 0) {
     t = read_binary(bytes, file);

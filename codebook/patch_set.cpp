@@ -3,22 +3,19 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/enum_names.hpp"
+
 namespace centrist::codebook {
 
-std::string to_string(PatchNormalization n) {
-  switch (n) {
-    case PatchNormalization::none: return "none";
-    case PatchNormalization::l1: return "l1";
-    case PatchNormalization::sqrt: return "sqrt";
-  }
-  return "?";
-}
+namespace {
+constexpr core::EnumName<PatchNormalization> kNormalizationNames[] = {
+    {PatchNormalization::none, "none"}, {PatchNormalization::l1, "l1"}, {PatchNormalization::sqrt, "sqrt"}};
+}  // namespace
+
+std::string to_string(PatchNormalization n) { return core::name_of(kNormalizationNames, n); }
 
 PatchNormalization patch_normalization_from_string(std::string_view name) {
-  if (name == "none") return PatchNormalization::none;
-  if (name == "l1") return PatchNormalization::l1;
-  if (name == "sqrt") return PatchNormalization::sqrt;
-  throw std::invalid_argument("patch normalization must be none, l1 or sqrt, not '" + std::string(name) + "'");
+  return core::value_of(kNormalizationNames, name, "patch normalization");
 }
 
 void PatchParams::validate() const {

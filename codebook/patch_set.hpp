@@ -42,9 +42,9 @@ std::string to_string(PatchNormalization n);
 PatchNormalization patch_normalization_from_string(std::string_view name);
 
 struct PatchParams {
-  /// Our choice: square-rooted histograms (SPEC 4 notes they add accuracy).
-  /// On one 15-scene split (HIK SVM C = 10): Euclidean codebook 83.12% with
-  /// sqrt against 80.99% with libHIK's l1; HIK codebook 82.89% against 82.64%.
+  /// Our choice: square-rooted histograms (SPEC 4 notes they add accuracy;
+  /// the Euclidean distance of square roots is the Hellinger distance,
+  /// which suits histograms). Evidence: docs/experiments.md.
   PatchNormalization normalization = PatchNormalization::sqrt;
   int scale = 128;             ///< l1: target sum; sqrt: target L2 norm (libHIK: ~128)
   float min_variance = 5.0f;   ///< patches with pixel variance below are left out (libHIK); 0 keeps all

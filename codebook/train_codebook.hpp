@@ -2,7 +2,7 @@
 // image, a random fraction of each image's valid patches (SPEC 4: one
 // quarter of the training patches), k-means (kmeans.hpp).
 //
-//   CodebookTrainingParams p;                 // 16x16 / 8, l1 128, 1/4, K = 200
+//   CodebookTrainingParams p;                 // 16x16 / 8, sqrt 128, 1/4, K = 200
 //   p.kmeans.kernel = CodebookKernel::hik;
 //   KMeansResult r = train_codebook(files, p, progress);
 //   r.codebook.save("words.cnt");

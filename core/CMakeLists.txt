@@ -9,6 +9,7 @@ add_library(centrist_core
   dataset.cpp
   dense_grid.cpp
   describe.cpp
+  file_bytes.cpp
   image.cpp
   image_input.cpp
   isa_kernels.cpp
@@ -17,6 +18,7 @@ add_library(centrist_core
   peak_memory.cpp
   progress.cpp
   spatial_pyramid.cpp
+  text_format.cpp
   working_resolution.cpp
 )
 add_library(centrist::core ALIAS centrist_core)

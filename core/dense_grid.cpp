@@ -10,6 +10,7 @@
 
 #include "core/census_transform.hpp"
 #include "core/isa_kernels.hpp"
+#include "core/patch_variance.hpp"
 
 namespace centrist::core {
 namespace {
@@ -48,12 +49,6 @@ DenseDescriptors prepare(const cv::Mat1b& gray, const DenseParams& params, bool 
       d.centres[static_cast<std::size_t>(r) * cols + c] =
           cv::Point(kCensusBorder + c * params.step + half, kCensusBorder + r * params.step + half);
   return d;
-}
-
-inline float variance_of(double sum, double sum_sq, double count) {
-  const double mean = sum / count;
-  const double v = sum_sq / count - mean * mean;
-  return static_cast<float>(v > 0.0 ? v : 0.0);
 }
 
 // The element-wise loops, at the level chosen at start-up (core/isa_kernels.hpp).
@@ -379,7 +374,7 @@ DenseDescriptors dense_centrist_naive(const cv::Mat1b& gray, const DenseParams& 
         }
       }
       d.variances[static_cast<std::size_t>(r) * d.grid_cols + c] =
-          variance_of(sum, sum_sq, static_cast<double>(params.patch_size) * params.patch_size);
+          patch_variance(sum, sum_sq, static_cast<double>(params.patch_size) * params.patch_size);
     }
   }
   return d;

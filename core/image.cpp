@@ -1,8 +1,6 @@
 #include "core/image.hpp"
 
 #include <algorithm>
-#include <fstream>
-#include <iterator>
 #include <stdexcept>
 #include <string>
 
@@ -10,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/errors.hpp"
+#include "core/file_bytes.hpp"
 
 namespace centrist::core {
 
@@ -80,29 +79,11 @@ cv::Size header_size(const std::vector<unsigned char>& b) {
   return {};
 }
 
-std::vector<unsigned char> read_file_bytes(const std::filesystem::path& file, std::size_t limit) {
-  std::error_code ec;
-  if (!std::filesystem::exists(file, ec)) throw InputError(file, "no such file");
-  if (std::filesystem::is_directory(file, ec)) throw InputError(file, "is a directory, not an image");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file, "cannot open for reading (permission denied?)");
-  std::vector<unsigned char> bytes;
-  if (limit == 0) {
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  } else {
-    bytes.resize(limit);
-    in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(limit));
-    bytes.resize(static_cast<std::size_t>(in.gcount()));
-  }
-  if (in.bad()) throw InputError(file, "read error");
-  return bytes;
-}
-
 }  // namespace
 
 cv::Size read_image_size(const std::filesystem::path& file) {
   // JPEG headers (EXIF with a thumbnail, ICC profiles) stay well below 256 KB.
-  const cv::Size s = header_size(read_file_bytes(file, std::size_t{256} << 10));
+  const cv::Size s = header_size(read_file_bytes(file, "an image", std::size_t{256} << 10));
   if (s.width > 0 && s.height > 0) return s;
   return load_gray(file).size();
 }
@@ -130,7 +111,7 @@ cv::Mat1b decode_gray(const std::vector<unsigned char>& bytes, const std::filesy
 }
 
 cv::Mat1b load_gray(const std::filesystem::path& file) {
-  return decode_gray(read_file_bytes(file, 0), file);
+  return decode_gray(read_file_bytes(file, "an image"), file);
 }
 
 }  // namespace centrist::core

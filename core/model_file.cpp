@@ -2,13 +2,12 @@
 
 #include <array>
 #include <cstring>
-#include <fstream>
-#include <iterator>
-
 
 #include "centrist_version.hpp"
 #include "core/atomic_file.hpp"
 #include "core/checksum.hpp"
+#include "core/enum_names.hpp"
+#include "core/file_bytes.hpp"
 
 namespace centrist::core {
 namespace {
@@ -43,20 +42,15 @@ std::string get_text(const std::string& in, std::size_t offset) {
 
 std::string library_version() { return CENTRIST_VERSION_STRING; }
 
-std::string to_string(ArchiveFormat format) {
-  switch (format) {
-    case ArchiveFormat::binary: return "binary";
-    case ArchiveFormat::text: return "text";
-    case ArchiveFormat::xml: return "xml";
-  }
-  return "unknown";
-}
+namespace {
+constexpr EnumName<ArchiveFormat> kFormatNames[] = {
+    {ArchiveFormat::binary, "binary"}, {ArchiveFormat::text, "text"}, {ArchiveFormat::xml, "xml"}};
+}  // namespace
+
+std::string to_string(ArchiveFormat format) { return name_of(kFormatNames, format); }
 
 ArchiveFormat archive_format_from_string(std::string_view name) {
-  if (name == "binary") return ArchiveFormat::binary;
-  if (name == "text") return ArchiveFormat::text;
-  if (name == "xml") return ArchiveFormat::xml;
-  throw std::invalid_argument("archive format must be binary, text or xml, got '" + std::string(name) + "'");
+  return value_of(kFormatNames, name, "archive format");
 }
 
 std::string pack_model_file(std::string_view kind, ArchiveFormat archive, std::string_view payload) {
@@ -116,24 +110,11 @@ FileHeader unpack_model_file(const std::string& bytes, const std::filesystem::pa
 }
 
 std::string read_whole_file(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::exists(file, ec)) throw ModelFileError(file, "no such file");
-  if (std::filesystem::is_directory(file, ec)) throw ModelFileError(file, "is a folder, not a model file");
-  std::ifstream in(file, std::ios::binary | std::ios::ate);
-  if (!in) throw ModelFileError(file, "cannot open for reading");
-  const std::streamoff size = in.tellg();
-  std::string bytes;
-  if (size >= 0) {
-    bytes.resize(static_cast<std::size_t>(size));
-    in.seekg(0);
-    in.read(bytes.data(), size);
-    bytes.resize(static_cast<std::size_t>(in.gcount()));
-  } else {  // not seekable (a pipe): read it as it comes
-    in.clear();
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  try {
+    return read_file_text(file, "a model file");
+  } catch (const InputError& e) {
+    throw ModelFileError(file, e.problem());  // the model files' error type, same problems
   }
-  if (in.bad()) throw ModelFileError(file, "read error");
-  return bytes;
 }
 
 FileHeader read_model_header(const std::filesystem::path& file) {

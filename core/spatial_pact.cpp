@@ -1,7 +1,6 @@
 #include "core/spatial_pact.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <string>
 
 #include <tbb/blocked_range.h>
@@ -10,6 +9,7 @@
 
 #include "core/centrist.hpp"
 #include "core/spatial_pyramid.hpp"
+#include "core/text_format.hpp"
 
 namespace centrist::core {
 namespace {
@@ -38,11 +38,8 @@ void add_moments(const PactBlocks& blocks, Eigen::MatrixXd& acc) {
   acc.selfadjointView<Eigen::Lower>().rankUpdate(x.transpose().cast<double>());
 }
 
-std::string percent(double part, double whole) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.1f%%", whole > 0 ? 100.0 * part / whole : 0.0);
-  return text;
-}
+// The share of `whole` that `part` is (0 for an empty whole).
+std::string percent(double part, double whole) { return format_percent(whole > 0 ? part / whole : 0.0); }
 
 }  // namespace
 

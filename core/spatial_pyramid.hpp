@@ -5,7 +5,7 @@
 //
 //   auto blocks = pyramid_blocks(2, 273, 245);   // 31 blocks
 //   for (int b = 0; b < 31; ++b) if (blocks[b].rect.contains({x, y})) hist[b * K + word] += 1;
-// (codebook/bow_pyramid.hpp finds a point's blocks in O(levels) for encoding.)
+// (codebook/bow_pyramid.hpp finds a point's blocks with two bit masks for encoding.)
 //
 // Order: level 0 first, then level 1, then level 2; inside a level the regular
 // blocks row-major, then the shifted blocks row-major.

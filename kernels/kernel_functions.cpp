@@ -7,29 +7,21 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/enum_names.hpp"
 #include "kernels/isa_kernels.hpp"
 
 namespace centrist::kernels {
 
 using detail::isa_kernels;
 
-std::string to_string(KernelKind kind) {
-  switch (kind) {
-    case KernelKind::linear: return "linear";
-    case KernelKind::hik: return "hik";
-    case KernelKind::rbf: return "rbf";
-    case KernelKind::chi2: return "chi2";
-  }
-  return "unknown";
-}
+namespace {
+constexpr core::EnumName<KernelKind> kKindNames[] = {
+    {KernelKind::linear, "linear"}, {KernelKind::hik, "hik"}, {KernelKind::rbf, "rbf"}, {KernelKind::chi2, "chi2"}};
+}  // namespace
 
-KernelKind kernel_kind_from_string(std::string_view name) {
-  for (KernelKind k : {KernelKind::linear, KernelKind::hik, KernelKind::rbf, KernelKind::chi2}) {
-    if (name == to_string(k)) return k;
-  }
-  throw std::invalid_argument("kernel_kind_from_string: unknown kernel '" + std::string(name) +
-                              "' (expected linear, hik, rbf or chi2)");
-}
+std::string to_string(KernelKind kind) { return core::name_of(kKindNames, kind); }
+
+KernelKind kernel_kind_from_string(std::string_view name) { return core::value_of(kKindNames, name, "kernel"); }
 
 void KernelParams::validate() const {
   if (kind == KernelKind::rbf && !(std::isfinite(gamma) && gamma > 0.0)) {

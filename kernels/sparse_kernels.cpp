@@ -45,6 +45,53 @@ void to_u8(const float* v, std::size_t n, std::uint8_t* out) noexcept {
   for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<std::uint8_t>(v[i]);
 }
 
+// Calls f(term) with the per-entry term of `kind` (HIK min, product, chi2);
+// RBF has no sparse part (the index's constructor rejects it).
+template <class F>
+void with_term(KernelKind kind, F&& f) {
+  switch (kind) {
+    case KernelKind::hik: f(MinTerm{}); break;
+    case KernelKind::linear: f(ProductTerm{}); break;
+    case KernelKind::chi2: f(Chi2Term{}); break;
+    case KernelKind::rbf: break;
+  }
+}
+
+// Calls f(term, c, e) for every entry e of a query whose column c is one of
+// the sparse (inverted-list) columns, with the kernel's per-entry term.
+template <class F>
+void each_sparse_entry(KernelKind kind, const std::vector<std::int32_t>& dense_slot, const std::uint32_t* indices,
+                       std::size_t nnz, F&& f) {
+  with_term(kind, [&](auto term) {
+    for (std::size_t e = 0; e < nnz; ++e) {
+      const std::uint32_t c = indices[e];
+      if (dense_slot[c] < 0) f(term, c, e);
+    }
+  });
+}
+
+// A sparse query's values in the index's D dense columns, compacted, and
+// the same as 8-bit counts when the index holds counts and so does the query
+// (`counts` stays empty otherwise).
+struct DenseQuery {
+  std::vector<float> values;
+  std::vector<std::uint8_t> counts;
+};
+
+DenseQuery dense_query(const std::vector<std::int32_t>& dense_slot, std::size_t D, bool index_counts,
+                       const std::uint32_t* indices, const float* values, std::size_t nnz) {
+  DenseQuery q;
+  q.values.assign(D, 0.0f);
+  for (std::size_t e = 0; e < nnz; ++e) {
+    if (const std::int32_t slot = dense_slot[indices[e]]; slot >= 0) q.values[static_cast<std::size_t>(slot)] = values[e];
+  }
+  if (index_counts && counts_8bit(q.values.data(), D)) {
+    q.counts.resize(D);
+    to_u8(q.values.data(), D, q.counts.data());
+  }
+  return q;
+}
+
 // out[j] = HIK of the 8-bit rows q and M[j] (D entries), begin <= j < end.
 void u8_row_range(const std::uint8_t* q, const std::uint8_t* M, std::size_t D, std::size_t begin, std::size_t end,
                   float* out) noexcept {
@@ -134,23 +181,13 @@ void SparseKernelIndex::add_sparse_part(const std::uint32_t* indices, const floa
                                         std::size_t first, float* out) const noexcept {
   const std::uint32_t* rows = list_rows_.data();
   const float* vals = list_values_.data();
-  const auto sparse_part = [&](auto term) {
-    for (std::size_t e = 0; e < nnz; ++e) {
-      const std::uint32_t c = indices[e];
-      if (dense_slot_[c] >= 0) continue;
-      const std::size_t s = list_start_[c];
-      const std::size_t end = list_start_[c + 1];
-      const std::size_t from =
-          first == 0 ? s : static_cast<std::size_t>(std::lower_bound(rows + s, rows + end, first) - rows);
-      accumulate_list(rows, vals, from, end, values[e], term, out);
-    }
-  };
-  switch (kind_) {
-    case KernelKind::hik: sparse_part(MinTerm{}); break;
-    case KernelKind::linear: sparse_part(ProductTerm{}); break;
-    case KernelKind::chi2: sparse_part(Chi2Term{}); break;
-    case KernelKind::rbf: break;  // rejected by the constructor
-  }
+  each_sparse_entry(kind_, dense_slot_, indices, nnz, [&](auto term, std::uint32_t c, std::size_t e) {
+    const std::size_t s = list_start_[c];
+    const std::size_t end = list_start_[c + 1];
+    const std::size_t from =
+        first == 0 ? s : static_cast<std::size_t>(std::lower_bound(rows + s, rows + end, first) - rows);
+    accumulate_list(rows, vals, from, end, values[e], term, out);
+  });
 }
 
 std::vector<std::uint32_t> SparseKernelIndex::list_positions(const SparseRows& X) const {
@@ -167,19 +204,9 @@ void SparseKernelIndex::add_sparse_part_from(const std::uint32_t* indices, const
                                              const std::uint32_t* from, float* out) const noexcept {
   const std::uint32_t* rows = list_rows_.data();
   const float* vals = list_values_.data();
-  const auto sparse_part = [&](auto term) {
-    for (std::size_t e = 0; e < nnz; ++e) {
-      const std::uint32_t c = indices[e];
-      if (dense_slot_[c] >= 0) continue;
-      accumulate_list(rows, vals, from[e], list_start_[c + 1], values[e], term, out);
-    }
-  };
-  switch (kind_) {
-    case KernelKind::hik: sparse_part(MinTerm{}); break;
-    case KernelKind::linear: sparse_part(ProductTerm{}); break;
-    case KernelKind::chi2: sparse_part(Chi2Term{}); break;
-    case KernelKind::rbf: break;  // rejected by the constructor
-  }
+  each_sparse_entry(kind_, dense_slot_, indices, nnz, [&](auto term, std::uint32_t c, std::size_t e) {
+    accumulate_list(rows, vals, from[e], list_start_[c + 1], values[e], term, out);
+  });
 }
 
 RowMatrixXf SparseKernelIndex::compact(const SparseRows& A) const {
@@ -199,21 +226,16 @@ void SparseKernelIndex::row(const std::uint32_t* indices, const float* values, s
                             float* out) const noexcept {
   const std::size_t D = dense_cols_;
   if (D > 0) {
-    // The query's values in the dense columns, compacted.
-    std::vector<float> qd(D, 0.0f);
-    for (std::size_t e = 0; e < nnz; ++e) {
-      if (const std::int32_t slot = dense_slot_[indices[e]]; slot >= 0) qd[static_cast<std::size_t>(slot)] = values[e];
-    }
-    if (counts_ && counts_8bit(qd.data(), D)) {
-      std::vector<std::uint8_t> q8(D);
-      to_u8(qd.data(), D, q8.data());
-      u8_row_range(q8.data(), dense8_.data(), D, 0, rows_, out);
+    const DenseQuery q = dense_query(dense_slot_, D, counts_, indices, values, nnz);
+    if (!q.counts.empty()) {
+      u8_row_range(q.counts.data(), dense8_.data(), D, 0, rows_, out);
     } else if (!counts_) {
-      kernel_row_range({kind_, 1.0}, qd.data(), dense_, 0, rows_, out);
+      kernel_row_range({kind_, 1.0}, q.values.data(), dense_, 0, rows_, out);
     } else {
       // A real-valued query against count rows (rare): the float loop.
       std::vector<float> buffer;
-      for (std::size_t j = 0; j < rows_; ++j) out[j] = kernel_value({kind_, 1.0}, qd.data(), dense_row(j, buffer), D);
+      for (std::size_t j = 0; j < rows_; ++j)
+        out[j] = kernel_value({kind_, 1.0}, q.values.data(), dense_row(j, buffer), D);
     }
   } else {
     std::fill(out, out + rows_, 0.0f);
@@ -226,37 +248,22 @@ float SparseKernelIndex::value(const std::uint32_t* indices, const float* values
   const std::size_t D = dense_cols_;
   float out = 0.0f;
   if (D > 0) {
-    std::vector<float> qd(D, 0.0f);
-    for (std::size_t e = 0; e < nnz; ++e) {
-      if (const std::int32_t slot = dense_slot_[indices[e]]; slot >= 0) qd[static_cast<std::size_t>(slot)] = values[e];
-    }
-    if (counts_ && counts_8bit(qd.data(), D)) {
-      std::vector<std::uint8_t> q8(D);
-      to_u8(qd.data(), D, q8.data());
-      out = static_cast<float>(hik_u8(q8.data(), dense8_.data() + j * D, D));
+    const DenseQuery q = dense_query(dense_slot_, D, counts_, indices, values, nnz);
+    if (!q.counts.empty()) {
+      out = static_cast<float>(hik_u8(q.counts.data(), dense8_.data() + j * D, D));
     } else {
       std::vector<float> buffer;
-      out = kernel_value({kind_, 1.0}, qd.data(), dense_row(j, buffer), D);
+      out = kernel_value({kind_, 1.0}, q.values.data(), dense_row(j, buffer), D);
     }
   }
   const std::uint32_t* rows = list_rows_.data();
   const float* vals = list_values_.data();
-  const auto sparse_part = [&](auto term) {
-    for (std::size_t e = 0; e < nnz; ++e) {
-      const std::uint32_t c = indices[e];
-      if (dense_slot_[c] >= 0) continue;
-      const std::uint32_t* begin = rows + list_start_[c];
-      const std::uint32_t* end = rows + list_start_[c + 1];
-      const std::uint32_t* p = std::lower_bound(begin, end, static_cast<std::uint32_t>(j));
-      if (p != end && *p == j) out += term(values[e], vals[p - rows]);
-    }
-  };
-  switch (kind_) {
-    case KernelKind::hik: sparse_part(MinTerm{}); break;
-    case KernelKind::linear: sparse_part(ProductTerm{}); break;
-    case KernelKind::chi2: sparse_part(Chi2Term{}); break;
-    case KernelKind::rbf: break;
-  }
+  each_sparse_entry(kind_, dense_slot_, indices, nnz, [&](auto term, std::uint32_t c, std::size_t e) {
+    const std::uint32_t* begin = rows + list_start_[c];
+    const std::uint32_t* end = rows + list_start_[c + 1];
+    const std::uint32_t* p = std::lower_bound(begin, end, static_cast<std::uint32_t>(j));
+    if (p != end && *p == j) out += term(values[e], vals[p - rows]);
+  });
   return out;
 }
 

@@ -13,6 +13,7 @@
 #include "core/census_transform.hpp"
 #include "core/errors.hpp"
 #include "core/image_input.hpp"
+#include "core/text_format.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/commands.hpp"
 #include "tools/draw_sheet.hpp"
@@ -30,12 +31,6 @@ struct VisualizeOptions {
   std::size_t legend = 12;
   CommonOptions common;
 };
-
-std::string percent(double fraction) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f%%", 100.0 * fraction);
-  return buf;
-}
 
 // The census-transform image padded back to the input size (its one-pixel
 // border has no census value: neutral grey).
@@ -67,7 +62,7 @@ void visualize_one(const fs::path& image, const fs::path& out_dir, const std::st
 
   const auto top = codebook::most_frequent_codewords(words, book.size(), o.legend);
   std::vector<LegendEntry> legend;
-  for (const auto& s : top) legend.push_back({codebook::codeword_colour(s.word), "#" + std::to_string(s.word) + "  " + percent(s.fraction)});
+  for (const auto& s : top) legend.push_back({codebook::codeword_colour(s.word), "#" + std::to_string(s.word) + "  " + core::format_percent(s.fraction)});
   legend.push_back({codebook::outside_colour(), "window leaves the CT image"});
   if (book.patch_params().min_variance > 0.0f) {
     char label[96];
@@ -100,7 +95,7 @@ void visualize_one(const fs::path& image, const fs::path& out_dir, const std::st
   }
   std::printf("%s: wrote %s (%zu codewords used%s; %zu of %zu windows uniform, %zu re-checked exactly)\n",
               image.string().c_str(), written.c_str(), used,
-              top.empty() ? "" : ("; most frequent #" + std::to_string(top[0].word) + " " + percent(top[0].fraction)).c_str(),
+              top.empty() ? "" : ("; most frequent #" + std::to_string(top[0].word) + " " + core::format_percent(top[0].fraction)).c_str(),
               stats.excluded, stats.windows, stats.fallbacks);
 }
 

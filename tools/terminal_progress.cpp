@@ -5,6 +5,7 @@
 #include <csignal>
 #include <cstdlib>
 
+#include "core/clock.hpp"
 #include "core/errors.hpp"
 
 namespace centrist::tools {
@@ -21,9 +22,7 @@ extern "C" void on_signal(int sig) {
   }
 }
 
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
+using core::seconds_since;
 
 }  // namespace
 

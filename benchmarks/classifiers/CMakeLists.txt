@@ -1,6 +1,6 @@
 # HIK SVM comparison against LIBSVM (precomputed kernel) and cv::ml::SVM
 # (INTER); the peers are optional (rows skipped when absent).
-set(_svm_libs centrist::classifiers centrist::codebook centrist::bench_compare)
+set(_svm_libs centrist::classifiers centrist::codebook centrist::bench_compare centrist_synthetic_data)
 if(CENTRIST_HAVE_LIBSVM)
   list(APPEND _svm_libs centrist_peer_libsvm)
 endif()

@@ -57,6 +57,7 @@
 #include "classifiers/pipeline/loaded_images.hpp"
 #include "classifiers/pipeline/train_params.hpp"
 #include "codebook/feature_file.hpp"
+#include "core/clock.hpp"
 #include "core/dataset.hpp"
 #include "core/random.hpp"
 
@@ -213,9 +214,7 @@ std::vector<std::string> losses_or_default(const Options& o) {
   return o.losses.empty() ? std::vector<std::string>{to_string(classifiers::HikLinearSvmParams{}.loss)} : o.losses;
 }
 
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
+using core::seconds_since;
 
 void print_cv_row(const std::string& name, const classifiers::CvResult& r, double seconds, bool header) {
   if (header) {

@@ -7,7 +7,7 @@
 //                     [--opencv-reps R] [--json FILE]
 //
 // Data: by default honest synthetic bag-of-words pyramids with the real
-// shape (classifiers/synthetic_data.hpp: 15 classes, 100 training and 100
+// shape (tests/support/synthetic_data.hpp: 15 classes, 100 training and 100
 // test images per class, 200 words x 31 pyramid blocks = 6200 dimensions,
 // integer counts, ~680 non-zeros per vector, seed 1). With --features, a
 // feature file written by `centrist encode` (codebook/feature_file.hpp; any
@@ -59,12 +59,12 @@
 
 #include "classifiers/hik_svm.hpp"
 #include "classifiers/metrics.hpp"
-#include "classifiers/synthetic_data.hpp"
 #include "codebook/feature_file.hpp"
 #include "kernels/hik_table.hpp"
 #include "kernels/kernel_matrix.hpp"
 #include "kernels/sparse_kernels.hpp"
 #include "benchmarks/tools/comparison.hpp"
+#include "support/synthetic_data.hpp"
 
 #if CENTRIST_HAVE_LIBSVM
 #if __has_include(<libsvm/svm.h>)
@@ -83,7 +83,7 @@ using namespace centrist;
 using classifiers::ConfusionMatrix;
 using classifiers::HikSvm;
 using classifiers::HikSvmParams;
-using classifiers::SyntheticData;
+using testing::SyntheticData;
 using kernels::RowMatrixXf;
 
 struct Options {
@@ -120,9 +120,9 @@ struct Dataset {
 Dataset load_data(const Options& o) {
   Dataset d;
   if (!o.features) {
-    classifiers::SyntheticBowParams p;
+    testing::SyntheticBowParams p;
     p.per_class = o.train_per_class + 100;
-    classifiers::split_per_class(classifiers::synthetic_bow(p), p.num_classes, o.train_per_class, d.train, d.test);
+    testing::split_per_class(testing::synthetic_bow(p), p.num_classes, o.train_per_class, d.train, d.test);
     d.num_classes = p.num_classes;
     d.description = "synthetic bag-of-words pyramids (200 words x 31 blocks, integer counts, seed 1)";
     return d;
@@ -139,7 +139,7 @@ Dataset load_data(const Options& o) {
     all.labels.push_back(t.labels[static_cast<std::size_t>(keep[k])]);
   }
   d.num_classes = static_cast<int>(t.class_names.size());
-  classifiers::split_per_class(all, d.num_classes, o.train_per_class, d.train, d.test);
+  testing::split_per_class(all, d.num_classes, o.train_per_class, d.train, d.test);
   d.description = "features of " + *o.features;
   return d;
 }

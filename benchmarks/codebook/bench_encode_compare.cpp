@@ -47,6 +47,7 @@
 #include "codebook/codeword_map.hpp"
 #include "codebook/train_codebook.hpp"
 #include "core/dense_grid.hpp"
+#include "core/file_bytes.hpp"
 #include "core/image.hpp"
 #include "core/spatial_pyramid.hpp"
 #include "benchmarks/tools/comparison.hpp"
@@ -396,7 +397,7 @@ int main(int argc, char** argv) try {
     return 0;
   }
   std::vector<Image> images;
-  for (const auto& f : bench::scene15_sample(*root, n_images)) images.push_back({f, bench::read_bytes(f)});
+  for (const auto& f : bench::scene15_sample(*root, n_images)) images.push_back({f, core::read_file_bytes(f, "an image")});
   EncodeComparison c(std::move(images), reps);
   c.whole_pipeline();
   c.given_descriptors();

@@ -31,6 +31,7 @@
 #include "benchmarks/tools/comparison.hpp"
 #include "codebook/codebook.hpp"
 #include "codebook/kmeans.hpp"
+#include "core/clock.hpp"
 
 #ifdef CENTRIST_HAVE_VLFEAT
 extern "C" {
@@ -44,9 +45,7 @@ using codebook::kPatchDims;
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+using core::seconds_since;
 
 // CPU time of the process (all threads): on a shared machine the fairer
 // measure of single-threaded work than the wall clock.

@@ -29,6 +29,7 @@
 #include "benchmarks/tools/comparison.hpp"
 #include "core/census_transform.hpp"
 #include "core/dense_grid.hpp"
+#include "core/file_bytes.hpp"
 #include "core/image.hpp"
 
 namespace fs = std::filesystem;
@@ -88,7 +89,7 @@ int main(int argc, char** argv) try {
 
   const std::vector<fs::path> files = bench::scene15_sample(*root, opt.images);
   std::vector<std::vector<unsigned char>> jpeg;
-  for (const fs::path& f : files) jpeg.push_back(bench::read_bytes(f));
+  for (const fs::path& f : files) jpeg.push_back(core::read_file_bytes(f, "an image"));
   const std::size_t n = files.size();
   constexpr double kInf = std::numeric_limits<double>::infinity();
   std::vector<double> decode(n, kInf), census(n, kInf), dense(n, kInf), naive(n, kInf);

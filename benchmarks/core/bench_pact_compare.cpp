@@ -28,6 +28,7 @@
 #include <tbb/global_control.h>
 
 #include "benchmarks/tools/comparison.hpp"
+#include "core/file_bytes.hpp"
 #include "core/image.hpp"
 #include "core/pact_levels.hpp"
 #include "core/spatial_pact.hpp"
@@ -81,7 +82,7 @@ Sample load_sample(const fs::path& root, std::size_t count) {
   s.files = bench::scene15_sample(root, count);
   const std::size_t n = s.files.size();
   for (const fs::path& f : s.files) {
-    s.jpeg.push_back(bench::read_bytes(f));
+    s.jpeg.push_back(core::read_file_bytes(f, "an image"));
     s.images.push_back(core::decode_gray(s.jpeg.back(), f));
   }
   // PCA on the first images of each class of the sample (round-robin order:

@@ -9,20 +9,20 @@
 //   bench_kernels [--benchmark_filter=Fast]
 //
 // Data: synthetic bag-of-words pyramids with the real shape
-// (classifiers/synthetic_data.hpp: 200 words x 31 blocks = 6200 dimensions,
+// (tests/support/synthetic_data.hpp: 200 words x 31 blocks = 6200 dimensions,
 // integer counts, ~640 non-zeros), generated once. One thread (TBB limited
 // to 1) so that the fits measure the algorithms, not the scheduling.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
 #include "benchmarks/tools/gbench_main.hpp"
-#include "classifiers/synthetic_data.hpp"
 #include "core/random.hpp"
 #include "kernels/fast_hik.hpp"
 #include "kernels/hik_table.hpp"
 #include "kernels/kernel_functions.hpp"
 #include "kernels/kernel_matrix.hpp"
 #include "kernels/sparse_kernels.hpp"
+#include "support/synthetic_data.hpp"
 
 namespace {
 
@@ -32,9 +32,9 @@ using kernels::RowMatrixXf;
 
 const RowMatrixXf& bow() {
   static const RowMatrixXf X = [] {
-    classifiers::SyntheticBowParams p;
+    testing::SyntheticBowParams p;
     p.per_class = 140;  // 2100 vectors
-    return classifiers::synthetic_bow(p).X;
+    return testing::synthetic_bow(p).X;
   }();
   return X;
 }

@@ -151,12 +151,4 @@ std::vector<fs::path> scene15_sample(const fs::path& root, std::size_t n) {
   return out;
 }
 
-std::vector<unsigned char> read_bytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::runtime_error(file.string() + ": cannot open for reading");
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw std::runtime_error(file.string() + ": read error");
-  return bytes;
-}
-
 }  // namespace centrist::bench

@@ -83,9 +83,6 @@ std::optional<std::filesystem::path> scene15_dir();
 /// already cover every class. Deterministic.
 std::vector<std::filesystem::path> scene15_sample(const std::filesystem::path& root, std::size_t n);
 
-/// Reads a whole file into memory.
-/// @throws std::runtime_error naming the file when it cannot be read.
-std::vector<unsigned char> read_bytes(const std::filesystem::path& file);
 
 /// Seconds of the fastest of `reps` runs of f().
 template <class F>

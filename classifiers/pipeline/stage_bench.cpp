@@ -3,10 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <functional>
 #include <initializer_list>
-#include <iterator>
 #include <memory>
 #include <stdexcept>
 
@@ -22,6 +20,7 @@
 #include "codebook/cache_sample_patches.hpp"
 #include "core/dense_grid.hpp"
 #include "core/errors.hpp"
+#include "core/file_bytes.hpp"
 #include "core/model_file.hpp"
 #include "core/image_input.hpp"
 #include "core/pact_levels.hpp"
@@ -73,14 +72,6 @@ class CancelOnly final : public Progress {
  private:
   Progress& outer_;
 };
-
-std::vector<unsigned char> read_file_bytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file, "cannot open the file");
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(file, "read error");
-  return bytes;
-}
 
 // Runs f(i) for i in [0, n), one TBB task per image, recording each call's
 // wall time into `latencies` (when not null) in image order.
@@ -413,7 +404,7 @@ BenchSample load_bench_sample(const core::Dataset& data, const BenchParams& para
     tbb::parallel_for(std::size_t{0}, count, [&](std::size_t k) {
       const fs::path& file = data.images[candidates[first + k]].path;
       try {
-        bytes[k] = read_file_bytes(file);
+        bytes[k] = core::read_file_bytes(file, "an image");
         (void)core::prepare_image(core::decode_gray(bytes[k], file), sample.image, file);
       } catch (const InputError& e) {
         problems[k] = e.what();

@@ -20,7 +20,7 @@ centrist_add_test_suite(centrist_classifiers_tests
   probability_test.cpp
   serialization_test.cpp
   smo_solver_test.cpp
-  LIBS centrist::classifiers)
+  LIBS centrist::classifiers centrist_synthetic_data)
 if(CENTRIST_TEST_LIBSVM_INCLUDE_DIR AND CENTRIST_TEST_LIBSVM_LIBRARY)
   target_include_directories(centrist_classifiers_tests SYSTEM PRIVATE ${CENTRIST_TEST_LIBSVM_INCLUDE_DIR})
   target_link_libraries(centrist_classifiers_tests PRIVATE ${CENTRIST_TEST_LIBSVM_LIBRARY})

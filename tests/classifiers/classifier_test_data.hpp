@@ -1,7 +1,16 @@
 // Small data sets for the classifier tests (fast in Debug and under ASan).
 #pragma once
 
-#include "classifiers/synthetic_data.hpp"
+#include "support/synthetic_data.hpp"
+
+namespace centrist::classifiers {
+// The classifier tests name the synthetic data sets unqualified.
+using testing::SyntheticData;
+using testing::SyntheticBowParams;
+using testing::synthetic_bow;
+using testing::synthetic_blobs;
+using testing::split_per_class;
+}  // namespace centrist::classifiers
 
 namespace centrist::classifiers::test {
 

@@ -1,6 +1,8 @@
 centrist_add_test_suite(centrist_core_tests
   clock_test.cpp
   dataset_test.cpp
+  enum_names_test.cpp
+  file_bytes_test.cpp
   image_input_test.cpp
   image_test.cpp
   memory_test.cpp

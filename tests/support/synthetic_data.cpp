@@ -1,4 +1,4 @@
-#include "classifiers/synthetic_data.hpp"
+#include "support/synthetic_data.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 
 #include "core/random.hpp"
 
-namespace centrist::classifiers {
+namespace centrist::testing {
 namespace {
 
 constexpr int kRegions = 4;  // image quadrants with their own word preferences
@@ -161,4 +161,4 @@ void split_per_class(const SyntheticData& all, int num_classes, int train_per_cl
   take(te, test);
 }
 
-}  // namespace centrist::classifiers
+}  // namespace centrist::testing

@@ -1,5 +1,5 @@
 // Synthetic classification data with the shapes of the project's real
-// features, for tests, benchmarks and demos (deterministic from a seed,
+// features, for tests and benchmarks (deterministic from a seed,
 // independent of threads):
 //
 // - synthetic_bow(): bag-of-words spatial pyramids like the main pipeline's
@@ -25,7 +25,7 @@
 
 #include "kernels/matrix.hpp"
 
-namespace centrist::classifiers {
+namespace centrist::testing {
 
 struct SyntheticData {
   kernels::RowMatrixXf X;
@@ -57,4 +57,4 @@ SyntheticData synthetic_blobs(int num_classes, int per_class, int dimension, dou
 void split_per_class(const SyntheticData& all, int num_classes, int train_per_class, SyntheticData& train,
                      SyntheticData& test);
 
-}  // namespace centrist::classifiers
+}  // namespace centrist::testing

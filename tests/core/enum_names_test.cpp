@@ -1,0 +1,48 @@
+#include "core/enum_names.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/model_file.hpp"
+#include "core/text_format.hpp"
+
+namespace centrist::core {
+namespace {
+
+enum class Colour { red, green, blue };
+constexpr EnumName<Colour> kColourNames[] = {{Colour::red, "red"}, {Colour::green, "green"}, {Colour::blue, "blue"}};
+
+TEST(EnumNames, NamesAndValuesRoundTrip) {
+  for (const auto& n : kColourNames) {
+    EXPECT_EQ(name_of(kColourNames, n.value), n.name);
+    EXPECT_EQ(value_of(kColourNames, n.name, "colour"), n.value);
+  }
+  EXPECT_EQ(name_of(kColourNames, static_cast<Colour>(7)), "unknown");
+}
+
+TEST(EnumNames, BadNameListsTheAcceptedOnes) {
+  try {
+    value_of(kColourNames, "mauve", "colour");
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "colour must be red, green or blue, not 'mauve'");
+  }
+}
+
+TEST(EnumNames, ArchiveFormatUsesTheTable) {
+  EXPECT_EQ(to_string(ArchiveFormat::xml), "xml");
+  EXPECT_EQ(archive_format_from_string("text"), ArchiveFormat::text);
+  EXPECT_THROW(archive_format_from_string("json"), std::invalid_argument);
+}
+
+TEST(TextFormat, PercentWithTheGivenDigits) {
+  EXPECT_EQ(format_percent(0.8285), "82.9%");
+  EXPECT_EQ(format_percent(0.8285, 2), "82.85%");
+  EXPECT_EQ(format_percent(1.0, 0), "100%");
+  EXPECT_EQ(format_percent(0.0), "0.0%");
+}
+
+}  // namespace
+}  // namespace centrist::core

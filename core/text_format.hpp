@@ -1,7 +1,7 @@
 // Numbers as the messages and reports of every command print them.
 //
-//   format_percent(0.8285)      // "82.9%"
-//   format_percent(0.8285, 2)   // "82.85%"
+//   format_percent(0.8287)      // "82.9%"
+//   format_percent(0.8287, 2)   // "82.87%"
 #pragma once
 
 #include <string>

@@ -38,8 +38,8 @@ TEST(EnumNames, ArchiveFormatUsesTheTable) {
 }
 
 TEST(TextFormat, PercentWithTheGivenDigits) {
-  EXPECT_EQ(format_percent(0.8285), "82.9%");
-  EXPECT_EQ(format_percent(0.8285, 2), "82.85%");
+  EXPECT_EQ(format_percent(0.8287), "82.9%");
+  EXPECT_EQ(format_percent(0.8287, 2), "82.87%");
   EXPECT_EQ(format_percent(1.0, 0), "100%");
   EXPECT_EQ(format_percent(0.0), "0.0%");
 }

@@ -81,8 +81,8 @@ TEST(ImageInput, SizeIsReadFromTheHeaderOrByDecoding) {
 
 TEST(ImageInput, TooSmallBeforeOrAfterResizingIsRefusedNamingTheImage) {
   const ImageParams params{WorkingResolution{64}, 18};
-  // A 20x20 thumbnail would be enlarged to 64x64, but has nothing to describe below 18 px... it has 20: kept.
-  EXPECT_EQ(prepare_image(testing::random_image(20, 20, 1), params, "t").size(), cv::Size(64, 64));
+  // A 20x20 thumbnail is above the 18 px minimum and smaller than the working size: kept as it is.
+  EXPECT_EQ(prepare_image(testing::random_image(20, 20, 1), params, "t").size(), cv::Size(20, 20));
   try {
     (void)prepare_image(testing::random_image(17, 200, 1), params, "thin.png");
     FAIL() << "17 px is below the minimum";

@@ -19,6 +19,7 @@ add_library(centrist_classifiers
   kernel_svm.cpp
   linear_svm.cpp
   metrics.cpp
+  paired_comparison.cpp
   multiclass.cpp
   probability.cpp
   nearest_neighbor.cpp

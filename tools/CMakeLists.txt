@@ -11,6 +11,7 @@ add_executable(centrist
   cmd_describe.cpp
   cmd_encode.cpp
   cmd_experiment.cpp
+  experiment_report.cpp
   cmd_model.cpp
   cmd_predict.cpp
   cmd_train.cpp

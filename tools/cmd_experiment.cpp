@@ -11,11 +11,13 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "classifiers/pipeline/experiment.hpp"
+#include "classifiers/pipeline/selection.hpp"
 #include "core/atomic_file.hpp"
 #include "core/dataset.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/commands.hpp"
 #include "tools/draw_confusion.hpp"
+#include "tools/experiment_report.hpp"
 #include "tools/pipeline_options.hpp"
 #include "tools/terminal_progress.hpp"
 
@@ -44,8 +46,23 @@ struct ExperimentOptions {
   double kmeans_tolerance = -1;  // < 0: the library default
   bool mirror = true;            // --no-mirror: train on the originals only
   std::string image_size = "auto";
+  std::string protocol = "default";  // paper, default or both
+  std::vector<std::string> select;   // --select SETTING=V1,V2,...
   CommonOptions common;
 };
+
+
+// Appends the configurations of `more` (same splits) to `into`.
+void merge_results(ExperimentResult& into, ExperimentResult&& more) {
+  if (into.configs.empty()) {
+    into = std::move(more);
+    return;
+  }
+  for (auto& c : more.configs) into.configs.push_back(std::move(c));
+  for (const auto& [stage, sec] : more.stage_seconds) into.stage_seconds[stage] += sec;
+  for (auto& f : more.failures)
+    if (std::find(into.failures.begin(), into.failures.end(), f) == into.failures.end()) into.failures.push_back(std::move(f));
+}
 
 void apply_overrides(const ExperimentOptions& o, std::vector<ExperimentConfig>& configs) {
   for (auto& c : configs) apply_svm_probability(c.params, o.svm_probability, false);
@@ -88,140 +105,6 @@ void apply_overrides(const ExperimentOptions& o, std::vector<ExperimentConfig>& 
   }
 }
 
-nlohmann::json cv_json(const classifiers::CvResult& cv) {
-  nlohmann::json j;
-  j["folds"] = cv.folds;
-  j["chosen_C"] = cv.best_point().C;
-  if (cv.best_point().gamma > 0) j["chosen_gamma"] = cv.best_point().gamma;
-  j["chosen_mean_per_class_accuracy"] = cv.best_point().mean_per_class_accuracy;
-  for (const auto& p : cv.points) {
-    nlohmann::json pj{{"C", p.C}, {"mean_per_class_accuracy", p.mean_per_class_accuracy}, {"overall_accuracy", p.overall_accuracy}};
-    if (p.gamma > 0) pj["gamma"] = p.gamma;
-    j["grid"].push_back(pj);
-  }
-  return j;
-}
-
-std::string percent(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", 100.0 * v);
-  return buf;
-}
-
-nlohmann::json report_json(const ExperimentResult& r, const ExperimentOptions& o, const fs::path& root,
-                           std::size_t images, double total_seconds) {
-  nlohmann::json j;
-  j["data"] = root.string();
-  j["images"] = images;
-  j["unusable_images"] = r.failures;
-  j["splits"] = r.params.splits;
-  j["train_per_class"] = r.params.train_per_class;
-  j["seed"] = r.params.seed;
-  j["split_seeds"] = r.split_seeds;
-  j["threads"] = o.common.threads;
-  j["total_seconds"] = total_seconds;
-  j["stage_seconds"] = r.stage_seconds;
-  for (const auto& c : r.configs) {
-    nlohmann::json cj;
-    cj["name"] = c.config.name;
-    cj["description"] = c.config.description;
-    cj["mean_per_class_accuracy"] = c.mean();
-    cj["stddev"] = c.stddev();
-    cj["overall_accuracy"] = c.mean_overall();
-    if (c.config.paper_rate > 0) cj["paper"] = c.config.paper_rate / 100.0;
-    const auto& p = c.config.params;
-    cj["settings"]["encoder"] = to_string(p.encoder);
-    if (p.encoder == EncoderKind::bow) {
-      cj["settings"]["words"] = p.codebook.kmeans.k;
-      cj["settings"]["codebook_kernel"] = to_string(p.codebook.kmeans.kernel);
-      cj["settings"]["sample_fraction"] = p.codebook.sample.fraction;
-      cj["settings"]["patch_normalization"] = to_string(p.codebook.sample.patch.normalization);
-      cj["settings"]["patch_scale"] = p.codebook.sample.patch.scale;
-      cj["settings"]["min_variance"] = p.codebook.sample.patch.min_variance;
-      cj["settings"]["pyramid_levels"] = p.bow.levels;
-      cj["settings"]["pyramid_normalization"] = to_string(p.bow.normalization);
-      cj["settings"]["level_weighting"] = to_string(p.bow.weighting);
-      cj["settings"]["kmeans_tolerance"] = p.codebook.kmeans.tolerance;
-    } else {
-      cj["settings"]["levels"] = p.pact.levels;
-      cj["settings"]["components"] = p.pact.components;
-      cj["settings"]["sobel"] = p.pact.sobel;
-      cj["settings"]["block_stats"] = p.pact.block_stats;
-    }
-    cj["settings"]["mirror_training"] = p.mirror_training;
-    cj["settings"]["image_size"] = p.resolution.to_string();
-    const classifiers::ClassifierParams classifier = p.classifier_params();
-    cj["settings"]["classifier"] = to_string(classifiers::kind_of(classifier));
-    if (const auto* svm = std::get_if<classifiers::KernelSvmParams>(&classifier)) {
-      cj["settings"]["multiclass"] = to_string(svm->multiclass.strategy);
-      cj["settings"]["probability_output"] = svm->probability;
-    }
-    if (p.auto_C) {
-      cj["settings"]["C"] = "auto";
-      cj["settings"]["cv_folds"] = p.cv.folds;
-    } else {
-      std::visit(
-          [&cj](const auto& q) {
-            if constexpr (requires { q.C; }) cj["settings"]["C"] = q.C;
-          },
-          classifier);
-    }
-    for (const auto& s : c.splits) {
-      const Eigen::VectorXd per_class = s.confusion.per_class_accuracy();
-      nlohmann::json sj{{"seed", s.seed},
-                        {"working_resolution", s.resolution.side},
-                        {"mean_per_class_accuracy", s.mean_per_class_accuracy},
-                        {"overall_accuracy", s.overall_accuracy},
-                        {"per_class_accuracy", std::vector<double>(per_class.data(), per_class.data() + per_class.size())},
-                        {"stage_seconds", s.stage_seconds}};
-      if (s.cv) sj["cross_validation"] = cv_json(*s.cv);
-      cj["splits"].push_back(sj);
-    }
-    j["configurations"].push_back(cj);
-  }
-  return j;
-}
-
-std::string report_markdown(const ExperimentResult& r, const fs::path& root, double total_seconds,
-                            const std::string& best) {
-  std::ostringstream md;
-  md << "# centrist experiment\n\n";
-  md << "Data: `" << root.string() << "`, " << r.params.splits << " random splits, " << r.params.train_per_class
-     << " training images per class, seed " << r.params.seed << ".\n\n";
-  md << "| configuration | mean per-class accuracy (%) | std | overall (%) | paper |\n| --- | --- | --- | --- | --- |\n";
-  for (const auto& c : r.configs) {
-    md << "| " << c.config.name << ": " << c.config.description << " | " << percent(c.mean()) << " | "
-       << percent(c.stddev()) << " | " << percent(c.mean_overall()) << " | "
-       << (c.config.paper_rate > 0 ? std::to_string(c.config.paper_rate).substr(0, 5) : std::string("-")) << " |\n";
-  }
-  for (const auto& c : r.configs) {
-    std::string chosen;
-    for (const auto& s : c.splits) {
-      if (!s.cv) continue;
-      char buf[96];
-      const auto& b = s.cv->best_point();
-      if (b.gamma > 0) {
-        std::snprintf(buf, sizeof buf, " C = %g, gamma = %g (%.2f%%);", b.C, b.gamma, 100.0 * b.mean_per_class_accuracy);
-      } else {
-        std::snprintf(buf, sizeof buf, " C = %g (%.2f%%);", b.C, 100.0 * b.mean_per_class_accuracy);
-      }
-      chosen += buf;
-    }
-    if (!chosen.empty()) {
-      chosen.pop_back();
-      md << "\nCross-validation of " << c.config.name << " (per split, " << c.splits.front().cv->folds
-         << " folds):" << chosen << ".\n";
-    }
-  }
-  md << "\nTime per stage (s, summed over splits):";
-  for (const auto& [stage, sec] : r.stage_seconds) md << " " << stage << " " << percent(sec / 100.0);
-  md << "; total " << percent(total_seconds / 100.0) << " s.\n\n";
-  md << "Split seeds:";
-  for (auto s : r.split_seeds) md << " " << s;
-  md << "\n\nConfusion matrix of the best configuration (" << best << "): `confusion.png`, `confusion.csv`.\n";
-  return md.str();
-}
-
 // Returns 3 when unusable images were skipped (named on stderr), else 0.
 int run_experiment_command(ExperimentOptions o) {
   ThreadLimit threads(o.common.threads);
@@ -233,6 +116,9 @@ int run_experiment_command(ExperimentOptions o) {
   params.splits = o.splits;
   params.train_per_class = o.train_per_class;
   params.seed = o.seed;
+  std::vector<SelectionAxis> axes;
+  for (const auto& text : o.select) axes.push_back(parse_selection_axis(text));
+  if (!axes.empty()) params.selection_folds = o.cv_folds;
   params.validate();
 
   const fs::path root = resolve_data_dir(o.data);
@@ -245,29 +131,50 @@ int run_experiment_command(ExperimentOptions o) {
   fs::create_directories(o.out, ec);
   if (ec) throw InputError(o.out, "cannot create output folder (" + ec.message() + ")");
 
-  const ExperimentResult result = run_experiment(data, configs, params, progress);
+  // Each protocol runs as its own experiment (they load the images at
+  // different resolutions); the splits are the same, so results pair up.
+  std::vector<Protocol> protocols;
+  if (o.protocol != "default") protocols.push_back(Protocol::paper);
+  if (o.protocol != "paper") protocols.push_back(Protocol::standard);
+  ExperimentResult result;
+  for (Protocol protocol : protocols) {
+    std::vector<ExperimentConfig> run;
+    for (const ExperimentConfig& c : with_protocol(configs, protocol)) {
+      if (axes.empty()) {
+        run.push_back(c);
+      } else {
+        for (auto& candidate : selection_candidates(c, axes)) run.push_back(std::move(candidate));
+      }
+    }
+    progress.note("protocol " + to_string(protocol));
+    merge_results(result, run_experiment(data, run, params, progress));
+  }
   // Skipped images are warnings: printed even with --quiet, and exit code 3.
   for (const auto& f : result.failures) std::fprintf(stderr, "centrist: skipped %s\n", f.c_str());
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  std::printf("\n%-16s %-58s %8s %6s %8s %7s\n", "configuration", "description", "mean %", "std", "overall", "paper");
+  ReportContext ctx{root, data.class_names, data.images.size(), total, o.common.threads, {}};
+  std::printf("\n%-16s %-8s %-58s %8s %6s %8s %10s\n", "configuration", "protocol", "description", "mean %", "std",
+              "overall", "published");
   for (const auto& c : result.configs) {
-    std::printf("%-16s %-58s %8s %6s %8s %7s\n", c.config.name.c_str(), c.config.description.c_str(),
-                percent(c.mean()).c_str(), percent(c.stddev()).c_str(), percent(c.mean_overall()).c_str(),
-                c.config.paper_rate > 0 ? std::to_string(c.config.paper_rate).substr(0, 5).c_str() : "-");
+    std::printf("%-16s %-8s %-58s %8s %6s %8s %10s\n", c.config.name.c_str(), to_string(c.config.protocol).c_str(),
+                c.config.description.c_str(), percent(c.mean()).c_str(), percent(c.stddev()).c_str(),
+                percent(c.mean_overall()).c_str(),
+                shows_published(ctx, c.config) ? percent(c.config.paper_rate / 100.0).c_str() : "-");
   }
   std::printf("time:");
   for (const auto& [stage, sec] : result.stage_seconds) std::printf(" %s %.1fs", stage.c_str(), sec);
   std::printf(", total %.1fs (%d splits)\n", total, o.splits);
 
-  // The best 15-class configuration gets the confusion matrix.
+  // The best configuration of the scene classes gets the confusion matrix.
   const ConfigResult* best = nullptr;
   for (const auto& c : result.configs)
     if (!c.config.indoor_outdoor && (!best || c.mean() > best->mean())) best = &c;
   if (!best) best = &result.configs.front();
+  ctx.best = best->config.name + " (" + to_string(best->config.protocol) + " protocol)";
   const fs::path out(o.out);
-  core::write_file_atomically(out / "report.json", report_json(result, o, root, data.images.size(), total).dump(2) + "\n");
-  core::write_file_atomically(out / "report.md", report_markdown(result, root, total, best->config.name));
+  core::write_file_atomically(out / "report.json", experiment_report_json(result, ctx).dump(2) + "\n");
+  core::write_file_atomically(out / "report.md", experiment_report_markdown(result, ctx));
   const classifiers::ConfusionMatrix cm = best->total_confusion();
   cv::Mat1d counts(cm.num_classes(), cm.num_classes());
   for (int r = 0; r < cm.num_classes(); ++r)
@@ -317,8 +224,16 @@ void add_experiment_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0));
   add_image_size_option(*cmd, o->image_size);
   add_mirror_flags(*cmd, o->mirror);
+  add_protocol_option(*cmd, o->protocol, true);
+  cmd->add_option("--select", o->select,
+                  "SETTING=V1,V2,...: run every configuration once per value (repeat for a grid) and choose per "
+                  "split by --cv-folds cross-validation on that split's training images, never the test images; "
+                  "settings: patch-norm, patch-scale, min-variance, words, kmeans-tolerance, bow-norm, "
+                  "level-weights, mirror, svm-probability, gamma, C")
+      ->take_all();
   add_common_options(*cmd, o->common);
-  cmd->callback([o] {
+  cmd->callback([o, cmd] {
+    check_protocol_flags(*cmd, o->protocol);
     const int code = run_experiment_command(*o);
     if (code != 0) throw CLI::RuntimeError(code);
   });

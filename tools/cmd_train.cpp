@@ -6,6 +6,7 @@
 #include "classifiers/metrics.hpp"
 #include "classifiers/pipeline/bow_features.hpp"
 #include "classifiers/pipeline/pact_features.hpp"
+#include "classifiers/pipeline/protocol.hpp"
 #include "classifiers/pipeline/train_model.hpp"
 #include "core/dataset.hpp"
 #include "tools/cli_common.hpp"
@@ -23,6 +24,7 @@ struct TrainOptions {
   std::size_t train_per_class = 0;
   std::string archive = "binary";
   PipelineOptions pipeline;
+  std::string protocol = "default";
   CommonOptions common;
 };
 
@@ -30,7 +32,8 @@ struct TrainOptions {
 int run_train(const TrainOptions& o) {
   ThreadLimit threads(o.common.threads);
   TerminalProgress progress(o.common.quiet);
-  const TrainParams params = to_train_params(o.pipeline);
+  TrainParams params = to_train_params(o.pipeline);
+  apply_protocol(protocol_from_string(o.protocol), params);
   const core::ArchiveFormat archive = core::archive_format_from_string(o.archive);
   const auto start = std::chrono::steady_clock::now();
   // Fail before the long work when the model cannot be written there.
@@ -108,8 +111,10 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--archive", o->archive, "model archive: binary, text or xml (for inspection)")
       ->check(CLI::IsMember({"binary", "text", "xml"}))->capture_default_str();
   add_pipeline_options(*cmd, o->pipeline);
+  add_protocol_option(*cmd, o->protocol, false);
   add_common_options(*cmd, o->common);
-  cmd->callback([o] {
+  cmd->callback([o, cmd] {
+    check_protocol_flags(*cmd, o->protocol);
     const int code = run_train(*o);
     if (code != 0) throw CLI::RuntimeError(code);
   });

@@ -148,6 +148,31 @@ TrainParams to_train_params(const PipelineOptions& o) {
   return p;
 }
 
+void add_protocol_option(CLI::App& c, std::string& value, bool with_both) {
+  std::string help =
+      "paper: every setting as the paper states it (no mirror images, native resolution, libHIK's patch "
+      "normalisation, LIBSVM one-vs-one with C = 1 for HIK, RBF (8, 2^-7) with probability output, linear "
+      "C = 2^-5); default: ours (docs/experiments.md)";
+  if (with_both) help += "; both: each configuration under both, side by side with paired per-split differences";
+  std::vector<std::string> names{"paper", "default"};
+  if (with_both) names.push_back("both");
+  c.add_option("--protocol", value, help)->check(CLI::IsMember(names))->capture_default_str();
+}
+
+void check_protocol_flags(const CLI::App& c, const std::string& protocol) {
+  if (protocol == "default") return;
+  static const char* const fixed[] = {"--mirror",        "--no-mirror", "--image-size", "--patch-norm",
+                                      "--patch-scale",   "--min-variance", "--bow-norm", "--level-weights",
+                                      "--bow-C",         "--C",         "--gamma",      "--svm-probability"};
+  for (const char* flag : fixed) {
+    const CLI::Option* option = c.get_option_no_throw(flag);
+    if (option != nullptr && option->count() > 0) {
+      throw CLI::ValidationError("--protocol " + protocol, std::string("the paper's protocol fixes what ") + flag +
+                                                               " sets; leave it out or use --protocol default");
+    }
+  }
+}
+
 std::optional<double> parse_c_value(const std::string& text) {
   if (text == "auto") return std::nullopt;
   std::size_t used = 0;

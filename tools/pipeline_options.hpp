@@ -59,6 +59,14 @@ void add_svm_probability_option(CLI::App& command, std::string& value);
 /// @throws std::invalid_argument for another value, or as described.
 void apply_svm_probability(pipeline::TrainParams& params, const std::string& value, bool require_kernel_svm);
 
+/// Adds `--protocol paper|default` (pipeline/protocol.hpp), bound to `value`;
+/// `both` is offered too when `with_both` (experiment: both side by side).
+void add_protocol_option(CLI::App& command, std::string& value, bool with_both);
+/// A usage error (CLI::ValidationError, exit 2) when `protocol` is not
+/// "default" and `command` was given a flag whose setting the paper's
+/// protocol fixes (--mirror, --image-size, --patch-norm, --C, ...).
+void check_protocol_flags(const CLI::App& command, const std::string& protocol);
+
 /// Validator of a `--C` value: a number in [1e-9, 1e9] or `auto`.
 CLI::Validator c_value_validator();
 /// The value of a valid `--C` text: nullopt for `auto`.

@@ -8,6 +8,9 @@ add_library(centrist_pipeline
   experiment_configs.cpp
   feature_rows.cpp
   loaded_images.cpp
+  protocol.cpp
+  selection.cpp
+  selection_cv.cpp
   model.cpp
   pact_features.cpp
   stage_bench.cpp

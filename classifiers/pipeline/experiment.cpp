@@ -12,6 +12,7 @@
 #include "classifiers/pipeline/bow_features.hpp"
 #include "classifiers/pipeline/feature_rows.hpp"
 #include "classifiers/pipeline/pact_features.hpp"
+#include "classifiers/pipeline/selection_cv.hpp"
 #include "core/clock.hpp"
 #include "core/random.hpp"
 
@@ -182,7 +183,7 @@ void note_cv_choice(const std::string& config, const classifiers::CvResult& cv, 
 
 // Trains one configuration on a split's training rows and scores its test rows.
 void train_and_test(const ExperimentConfig& config, const SplitFeatures& f, const ConfigLabels& labels,
-                    const SplitRows& rows, SplitResult& sr, Progress& progress) {
+                    const SplitRows& rows, int selection_folds, SplitResult& sr, Progress& progress) {
   auto t = Clock::now();
   const RowMatrixXf X_train = select_rows(f.X, rows.train);
   classifiers::CvResult cv;
@@ -193,6 +194,15 @@ void train_and_test(const ExperimentConfig& config, const SplitFeatures& f, cons
     t = Clock::now();
     note_cv_choice(config.name, cv, progress);
     sr.cv = std::move(cv);
+  }
+  if (selection_folds > 0) {
+    t = Clock::now();
+    const RowMatrixXf X_mirrored = config.params.mirror_training ? select_rows(f.X_mirrored, rows.mirrored) : RowMatrixXf();
+    sr.selection_accuracy =
+        cross_validated_accuracy(cp, X_train, config.params.mirror_training ? &X_mirrored : nullptr, rows.train_labels,
+                                 labels.train_classes, selection_folds, core::derive_seed(sr.seed, 4), progress);
+    sr.stage_seconds["selection"] = core::seconds_since(t);
+    t = Clock::now();
   }
   // Cross-validation (above) saw the originals only, so that no image and
   // its mirror fall on both sides of a fold.
@@ -238,6 +248,9 @@ std::vector<ConfigResult> empty_results(const std::vector<ExperimentConfig>& con
 void ExperimentParams::validate() const {
   if (splits < 1) throw std::invalid_argument("ExperimentParams: splits must be >= 1");
   if (train_per_class < 1) throw std::invalid_argument("ExperimentParams: train_per_class must be >= 1");
+  if (selection_folds == 1 || selection_folds < 0) {
+    throw std::invalid_argument("ExperimentParams: selection_folds must be 0 (none) or >= 2");
+  }
 }
 
 double ConfigResult::mean() const { return split_mean(splits, &SplitResult::mean_per_class_accuracy); }
@@ -284,7 +297,7 @@ void run_split(const LoadedImages& images, const std::vector<ExperimentConfig>& 
     }
     const ConfigLabels labels(config, data.class_names);
     const SplitRows rows = split_rows(images, *shared, labels, config.params.mirror_training, train, test);
-    train_and_test(config, *shared, labels, rows, sr, progress);
+    train_and_test(config, *shared, labels, rows, params.selection_folds, sr, progress);
     for (const auto& [stage, sec] : sr.stage_seconds) result.stage_seconds[stage] += sec;
     progress.note("  " + config.name + ": mean per-class accuracy " +
                   std::to_string(100.0 * sr.mean_per_class_accuracy).substr(0, 5) + "%");

@@ -31,6 +31,11 @@ struct ExperimentParams {
   int splits = 5;                      ///< SPEC 5: 5 random splits
   std::size_t train_per_class = 100;   ///< SPEC 5: 100 training images per class
   std::uint64_t seed = 0;
+  /// 0: none. k >= 2: also cross-validate each configuration's classifier,
+  /// as set, with k folds of the split's training images
+  /// (cross_validated_accuracy; folds from derive_seed(split seed, 4)) into
+  /// SplitResult::selection_accuracy: the criterion of `experiment --select`.
+  int selection_folds = 0;
   void validate() const;
 };
 
@@ -44,6 +49,9 @@ struct SplitResult {
   /// The cross-validation table when the configuration chose C automatically
   /// (TrainParams::auto_C; folds seeded from this split's seed).
   std::optional<classifiers::CvResult> cv;
+  /// With ExperimentParams::selection_folds: the cross-validated mean
+  /// per-class accuracy on the training images, in [0, 1].
+  std::optional<double> selection_accuracy;
 };
 
 struct ConfigResult {

@@ -1,6 +1,8 @@
 #include "classifiers/pipeline/experiment_configs.hpp"
 
 #include <algorithm>
+#include <set>
+#include <utility>
 #include <sstream>
 #include <stdexcept>
 
@@ -9,11 +11,13 @@
 namespace centrist::pipeline {
 namespace {
 
-ExperimentConfig make(std::string name, std::string description, double paper, auto&& tweak) {
+// `paper`: the published rate and its std (paper Table IV and IV-C/E; 0: none).
+ExperimentConfig make(std::string name, std::string description, std::pair<double, double> paper, auto&& tweak) {
   ExperimentConfig c;
   c.name = std::move(name);
   c.description = std::move(description);
-  c.paper_rate = paper;
+  c.paper_rate = paper.first;
+  c.paper_std = paper.second;
   tweak(c.params);
   return c;
 }
@@ -21,17 +25,17 @@ ExperimentConfig make(std::string name, std::string description, double paper, a
 std::vector<ExperimentConfig> all_configs() {
   using classifiers::ClassifierKind;
   std::vector<ExperimentConfig> configs;
-  configs.push_back(make("bow-euclidean", "BoW, Euclidean k-means K=200, L=2, HIK SVM", 80.73, [](TrainParams& p) {
+  configs.push_back(make("bow-euclidean", "BoW, Euclidean k-means K=200, L=2, HIK SVM", {80.73, 0.59}, [](TrainParams& p) {
     p.encoder = EncoderKind::bow;
     p.codebook.kmeans.kernel = codebook::CodebookKernel::euclidean;
   }));
-  configs.push_back(make("bow-hik", "BoW, HIK k-means K=200, L=2, HIK SVM", 0.0, [](TrainParams& p) {
+  configs.push_back(make("bow-hik", "BoW, HIK k-means K=200, L=2, HIK SVM", {0.0, 0.0}, [](TrainParams& p) {
     p.encoder = EncoderKind::bow;
     p.codebook.kmeans.kernel = codebook::CodebookKernel::hik;
   }));
-  configs.push_back(make("pact-rbf", "spatial PACT L=2, RBF SVM (8, 2^-7), one-vs-one", 83.10,
+  configs.push_back(make("pact-rbf", "spatial PACT L=2, RBF SVM (8, 2^-7), one-vs-one", {83.10, 0.60},
                          [](TrainParams& p) { p.encoder = EncoderKind::pact; }));
-  configs.push_back(make("pact-linear", "spatial PACT L=2, linear SVM (C=2^-5), one-vs-one", 81.78, [](TrainParams& p) {
+  configs.push_back(make("pact-linear", "spatial PACT L=2, linear SVM (C=2^-5), one-vs-one", {81.78, 0.0}, [](TrainParams& p) {
     p.encoder = EncoderKind::pact;
     // The paper's linear SVM is LIBSVM's (one-vs-one): +2.5 points over
     // one-vs-rest on 15-scene (docs/pact-accuracy.md).
@@ -39,16 +43,16 @@ std::vector<ExperimentConfig> all_configs() {
     linear.multiclass.strategy = classifiers::MulticlassStrategy::one_vs_one;
     p.classifier = linear;
   }));
-  configs.push_back(make("pact-1nn", "spatial PACT L=2 without block statistics, 1-NN", 63.84, [](TrainParams& p) {
+  configs.push_back(make("pact-1nn", "spatial PACT L=2 without block statistics, 1-NN", {63.84, 1.21}, [](TrainParams& p) {
     p.encoder = EncoderKind::pact;
     p.pact.block_stats = false;
     p.classifier = classifiers::default_params(ClassifierKind::nearest_neighbor);
   }));
-  configs.push_back(make("pact-l0", "spatial PACT L=0, RBF SVM", 73.29, [](TrainParams& p) {
+  configs.push_back(make("pact-l0", "spatial PACT L=0, RBF SVM", {73.29, 0.96}, [](TrainParams& p) {
     p.encoder = EncoderKind::pact;
     p.pact.levels = 0;
   }));
-  configs.push_back(make("pact-sobel", "spatial PACT L=2 with Sobel image, RBF SVM", 84.96, [](TrainParams& p) {
+  configs.push_back(make("pact-sobel", "spatial PACT L=2 with Sobel image, RBF SVM", {84.96, 0.34}, [](TrainParams& p) {
     p.encoder = EncoderKind::pact;
     p.pact.sobel = true;
   }));
@@ -57,7 +61,7 @@ std::vector<ExperimentConfig> all_configs() {
   // and a prediction counts by its class's group: +0.8 point over a
   // two-class SVM on the same features (docs/pact-accuracy.md).
   ExperimentConfig io = make("indoor-outdoor",
-                             "indoor/outdoor: PACT L=2, RBF SVM on 14 scenes, by group", 98.02,
+                             "indoor/outdoor: PACT L=2, RBF SVM on 14 scenes, by group", {98.02, 0.0},
                              [](TrainParams& p) { p.encoder = EncoderKind::pact; });
   io.indoor_outdoor = true;
   configs.push_back(io);
@@ -71,13 +75,13 @@ std::vector<ExperimentConfig> all_configs() {
 std::vector<ExperimentConfig> named_only_configs() {
   using classifiers::ClassifierKind;
   std::vector<ExperimentConfig> configs;
-  configs.push_back(make("bow-euclidean-linear", "BoW, Euclidean k-means K=200, L=2, HIK feature map + linear SVM", 0.0,
+  configs.push_back(make("bow-euclidean-linear", "BoW, Euclidean k-means K=200, L=2, HIK feature map + linear SVM", {0.0, 0.0},
                          [](TrainParams& p) {
                            p.encoder = EncoderKind::bow;
                            p.codebook.kmeans.kernel = codebook::CodebookKernel::euclidean;
                            p.classifier = classifiers::default_params(ClassifierKind::hik_linear);
                          }));
-  configs.push_back(make("bow-hik-linear", "BoW, HIK k-means K=200, L=2, HIK feature map + linear SVM", 0.0,
+  configs.push_back(make("bow-hik-linear", "BoW, HIK k-means K=200, L=2, HIK feature map + linear SVM", {0.0, 0.0},
                          [](TrainParams& p) {
                            p.encoder = EncoderKind::bow;
                            p.codebook.kmeans.kernel = codebook::CodebookKernel::hik;
@@ -87,6 +91,22 @@ std::vector<ExperimentConfig> named_only_configs() {
 }
 
 }  // namespace
+
+std::vector<ExperimentConfig> with_protocol(std::vector<ExperimentConfig> configs, Protocol protocol) {
+  for (auto& c : configs) {
+    apply_protocol(protocol, c.params);
+    c.protocol = protocol;
+  }
+  return configs;
+}
+
+bool is_scene15(const std::vector<std::string>& class_names) {
+  if (class_names.size() != 15) return false;
+  std::set<std::string> names(class_names.begin(), class_names.end());
+  if (names.size() != 15 || !names.contains("industrial")) return false;
+  return std::all_of(class_names.begin(), class_names.end(),
+                     [](const std::string& n) { return n == "industrial" || indoor_outdoor_label(n) >= 0; });
+}
 
 int indoor_outdoor_label(const std::string& name) {
   static const char* const indoor[] = {"bedroom", "kitchen", "livingroom", "PARoffice", "store"};

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "classifiers/pipeline/protocol.hpp"
 #include "classifiers/pipeline/train_params.hpp"
 
 namespace centrist::pipeline {
@@ -23,6 +24,14 @@ struct ExperimentConfig {
   /// a two-class SVM in every trial: docs/pact-accuracy.md).
   bool indoor_outdoor = false;
   double paper_rate = 0.0;  ///< published mean per-class accuracy on 15-scene (%), 0 if none
+  double paper_std = 0.0;   ///< its published std over splits (%), 0 if none given
+  /// The protocol `params` were set to (apply_protocol); the report pairs a
+  /// configuration's paper and default runs by name.
+  Protocol protocol = Protocol::standard;
+  /// A candidate of `experiment --select` (selection_candidates): the name
+  /// of the configuration it is a variant of, and its settings
+  /// ("patch-norm=l1"); both empty otherwise.
+  std::string candidate_of, candidate;
 };
 
 /// The configurations of the paper's 15-scene table: `which` is "bow",
@@ -32,6 +41,13 @@ struct ExperimentConfig {
 /// bow-hik-linear: the same with the hik-linear classifier).
 /// @throws std::invalid_argument for an unknown name.
 std::vector<ExperimentConfig> standard_configs(const std::string& which);
+
+/// `configs` with every configuration set to `protocol` (apply_protocol).
+std::vector<ExperimentConfig> with_protocol(std::vector<ExperimentConfig> configs, Protocol protocol);
+
+/// True when `class_names` are exactly the 15 classes of 15-scene (in any
+/// order): the published rates (paper_rate) apply to that dataset only.
+bool is_scene15(const std::vector<std::string>& class_names);
 
 /// Indoor (0) / outdoor (1) label of a 15-scene class name, -1 for
 /// `industrial` and unknown names.

@@ -17,6 +17,7 @@ centrist_add_test_suite(centrist_classifiers_tests
   metrics_test.cpp
   multiclass_test.cpp
   nearest_neighbor_test.cpp
+  paired_comparison_test.cpp
   probability_test.cpp
   serialization_test.cpp
   smo_solver_test.cpp

@@ -1,0 +1,62 @@
+#include "classifiers/pipeline/protocol.hpp"
+
+#include <stdexcept>
+#include <type_traits>
+#include <variant>
+
+namespace centrist::pipeline {
+
+std::string to_string(Protocol protocol) { return protocol == Protocol::paper ? "paper" : "default"; }
+
+Protocol protocol_from_string(std::string_view name) {
+  if (name == "paper") return Protocol::paper;
+  if (name == "default") return Protocol::standard;
+  throw std::invalid_argument("unknown protocol '" + std::string(name) + "' (expected paper or default)");
+}
+
+namespace {
+
+// LIBSVM's multi-class scheme and the paper's fixed values per classifier.
+void paper_classifier(EncoderKind encoder, classifiers::ClassifierParams& cp) {
+  using classifiers::MulticlassStrategy;
+  std::visit(
+      [encoder](auto& q) {
+        using T = std::decay_t<decltype(q)>;
+        if constexpr (std::is_same_v<T, classifiers::HikSvmParams>) {
+          q.C = 1.0;  // LIBSVM's default -c 1
+          q.multiclass.strategy = MulticlassStrategy::one_vs_one;
+        } else if constexpr (std::is_same_v<T, classifiers::KernelSvmParams>) {
+          q.C = 8.0;
+          q.kernel = kernels::KernelParams{kernels::KernelKind::rbf, 0x1p-7};
+          q.scaling = classifiers::FeatureScaling::unit_range;
+          q.multiclass.strategy = MulticlassStrategy::one_vs_one;
+          q.probability = encoder == EncoderKind::pact;  // "with probability output" (paper IV-C)
+        } else if constexpr (std::is_same_v<T, classifiers::LinearSvmParams>) {
+          q.C = 0x1p-5;
+          q.scaling = classifiers::FeatureScaling::unit_range;
+          q.multiclass.strategy = MulticlassStrategy::one_vs_one;
+        }
+      },
+      cp);
+}
+
+}  // namespace
+
+void apply_protocol(Protocol protocol, TrainParams& p) {
+  if (protocol == Protocol::standard) return;
+  p.mirror_training = false;
+  p.resolution = core::ResolutionChoice::parse("native");
+  p.auto_C = false;
+  p.rbf_gamma_per_dimension = false;
+  auto& patch = p.codebook.sample.patch;
+  patch.normalization = codebook::PatchNormalization::l1;
+  patch.scale = 128;
+  patch.min_variance = 5.0f;
+  p.bow.normalization = codebook::BowNormalization::level;
+  p.bow.weighting = codebook::LevelWeighting::spm;
+  classifiers::ClassifierParams cp = p.classifier_params();
+  paper_classifier(p.encoder, cp);
+  p.classifier = cp;
+}
+
+}  // namespace centrist::pipeline

@@ -1,0 +1,234 @@
+#include "classifiers/pipeline/selection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace centrist::pipeline {
+namespace {
+
+double number(const std::string& setting, const std::string& value) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(value, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != value.size() || !std::isfinite(v)) {
+    throw std::invalid_argument("--select " + setting + ": '" + value + "' is not a number");
+  }
+  return v;
+}
+
+bool on_off(const std::string& setting, const std::string& value) {
+  if (value == "on") return true;
+  if (value == "off") return false;
+  throw std::invalid_argument("--select " + setting + ": expected on or off, got '" + value + "'");
+}
+
+void set_C(TrainParams& p, double C) {
+  classifiers::ClassifierParams cp = p.classifier_params();
+  std::visit(
+      [C](auto& q) {
+        if constexpr (requires { q.C; }) q.C = C;
+      },
+      cp);
+  p.classifier = cp;
+}
+
+void set_probability(TrainParams& p, bool on) {
+  classifiers::ClassifierParams cp = p.classifier_params();
+  auto* svm = std::get_if<classifiers::KernelSvmParams>(&cp);
+  if (!svm || svm->multiclass.strategy != classifiers::MulticlassStrategy::one_vs_one) return;
+  svm->probability = on;
+  p.classifier = cp;
+}
+
+using Setter = std::function<void(TrainParams&, const std::string&, const std::string&)>;
+
+const std::map<std::string, Setter>& setters() {
+  static const std::map<std::string, Setter> table = {
+      {"patch-norm", [](TrainParams& p, const std::string&, const std::string& v) {
+         p.codebook.sample.patch.normalization = codebook::patch_normalization_from_string(v);
+       }},
+      {"patch-scale", [](TrainParams& p, const std::string& s, const std::string& v) {
+         p.codebook.sample.patch.scale = static_cast<int>(number(s, v));
+       }},
+      {"min-variance", [](TrainParams& p, const std::string& s, const std::string& v) {
+         p.codebook.sample.patch.min_variance = static_cast<float>(number(s, v));
+       }},
+      {"words", [](TrainParams& p, const std::string& s, const std::string& v) {
+         p.codebook.kmeans.k = static_cast<int>(number(s, v));
+       }},
+      {"kmeans-tolerance", [](TrainParams& p, const std::string& s, const std::string& v) {
+         p.codebook.kmeans.tolerance = number(s, v);
+       }},
+      {"bow-norm", [](TrainParams& p, const std::string&, const std::string& v) {
+         p.bow.normalization = codebook::bow_normalization_from_string(v);
+       }},
+      {"level-weights", [](TrainParams& p, const std::string&, const std::string& v) {
+         p.bow.weighting = codebook::level_weighting_from_string(v);
+       }},
+      {"mirror", [](TrainParams& p, const std::string& s, const std::string& v) { p.mirror_training = on_off(s, v); }},
+      {"svm-probability", [](TrainParams& p, const std::string& s, const std::string& v) { set_probability(p, on_off(s, v)); }},
+      {"gamma", [](TrainParams& p, const std::string& s, const std::string& v) {
+         if (v != "per-dimension" && v != "fixed") {
+           throw std::invalid_argument("--select " + s + ": expected per-dimension or fixed, got '" + v + "'");
+         }
+         p.rbf_gamma_per_dimension = v == "per-dimension";
+       }},
+      {"C", [](TrainParams& p, const std::string& s, const std::string& v) { set_C(p, number(s, v)); }},
+  };
+  return table;
+}
+
+double sample_std(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  double mean = 0.0;
+  for (double x : v) mean += x;
+  mean /= static_cast<double>(v.size());
+  double sum = 0.0;
+  for (double x : v) sum += (x - mean) * (x - mean);
+  return std::sqrt(sum / static_cast<double>(v.size() - 1));
+}
+
+double mean_of(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+}
+
+}  // namespace
+
+const std::vector<std::string>& selection_settings() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& [name, setter] : setters()) n.push_back(name);
+    return n;
+  }();
+  return names;
+}
+
+void apply_setting(TrainParams& params, const std::string& setting, const std::string& value) {
+  const auto it = setters().find(setting);
+  if (it == setters().end()) {
+    std::string known;
+    for (const auto& name : selection_settings()) known += " " + name;
+    throw std::invalid_argument("--select: unknown setting '" + setting + "' (known:" + known + ")");
+  }
+  it->second(params, setting, value);
+}
+
+SelectionAxis parse_selection_axis(std::string_view text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string_view::npos || eq == 0) {
+    throw std::invalid_argument("--select: expected SETTING=V1,V2,..., got '" + std::string(text) + "'");
+  }
+  SelectionAxis axis;
+  axis.setting = std::string(text.substr(0, eq));
+  std::stringstream values{std::string(text.substr(eq + 1))};
+  for (std::string v; std::getline(values, v, ',');) {
+    if (v.empty()) throw std::invalid_argument("--select " + axis.setting + ": empty value");
+    if (std::find(axis.values.begin(), axis.values.end(), v) != axis.values.end()) {
+      throw std::invalid_argument("--select " + axis.setting + ": value '" + v + "' given twice");
+    }
+    axis.values.push_back(v);
+  }
+  if (axis.values.size() < 2) {
+    throw std::invalid_argument("--select " + axis.setting + ": give at least two values to choose among");
+  }
+  TrainParams check;
+  for (const auto& v : axis.values) apply_setting(check, axis.setting, v);
+  return axis;
+}
+
+std::vector<ExperimentConfig> selection_candidates(const ExperimentConfig& base, const std::vector<SelectionAxis>& axes) {
+  std::vector<ExperimentConfig> out{base};
+  out.front().candidate_of = base.name;
+  for (const SelectionAxis& axis : axes) {
+    std::vector<ExperimentConfig> next;
+    for (const ExperimentConfig& c : out) {
+      for (const std::string& v : axis.values) {
+        ExperimentConfig e = c;
+        apply_setting(e.params, axis.setting, v);
+        e.candidate += (e.candidate.empty() ? "" : " ") + axis.setting + "=" + v;
+        next.push_back(std::move(e));
+      }
+    }
+    out = std::move(next);
+  }
+  for (ExperimentConfig& c : out) {
+    c.name = base.name + "[" + c.candidate + "]";
+    c.params.validate();
+  }
+  return out;
+}
+
+namespace {
+
+// The per-split values of one field of every split of `c`, in percent.
+std::vector<double> per_split(const ConfigResult& c, bool cv) {
+  std::vector<double> v;
+  for (const SplitResult& s : c.splits) {
+    if (cv && !s.selection_accuracy) {
+      throw std::invalid_argument("summarize_selection: " + c.config.name + " has no cross-validated accuracy");
+    }
+    v.push_back(100.0 * (cv ? *s.selection_accuracy : s.mean_per_class_accuracy));
+  }
+  return v;
+}
+
+SelectionSummary summarize_one(const std::string& base, const std::vector<const ConfigResult*>& group) {
+  SelectionSummary s;
+  s.base = base;
+  std::vector<std::vector<double>> cv, test;
+  for (const ConfigResult* c : group) {
+    cv.push_back(per_split(*c, true));
+    test.push_back(per_split(*c, false));
+  }
+  const std::size_t splits = cv.front().size();
+  for (std::size_t sp = 0; sp < splits; ++sp) {
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < group.size(); ++k)
+      if (cv[k][sp] > cv[best][sp]) best = k;
+    s.chosen.push_back(best);
+    s.selected_test.push_back(test[best][sp]);
+  }
+  for (std::size_t k = 0; k < group.size(); ++k) {
+    CandidateSummary c;
+    c.candidate = group[k]->config.candidate;
+    c.cv_mean = mean_of(cv[k]);
+    c.test_mean = mean_of(test[k]);
+    c.test_std = sample_std(test[k]);
+    c.chosen = static_cast<int>(std::count(s.chosen.begin(), s.chosen.end(), k));
+    c.cv_vs_first = classifiers::paired_comparison(cv[k], cv[0]);
+    c.test_vs_first = classifiers::paired_comparison(test[k], test[0]);
+    s.candidates.push_back(std::move(c));
+  }
+  s.selected_mean = mean_of(s.selected_test);
+  s.selected_std = sample_std(s.selected_test);
+  s.selected_vs_first = classifiers::paired_comparison(s.selected_test, test[0]);
+  return s;
+}
+
+}  // namespace
+
+std::vector<SelectionSummary> summarize_selection(const ExperimentResult& result) {
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<const ConfigResult*>> groups;
+  for (const ConfigResult& c : result.configs) {
+    if (c.config.candidate_of.empty()) continue;
+    auto& g = groups[c.config.candidate_of];
+    if (g.empty()) order.push_back(c.config.candidate_of);
+    g.push_back(&c);
+  }
+  std::vector<SelectionSummary> out;
+  for (const std::string& base : order) out.push_back(summarize_one(base, groups[base]));
+  return out;
+}
+
+}  // namespace centrist::pipeline

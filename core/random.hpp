@@ -7,6 +7,8 @@
 //   std::size_t j = rng.below(n);
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -35,6 +37,11 @@ class Rng {
  public:
   explicit Rng(std::uint64_t seed) noexcept {
     for (auto& w : s_) w = splitmix64(seed);
+  }
+  /// The generator at the raw state `state` (not all zero), as the reference
+  /// implementation is started: for checking against its published outputs.
+  explicit Rng(const std::array<std::uint64_t, 4>& state) noexcept {
+    for (std::size_t i = 0; i < 4; ++i) s_[i] = state[i];
   }
   std::uint64_t next() noexcept {
     const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;

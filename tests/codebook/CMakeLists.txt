@@ -1,6 +1,7 @@
 centrist_add_test_suite(centrist_codebook_tests
   codebook_test.cpp
   codebook_test_data.cpp
+  kmeans_known_answer_test.cpp
   kmeans_test.cpp
   LIBS centrist::codebook)
 centrist_add_isa_runs(centrist_codebook_tests centrist_kernels)

@@ -5,6 +5,7 @@ centrist_add_test_suite(centrist_core_tests
   image_test.cpp
   memory_test.cpp
   model_file_test.cpp
+  random_test.cpp
   spatial_pyramid_test.cpp
   truncated_jpeg_test.cpp
   working_resolution_test.cpp
@@ -18,6 +19,7 @@ centrist_add_test_suite(centrist_core_simd_tests
   dense_grid_fast_path_test.cpp
   dense_grid_test.cpp
   isa_levels_test.cpp
+  known_answer_test.cpp
   LIBS centrist::core)
 centrist_add_isa_runs(centrist_core_simd_tests centrist_core)
 

@@ -44,15 +44,18 @@ std::string paired_text(const classifiers::PairedComparison& d) {
 // The targets: with the paper's protocol at or within one std (ours)
 // of the published rate; with ours above it by more than the paired noise
 // (the std of the per-split differences between the two protocols).
+// Indoor/outdoor's published rate is the overall accuracy (paper IV-C).
+double published_measure(const ConfigResult& c) { return c.config.indoor_outdoor ? c.mean_overall() : c.mean(); }
+
 std::string paper_verdict(const ConfigResult& c) {
-  const double gap = 100.0 * c.mean() - c.config.paper_rate;
+  const double gap = 100.0 * published_measure(c) - c.config.paper_rate;
   if (gap >= 0) return "above";
   if (-gap <= 100.0 * c.stddev()) return fmt("within 1 std (%.2f)", gap);
   return fmt("below by %.2f (> 1 std)", -gap);
 }
 
 std::string default_verdict(const ConfigResult& c, const classifiers::PairedComparison* d) {
-  const double gap = 100.0 * c.mean() - c.config.paper_rate;
+  const double gap = 100.0 * published_measure(c) - c.config.paper_rate;
   if (!d) return fmt("%+.2f", gap);
   if (gap > d->stddev) return fmt("%+.2f > noise %.2f", gap, d->stddev);
   return fmt("%+.2f, not above the noise %.2f", gap, d->stddev);
@@ -281,7 +284,8 @@ std::string experiment_report_markdown(const ExperimentResult& r, const ReportCo
   md << "# centrist experiment\n\n";
   md << "Data: `" << ctx.data.string() << "`, " << r.params.splits << " random splits, " << r.params.train_per_class
      << " training images per class, seed " << r.params.seed
-     << ". Mean per-class accuracy (%), mean +- std over splits.\n\n";
+     << ". Mean per-class accuracy (%), mean +- std over splits; the verdicts of indoor-outdoor compare its "
+        "overall accuracy, which is what the paper reports for it.\n\n";
   protocol_table(md, r, ctx);
   for (const auto& c : r.configs) {
     std::string chosen;

@@ -85,7 +85,7 @@ TEST_F(ProtocolCli, BothProtocolsSideBySideWithoutPublishedColumnOnOtherData) {
 // and their stds appear, with the verdicts.
 TEST_F(ProtocolCli, PublishedColumnOnlyForTheFifteenSceneClasses) {
   const fs::path data = *dir_ / "scene15-names";
-  testing::write_synthetic_dataset(data, 15, 4, 64, 64, 3);
+  testing::write_synthetic_dataset(data, 15, 7, 64, 64, 3);
   const char* names[15] = {"bedroom",   "CALsuburb",      "industrial", "kitchen",  "livingroom",
                            "MITcoast",  "MITforest",      "MIThighway", "MITinsidecity", "MITmountain",
                            "MITopencountry", "MITstreet", "MITtallbuilding", "PARoffice", "store"};
@@ -96,7 +96,7 @@ TEST_F(ProtocolCli, PublishedColumnOnlyForTheFifteenSceneClasses) {
   for (const auto& f : folders) fs::rename(f, data / names[i++]);
   const fs::path out = *dir_ / "scene15-run";
   std::string output;
-  ASSERT_EQ(run_command(testing::centrist_command("experiment", {"--data", quote(data), "--splits 2 --train-per-class 2",
+  ASSERT_EQ(run_command(testing::centrist_command("experiment", {"--data", quote(data), "--splits 2 --train-per-class 5",
                                                                  "--configs pact-rbf --protocol both -q --out", quote(out)}),
                         &output),
             0)

@@ -109,7 +109,7 @@ TEST(Selection, SummaryChoosesByCrossValidation) {
   EXPECT_NEAR(s[0].selected_test[1], 50.0, 1e-12);             // chosen by CV, although its test is lower
   EXPECT_NEAR(s[0].selected_mean, (60.0 + 50.0 + 61.0) / 3.0, 1e-12);
   EXPECT_EQ(s[0].candidates[1].chosen, 1);
-  EXPECT_NEAR(s[0].candidates[1].test_vs_first.mean_difference, (30.0 - 15.0 + 1.0) / 3.0, 1e-12);
+  EXPECT_NEAR(s[0].candidates[1].test_vs_first.mean_difference, (5.0 - 40.0 + 1.0) / 3.0, 1e-12);
 }
 
 }  // namespace

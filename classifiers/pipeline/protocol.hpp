@@ -2,7 +2,8 @@
 // (`--protocol paper|default`): `paper` sets every setting the paper (Wu &
 // Rehg) or the authors' code states, so that a result compares like for like
 // with the published table; `default` keeps the project's own defaults
-// (TrainParams{}), each justified in docs/experiments.md.
+// (TrainParams{}); docs/experiments.md has the evidence for each and says
+// which are still to be re-chosen on training images.
 //
 //   TrainParams p = config.params;
 //   apply_protocol(Protocol::paper, p);   // no mirror images, native size, LIBSVM's C = 1, ...

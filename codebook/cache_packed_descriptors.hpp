@@ -22,6 +22,12 @@
 // Cost: append is O(n * 256) per image; unpack is O(n * (256 + nnz)) (a
 // zeroed row and a scatter per patch), about 75 us for a 900-patch image
 // (3% of the assignment that follows it).
+//
+// Why not PatchSet or kernels::SparseRows: this store keeps the raw counts
+// and variances of every patch, before any preprocessing, in half the bytes
+// (count - 1 packed with the bin), so that one describe serves every
+// codebook and preprocessing an experiment tries; PatchSet holds patches
+// after preprocessing, SparseRows holds float feature rows.
 #pragma once
 
 #include <cstddef>

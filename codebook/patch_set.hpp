@@ -24,6 +24,11 @@
 // CENTRIST patches have ~75 non-zero bins of 256 on 15-scene, so a row costs
 // ~230 bytes instead of 512 for a dense uint16 row. Preprocessing costs
 // O(256) per patch.
+//
+// Why not PackedDescriptors: k-means and assignment read each patch many
+// times, so the values are stored ready to use (normalised, low-variance
+// patches left out, bins and values in separate arrays for the vector
+// loops) rather than packed as raw counts.
 #pragma once
 
 #include <cstddef>

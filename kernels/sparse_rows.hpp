@@ -10,6 +10,11 @@
 //
 // Memory: (rows + 1) * 8 + nnz * 8 bytes. from_dense and transposed are
 // O(rows * cols) and O(nnz + cols).
+//
+// Why not one type with the patch stores of codebook/ (PackedDescriptors,
+// PatchSet): those hold 256-bin integer patches (uint8 bins, 16-bit
+// counts) in 3 bytes per non-zero for millions of patches; these rows are
+// float features of any width (32-bit columns), tens of thousands of rows.
 #pragma once
 
 #include <cstddef>

@@ -390,12 +390,8 @@ int main(int argc, char** argv) try {
     if (args.rest[i] == "--reps") reps = std::max(1, std::atoi(args.rest[i + 1].c_str()));
   }
   bench::print_machine(std::cout);
-  const auto root = bench::scene15_dir();
-  if (!root) {
-    std::printf("15-scene not found (set CENTRIST_SCENE15): nothing measured\n");
-    if (args.json) bench::write_json(*args.json, {});
-    return 0;
-  }
+  const auto root = bench::scene15_or_skip("bench_encode_compare", args);
+  if (!root) return 0;
   std::vector<Image> images;
   for (const auto& f : bench::scene15_sample(*root, n_images)) images.push_back({f, core::read_file_bytes(f, "an image")});
   EncodeComparison c(std::move(images), reps);

@@ -77,12 +77,8 @@ int main(int argc, char** argv) try {
   const bench::ComparisonArgs args = bench::parse_comparison_args(argc, argv);
   bench::print_machine(std::cout);
   const Options opt = parse(args.rest);
-  const auto root = bench::scene15_dir();
-  if (!root) {
-    std::cout << "bench_describe_compare: 15-scene dataset not found (set CENTRIST_SCENE15); skipping\n";
-    if (args.json) bench::write_json(*args.json, {});
-    return 0;
-  }
+  const auto root = bench::scene15_or_skip("bench_describe_compare", args);
+  if (!root) return 0;
   // One core, as the targets are stated: no TBB or OpenCV worker threads.
   tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
   cv::setNumThreads(1);

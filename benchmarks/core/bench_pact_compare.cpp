@@ -149,12 +149,8 @@ int main(int argc, char** argv) try {
   const bench::ComparisonArgs args = bench::parse_comparison_args(argc, argv);
   bench::print_machine(std::cout);
   const Options opt = parse(args.rest);
-  const auto root = bench::scene15_dir();
-  if (!root) {
-    std::cout << "bench_pact_compare: 15-scene dataset not found (set CENTRIST_SCENE15); skipping\n";
-    if (args.json) bench::write_json(*args.json, {});
-    return 0;
-  }
+  const auto root = bench::scene15_or_skip("bench_pact_compare", args);
+  if (!root) return 0;
   cv::setNumThreads(1);  // no OpenCV worker threads inside decode / Sobel
   const Sample s = load_sample(*root, opt.images);
   const std::size_t n = s.files.size();

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <sstream>
 #include <stdexcept>
@@ -119,6 +120,15 @@ std::optional<fs::path> scene15_dir() {
   std::error_code ec;
   if (fs::is_directory(dir / "MITcoast", ec)) return dir;
   return std::nullopt;
+}
+
+std::optional<fs::path> scene15_or_skip(const char* program, const ComparisonArgs& args) {
+  auto root = scene15_dir();
+  if (!root) {
+    std::cout << program << ": 15-scene dataset not found (set CENTRIST_SCENE15); nothing measured\n";
+    if (args.json) write_json(*args.json, {});
+  }
+  return root;
 }
 
 std::vector<fs::path> scene15_sample(const fs::path& root, std::size_t n) {

@@ -78,6 +78,10 @@ std::string format_seconds(double seconds);
 /// CENTRIST_BENCH_SCENE15_DIR), or nullopt when it is absent.
 std::optional<std::filesystem::path> scene15_dir();
 
+/// scene15_dir(), or, when it is absent, a line saying `program` measured
+/// nothing and an empty --json file (so that run_all.sh merges no rows).
+std::optional<std::filesystem::path> scene15_or_skip(const char* program, const ComparisonArgs& args);
+
 /// `n` image files of the dataset under `root`, taken round-robin over the
 /// classes (class folders and files in byte order), so that a few images
 /// already cover every class. Deterministic.

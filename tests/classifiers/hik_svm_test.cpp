@@ -16,6 +16,18 @@ double accuracy(const Classifier& c, const SyntheticData& test) {
   return ConfusionMatrix(test.labels, c.predict_all(test.X), c.num_classes()).mean_per_class_accuracy();
 }
 
+// The small bag-of-words problem with L1-normalised rows, as the pyramid
+// histograms are.
+struct NormalisedBow {
+  SyntheticData train, test;
+  kernels::RowMatrixXf train_x, test_x;
+  NormalisedBow() {
+    test::small_bow(train, test);
+    train_x = test::l1_normalised(train.X);
+    test_x = test::l1_normalised(test.X);
+  }
+};
+
 TEST(HikSvm, LearnsBagOfWordsClasses) {
   SyntheticData train, test;
   test::small_bow(train, test);
@@ -52,10 +64,10 @@ TEST(HikSvm, FastExactDecisionsEqualTheNaiveSum) {
 }
 
 TEST(HikSvm, EveryEvaluationGivesTheNaiveSum) {
-  SyntheticData train, test;
-  test::small_bow(train, test);
-  const kernels::RowMatrixXf Xtr = test::l1_normalised(train.X);
-  const kernels::RowMatrixXf Xte = test::l1_normalised(test.X);
+  const NormalisedBow data;
+  const kernels::RowMatrixXf& Xtr = data.train_x;
+  const kernels::RowMatrixXf& Xte = data.test_x;
+  const SyntheticData& train = data.train;
   HikSvmParams p;
   p.C = 100.0;
   for (const HikEvaluation e : {HikEvaluation::direct, HikEvaluation::exact}) {
@@ -71,10 +83,10 @@ TEST(HikSvm, EveryEvaluationGivesTheNaiveSum) {
 }
 
 TEST(HikSvm, DirectScoresOfABlockAreThoseOfEachQueryAlone) {
-  SyntheticData train, test;
-  test::small_bow(train, test);
-  const kernels::RowMatrixXf Xtr = test::l1_normalised(train.X);
-  const kernels::RowMatrixXf Xte = test::l1_normalised(test.X);
+  const NormalisedBow data;
+  const kernels::RowMatrixXf& Xtr = data.train_x;
+  const kernels::RowMatrixXf& Xte = data.test_x;
+  const SyntheticData& train = data.train;
   HikSvmParams p;
   p.C = 100.0;
   const HikSvm svm = train_hik_svm(Xtr, train.labels, 5, p);
@@ -111,10 +123,10 @@ TEST(HikSvm, NegativeQueriesTakeTheNaivePath) {
 }
 
 TEST(HikSvm, TableEvaluationStaysWithinItsBoundAndPredictsAlike) {
-  SyntheticData train, test;
-  test::small_bow(train, test);
-  const kernels::RowMatrixXf Xtr = test::l1_normalised(train.X);
-  const kernels::RowMatrixXf Xte = test::l1_normalised(test.X);
+  const NormalisedBow data;
+  const kernels::RowMatrixXf& Xtr = data.train_x;
+  const kernels::RowMatrixXf& Xte = data.test_x;
+  const SyntheticData& train = data.train;
   HikSvmParams p;
   p.C = 100.0;
   HikSvm exact = train_hik_svm(Xtr, train.labels, 5, p);

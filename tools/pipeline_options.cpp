@@ -1,9 +1,12 @@
 #include "tools/pipeline_options.hpp"
 
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 #include <type_traits>
 #include <variant>
+
+#include "core/text_format.hpp"
 
 namespace centrist::tools {
 using namespace centrist::pipeline;
@@ -175,14 +178,8 @@ void check_protocol_flags(const CLI::App& c, const std::string& protocol) {
 
 std::optional<double> parse_c_value(const std::string& text) {
   if (text == "auto") return std::nullopt;
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !(v >= 1e-9 && v <= 1e9)) {
+  const std::optional<double> v = core::parse_number(text);
+  if (!v || !(*v >= 1e-9 && *v <= 1e9)) {
     throw std::invalid_argument("--C: expected a number in [1e-9, 1e9] or auto, got '" + text + "'");
   }
   return v;

@@ -4,15 +4,17 @@
 #include <type_traits>
 #include <variant>
 
+#include "core/enum_names.hpp"
+
 namespace centrist::pipeline {
 
-std::string to_string(Protocol protocol) { return protocol == Protocol::paper ? "paper" : "default"; }
+namespace {
+constexpr core::EnumName<Protocol> kProtocolNames[] = {{Protocol::paper, "paper"}, {Protocol::standard, "default"}};
+}  // namespace
 
-Protocol protocol_from_string(std::string_view name) {
-  if (name == "paper") return Protocol::paper;
-  if (name == "default") return Protocol::standard;
-  throw std::invalid_argument("unknown protocol '" + std::string(name) + "' (expected paper or default)");
-}
+std::string to_string(Protocol protocol) { return core::name_of(kProtocolNames, protocol); }
+
+Protocol protocol_from_string(std::string_view name) { return core::value_of(kProtocolNames, name, "protocol"); }
 
 namespace {
 

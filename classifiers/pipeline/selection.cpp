@@ -4,24 +4,19 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
+
+#include "core/text_format.hpp"
 
 namespace centrist::pipeline {
 namespace {
 
 double number(const std::string& setting, const std::string& value) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(value, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != value.size() || !std::isfinite(v)) {
-    throw std::invalid_argument("--select " + setting + ": '" + value + "' is not a number");
-  }
-  return v;
+  const std::optional<double> v = core::parse_number(value);
+  if (!v) throw std::invalid_argument("--select " + setting + ": '" + value + "' is not a number");
+  return *v;
 }
 
 bool on_off(const std::string& setting, const std::string& value) {

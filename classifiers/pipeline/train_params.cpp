@@ -3,17 +3,18 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/enum_names.hpp"
 #include "core/random.hpp"
 
 namespace centrist::pipeline {
 
-std::string to_string(EncoderKind kind) { return kind == EncoderKind::bow ? "bow" : "pact"; }
+namespace {
+constexpr core::EnumName<EncoderKind> kEncoderNames[] = {{EncoderKind::bow, "bow"}, {EncoderKind::pact, "pact"}};
+}  // namespace
 
-EncoderKind encoder_kind_from_string(std::string_view name) {
-  if (name == "bow") return EncoderKind::bow;
-  if (name == "pact") return EncoderKind::pact;
-  throw std::invalid_argument("encoder must be bow or pact, got '" + std::string(name) + "'");
-}
+std::string to_string(EncoderKind kind) { return core::name_of(kEncoderNames, kind); }
+
+EncoderKind encoder_kind_from_string(std::string_view name) { return core::value_of(kEncoderNames, name, "encoder"); }
 
 classifiers::ClassifierParams default_classifier(EncoderKind encoder) {
   if (encoder == EncoderKind::bow) return classifiers::default_params(classifiers::ClassifierKind::hik_svm);

@@ -44,5 +44,13 @@ TEST(TextFormat, PercentWithTheGivenDigits) {
   EXPECT_EQ(format_percent(0.0), "0.0%");
 }
 
+TEST(TextFormat, NumbersAreTheWholeTextAndFinite) {
+  EXPECT_EQ(parse_number("0.5"), 0.5);
+  EXPECT_EQ(parse_number("1e-3"), 1e-3);
+  EXPECT_EQ(parse_number("-2"), -2.0);
+  for (const char* bad : {"", "2x", "x2", " ", "1e999", "inf", "nan", "1,5"})
+    EXPECT_FALSE(parse_number(bad).has_value()) << bad;
+}
+
 }  // namespace
 }  // namespace centrist::core

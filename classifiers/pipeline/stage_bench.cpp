@@ -143,12 +143,13 @@ void prepare_deploy(const BenchSample& sample, const BenchParams& params, Prepar
 Prepared prepare(const BenchSample& sample, const BenchParams& params, BenchResult& result, Progress& progress) {
   Prepared in;
   const std::size_t n = sample.files.size();
+  // Deploy without --model measures a model made of this run's codebook and SVM.
+  const bool own_model = params.needs(BenchStage::deploy) && params.model.empty();
   const bool gray = needs_any(params, {BenchStage::describe, BenchStage::codebook, BenchStage::encode,
                                        BenchStage::train, BenchStage::predict, BenchStage::pact}) ||
-                    (params.needs(BenchStage::deploy) && params.model.empty());
-  const bool packed = needs_any(params, {BenchStage::codebook, BenchStage::encode, BenchStage::train, BenchStage::predict}) ||
-                      (params.needs(BenchStage::deploy) && params.model.empty());
-  const bool own_model = params.needs(BenchStage::deploy) && params.model.empty();
+                    own_model;
+  const bool packed =
+      needs_any(params, {BenchStage::codebook, BenchStage::encode, BenchStage::train, BenchStage::predict}) || own_model;
   const bool codebook = needs_any(params, {BenchStage::encode, BenchStage::train, BenchStage::predict}) || own_model;
   const bool features = needs_any(params, {BenchStage::train, BenchStage::predict}) || own_model;
 
@@ -220,9 +221,8 @@ Prepared prepare(const BenchSample& sample, const BenchParams& params, BenchResu
 double run_deploy(const BenchParams& params, const Prepared& in, std::vector<double>* latencies, Progress& cancel) {
   const auto start = Clock::now();
   const Model model = Model::from_bytes(in.model_bytes, params.model.empty() ? "bench model" : params.model);
-  const Prediction first = model.predict(in.test_images.front());
+  (void)model.predict(in.test_images.front());
   const double seconds = core::seconds_since(start);
-  (void)first;
   for_each_image(in.test_images.size(), latencies, cancel,
                  [&](std::size_t j) { (void)model.predict(in.test_images[j]); });
   return seconds;

@@ -14,6 +14,9 @@ for obj in "${objects[@]}"; do
     case $name in
       *"::$level::"* | *"::$level("* ) ;;  # in the level's namespace
       DW.ref.__gxx_personality_v0) ;;       # a pointer to the C++ unwinder, no code
+      # Type descriptions are data, identical in every level: clang's
+      # -fsanitize=function emits one per function type it checks calls to.
+      "typeinfo for "* | "typeinfo name for "*) ;;
       *)
         echo "$obj: $kind $name is outside namespace $level"
         status=1

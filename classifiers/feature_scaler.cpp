@@ -72,4 +72,21 @@ kernels::RowMatrixXf FeatureScaler::transform(const kernels::RowsRef& X) const {
   return out;
 }
 
+RowsRef scale_for_training(FeatureScaling scaling, const RowsRef& X, FeatureScaler& scaler, RowMatrixXf& storage) {
+  if (scaling != FeatureScaling::unit_range) {
+    scaler = FeatureScaler();
+    return X;
+  }
+  scaler = FeatureScaler::fit(X);
+  storage = scaler.transform(X);
+  return storage;
+}
+
+const float* scale_query(FeatureScaling scaling, const FeatureScaler& scaler, const float* x, std::vector<float>& buffer) {
+  if (scaling != FeatureScaling::unit_range) return x;
+  buffer.resize(scaler.dimension());
+  scaler.transform(x, buffer.data());
+  return buffer.data();
+}
+
 }  // namespace centrist::classifiers

@@ -103,6 +103,15 @@ class FeatureScaler {
   std::vector<double> factor_;
 };
 
+/// The training rows a classifier with `scaling` learns from: with
+/// unit_range, `scaler` is fitted on X and the scaled rows are kept in
+/// `storage` (the result refers to it); with none, `scaler` is reset and X
+/// itself is returned. @throws as FeatureScaler::fit.
+RowsRef scale_for_training(FeatureScaling scaling, const RowsRef& X, FeatureScaler& scaler, RowMatrixXf& storage);
+/// The query such a classifier scores: x itself with none; with unit_range,
+/// x scaled into `buffer` (resized to scaler.dimension()), returned.
+const float* scale_query(FeatureScaling scaling, const FeatureScaler& scaler, const float* x, std::vector<float>& buffer);
+
 }  // namespace centrist::classifiers
 
 BOOST_CLASS_VERSION(centrist::classifiers::FeatureScaler, 0)

@@ -123,16 +123,9 @@ class HikSvm final : public Classifier {
   std::size_t prediction_memory_bytes() const noexcept;
 
   template <class Archive>
-  void save(Archive& ar, const unsigned int /*version*/) const {
-    require_trained("saving HikSvm");
-    archive_fields(ar, const_cast<HikSvm&>(*this));
+  void serialize(Archive& ar, const unsigned int /*version*/) {
+    archive_trained<Archive>("saving HikSvm", [&] { archive_fields(ar, *this); }, [&] { rebuild(); });
   }
-  template <class Archive>
-  void load(Archive& ar, const unsigned int /*version*/) {
-    archive_fields(ar, *this);
-    rebuild();
-  }
-  BOOST_SERIALIZATION_SPLIT_MEMBER()
 
  private:
   void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
@@ -185,17 +178,12 @@ void serialize(Archive& ar, centrist::classifiers::HikSvmParams& p, const unsign
 
 template <class Archive>
 void centrist::classifiers::HikSvm::archive_fields(Archive& ar, HikSvm& s) {
-  int num_classes = s.num_classes_;
-  int dimension = s.dimension_;
-  ar& boost::serialization::make_nvp("params", s.params_);
-  ar& boost::serialization::make_nvp("num_classes", num_classes);
-  ar& boost::serialization::make_nvp("dimension", dimension);
+  s.archive_head(ar, s.params_);
   ar& boost::serialization::make_nvp("tasks", s.tasks_);
   ar& boost::serialization::make_nvp("support_vectors", s.support_);
   ar& boost::serialization::make_nvp("coefficients", s.coef_);
   ar& boost::serialization::make_nvp("bias", s.bias_);
   ar& boost::serialization::make_nvp("solver_stats", s.stats_);
-  if constexpr (Archive::is_loading::value) s.set_shape(num_classes, dimension);
 }
 
 BOOST_CLASS_VERSION(centrist::classifiers::HikSvmParams, 0)

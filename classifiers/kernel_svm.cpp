@@ -30,13 +30,7 @@ KernelSvm::KernelSvm(KernelSvmParams params) : params_(std::move(params)) { para
 void KernelSvm::do_train(const RowsRef& X_in, const std::vector<int>& labels, int num_classes, Progress& progress) {
   params_.validate();
   RowMatrixXf scaled;
-  if (params_.scaling == FeatureScaling::unit_range) {
-    scaler_ = FeatureScaler::fit(X_in);
-    scaled = scaler_.transform(X_in);
-  } else {
-    scaler_ = FeatureScaler();
-  }
-  const RowsRef X = params_.scaling == FeatureScaling::unit_range ? RowsRef(scaled) : X_in;
+  const RowsRef X = scale_for_training(params_.scaling, X_in, scaler_, scaled);
   const auto n = static_cast<std::size_t>(X.rows());
   const auto d = static_cast<std::size_t>(X.cols());
   const double budget = params_.cache_mb * 1024.0 * 1024.0;
@@ -97,14 +91,8 @@ void KernelSvm::check_loaded() const {
 }
 
 void KernelSvm::compute_decisions(const float* x, double* out) const {
-  const auto d = static_cast<std::size_t>(dimension_);
   std::vector<float> xs;
-  const float* q = x;
-  if (params_.scaling == FeatureScaling::unit_range) {
-    xs.resize(d);
-    scaler_.transform(x, xs.data());
-    q = xs.data();
-  }
+  const float* q = scale_query(params_.scaling, scaler_, x, xs);
   std::vector<float> k(static_cast<std::size_t>(support_.rows()));
   if (!k.empty()) kernels::kernel_row(params_.kernel, q, support_, k.data());
   decisions_from_kernel_row(k.data(), out);

@@ -99,16 +99,9 @@ class KernelSvm final : public Classifier {
   const std::vector<SmoStats>& solver_stats() const noexcept { return stats_; }
 
   template <class Archive>
-  void save(Archive& ar, const unsigned int version) const {
-    require_trained("saving KernelSvm");
-    archive_fields(ar, const_cast<KernelSvm&>(*this), version);
+  void serialize(Archive& ar, const unsigned int version) {
+    archive_trained<Archive>("saving KernelSvm", [&] { archive_fields(ar, *this, version); }, [&] { check_loaded(); });
   }
-  template <class Archive>
-  void load(Archive& ar, const unsigned int version) {
-    archive_fields(ar, *this, version);
-    check_loaded();
-  }
-  BOOST_SERIALIZATION_SPLIT_MEMBER()
 
  private:
   void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
@@ -160,11 +153,7 @@ void serialize(Archive& ar, centrist::classifiers::KernelSvmParams& p, const uns
 
 template <class Archive>
 void centrist::classifiers::KernelSvm::archive_fields(Archive& ar, KernelSvm& s, unsigned int version) {
-  int num_classes = s.num_classes_;
-  int dimension = s.dimension_;
-  ar& boost::serialization::make_nvp("params", s.params_);
-  ar& boost::serialization::make_nvp("num_classes", num_classes);
-  ar& boost::serialization::make_nvp("dimension", dimension);
+  s.archive_head(ar, s.params_);
   if (s.params_.scaling == FeatureScaling::unit_range) ar& boost::serialization::make_nvp("scaler", s.scaler_);
   ar& boost::serialization::make_nvp("tasks", s.tasks_);
   ar& boost::serialization::make_nvp("support_vectors", s.support_);
@@ -188,7 +177,6 @@ void centrist::classifiers::KernelSvm::archive_fields(Archive& ar, KernelSvm& s,
   } else if constexpr (Archive::is_loading::value) {
     s.sigmoids_.clear();
   }
-  if constexpr (Archive::is_loading::value) s.set_shape(num_classes, dimension);
 }
 
 BOOST_CLASS_VERSION(centrist::classifiers::KernelSvmParams, 1)

@@ -41,13 +41,7 @@ LinearSvm::LinearSvm(LinearSvmParams params) : params_(std::move(params)) { para
 void LinearSvm::do_train(const RowsRef& X_in, const std::vector<int>& labels, int num_classes, Progress& progress) {
   params_.validate();
   RowMatrixXf scaled;
-  if (params_.scaling == FeatureScaling::unit_range) {
-    scaler_ = FeatureScaler::fit(X_in);
-    scaled = scaler_.transform(X_in);
-  } else {
-    scaler_ = FeatureScaler();
-  }
-  const RowsRef X = params_.scaling == FeatureScaling::unit_range ? RowsRef(scaled) : X_in;
+  const RowsRef X = scale_for_training(params_.scaling, X_in, scaler_, scaled);
   const std::vector<double> weight = params_.multiclass.weights(labels, num_classes);
   tasks_ = binary_tasks(params_.multiclass.strategy, num_classes);
   const std::size_t T = tasks_.size();
@@ -82,12 +76,7 @@ void LinearSvm::check_loaded() const {
 void LinearSvm::compute_decisions(const float* x, double* out) const {
   const auto d = static_cast<std::size_t>(dimension_);
   std::vector<float> xs;
-  const float* q = x;
-  if (params_.scaling == FeatureScaling::unit_range) {
-    xs.resize(d);
-    scaler_.transform(x, xs.data());
-    q = xs.data();
-  }
+  const float* q = scale_query(params_.scaling, scaler_, x, xs);
   for (std::size_t t = 0; t < tasks_.size(); ++t) {
     const double* w = weights_.row(static_cast<Eigen::Index>(t)).data();
     double f = w[d];

@@ -89,16 +89,9 @@ class LinearSvm final : public Classifier {
   void decisions(const float* x, double* out) const;
 
   template <class Archive>
-  void save(Archive& ar, const unsigned int /*version*/) const {
-    require_trained("saving LinearSvm");
-    archive_fields(ar, const_cast<LinearSvm&>(*this));
+  void serialize(Archive& ar, const unsigned int /*version*/) {
+    archive_trained<Archive>("saving LinearSvm", [&] { archive_fields(ar, *this); }, [&] { check_loaded(); });
   }
-  template <class Archive>
-  void load(Archive& ar, const unsigned int /*version*/) {
-    archive_fields(ar, *this);
-    check_loaded();
-  }
-  BOOST_SERIALIZATION_SPLIT_MEMBER()
 
  private:
   void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
@@ -137,16 +130,11 @@ void serialize(Archive& ar, centrist::classifiers::LinearSvmParams& p, const uns
 
 template <class Archive>
 void centrist::classifiers::LinearSvm::archive_fields(Archive& ar, LinearSvm& s) {
-  int num_classes = s.num_classes_;
-  int dimension = s.dimension_;
-  ar& boost::serialization::make_nvp("params", s.params_);
-  ar& boost::serialization::make_nvp("num_classes", num_classes);
-  ar& boost::serialization::make_nvp("dimension", dimension);
+  s.archive_head(ar, s.params_);
   if (s.params_.scaling == FeatureScaling::unit_range) ar& boost::serialization::make_nvp("scaler", s.scaler_);
   ar& boost::serialization::make_nvp("tasks", s.tasks_);
   ar& boost::serialization::make_nvp("weights", s.weights_);
   ar& boost::serialization::make_nvp("epochs", s.epochs_);
-  if constexpr (Archive::is_loading::value) s.set_shape(num_classes, dimension);
 }
 
 BOOST_CLASS_VERSION(centrist::classifiers::LinearSvmParams, 0)

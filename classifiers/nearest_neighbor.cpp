@@ -20,13 +20,8 @@ NeighborMetric neighbor_metric_from_string(std::string_view name) {
 
 void NearestNeighbor::do_train(const RowsRef& X, const std::vector<int>& labels, int /*num_classes*/,
                                Progress& /*progress*/) {
-  if (params_.scaling == FeatureScaling::unit_range) {
-    scaler_ = FeatureScaler::fit(X);
-    samples_ = scaler_.transform(X);
-  } else {
-    scaler_ = FeatureScaler();
-    samples_ = X;
-  }
+  RowMatrixXf scaled;
+  samples_ = scale_for_training(params_.scaling, X, scaler_, scaled);
   labels_ = labels;
 }
 
@@ -50,12 +45,7 @@ float NearestNeighbor::similarity(const float* q, const float* sample) const noe
 
 void NearestNeighbor::similarities(const float* x, std::vector<float>& out) const {
   std::vector<float> xs;
-  const float* q = x;
-  if (params_.scaling == FeatureScaling::unit_range) {
-    xs.resize(static_cast<std::size_t>(dimension_));
-    scaler_.transform(x, xs.data());
-    q = xs.data();
-  }
+  const float* q = scale_query(params_.scaling, scaler_, x, xs);
   out.resize(static_cast<std::size_t>(samples_.rows()));
   for (Eigen::Index i = 0; i < samples_.rows(); ++i) out[static_cast<std::size_t>(i)] = similarity(q, samples_.row(i).data());
 }

@@ -56,16 +56,9 @@ class NearestNeighbor final : public Classifier {
   int nearest(const float* x) const;
 
   template <class Archive>
-  void save(Archive& ar, const unsigned int /*version*/) const {
-    require_trained("saving NearestNeighbor");
-    archive_fields(ar, const_cast<NearestNeighbor&>(*this));
+  void serialize(Archive& ar, const unsigned int /*version*/) {
+    archive_trained<Archive>("saving NearestNeighbor", [&] { archive_fields(ar, *this); }, [&] { check_loaded(); });
   }
-  template <class Archive>
-  void load(Archive& ar, const unsigned int /*version*/) {
-    archive_fields(ar, *this);
-    check_loaded();
-  }
-  BOOST_SERIALIZATION_SPLIT_MEMBER()
 
  private:
   void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
@@ -103,15 +96,10 @@ void serialize(Archive& ar, centrist::classifiers::NearestNeighborParams& p, con
 
 template <class Archive>
 void centrist::classifiers::NearestNeighbor::archive_fields(Archive& ar, NearestNeighbor& s) {
-  int num_classes = s.num_classes_;
-  int dimension = s.dimension_;
-  ar& boost::serialization::make_nvp("params", s.params_);
-  ar& boost::serialization::make_nvp("num_classes", num_classes);
-  ar& boost::serialization::make_nvp("dimension", dimension);
+  s.archive_head(ar, s.params_);
   if (s.params_.scaling == FeatureScaling::unit_range) ar& boost::serialization::make_nvp("scaler", s.scaler_);
   ar& boost::serialization::make_nvp("samples", s.samples_);
   ar& boost::serialization::make_nvp("labels", s.labels_);
-  if constexpr (Archive::is_loading::value) s.set_shape(num_classes, dimension);
 }
 
 BOOST_CLASS_VERSION(centrist::classifiers::NearestNeighborParams, 0)

@@ -12,6 +12,21 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTau = 1e-12;  // LIBSVM's TAU: floor of a non-positive curvature
 
+// A same-label pair moves along a_i + a_j = sum: LIBSVM clips it to the box
+// in two symmetric steps, a above its bound C_a or b below 0 (this function
+// once with (a_i, a_j), once with (a_j, a_i)).
+void clip_same_label(double& a, double& b, double sum, double Ca) {
+  if (sum > Ca) {
+    if (a > Ca) {
+      a = Ca;
+      b = sum - Ca;
+    }
+  } else if (b < 0.0) {
+    b = 0.0;
+    a = sum;
+  }
+}
+
 enum Status : std::uint8_t { kLower, kUpper, kFree };
 
 // LIBSVM's Solver for C-SVC, written over an explicit active list instead of
@@ -107,31 +122,26 @@ class Solver {
     }
     const std::size_t i = Gmax_idx >= 0 ? static_cast<std::size_t>(Gmax_idx) : 0;
     const float* Ki = Gmax_idx >= 0 ? K_.row(i) : nullptr;
+    // The second index: the largest decrease of the objective (LIBSVM's
+    // second-order choice) among the violating t.
+    const auto consider = [&](std::uint32_t t, double grad_diff) {
+      if (!(grad_diff > 0.0) || Ki == nullptr) return;
+      const double quad = QD_[i] + QD_[t] - 2.0 * static_cast<double>(Ki[t]);
+      const double obj = -(grad_diff * grad_diff) / (quad > 0.0 ? quad : kTau);
+      if (obj <= obj_diff_min) {
+        Gmin_idx = t;
+        obj_diff_min = obj;
+      }
+    };
     for (const std::uint32_t t : active_) {
       if (y_[t] == +1) {
         if (!is_lower(t)) {
-          const double grad_diff = Gmax + G_[t];
           if (G_[t] >= Gmax2) Gmax2 = G_[t];
-          if (grad_diff > 0.0 && Ki != nullptr) {
-            const double quad = QD_[i] + QD_[t] - 2.0 * static_cast<double>(Ki[t]);
-            const double obj = -(grad_diff * grad_diff) / (quad > 0.0 ? quad : kTau);
-            if (obj <= obj_diff_min) {
-              Gmin_idx = t;
-              obj_diff_min = obj;
-            }
-          }
+          consider(t, Gmax + G_[t]);
         }
       } else if (!is_upper(t)) {
-        const double grad_diff = Gmax - G_[t];
         if (-G_[t] >= Gmax2) Gmax2 = -G_[t];
-        if (grad_diff > 0.0 && Ki != nullptr) {
-          const double quad = QD_[i] + QD_[t] - 2.0 * static_cast<double>(Ki[t]);
-          const double obj = -(grad_diff * grad_diff) / (quad > 0.0 ? quad : kTau);
-          if (obj <= obj_diff_min) {
-            Gmin_idx = t;
-            obj_diff_min = obj;
-          }
-        }
+        consider(t, Gmax - G_[t]);
       }
     }
     if (Gmax + Gmax2 < params_.tolerance || Gmin_idx < 0) return true;
@@ -180,24 +190,8 @@ class Solver {
       const double sum = ai + aj;
       ai -= delta;
       aj += delta;
-      if (sum > Ci) {
-        if (ai > Ci) {
-          ai = Ci;
-          aj = sum - Ci;
-        }
-      } else if (aj < 0.0) {
-        aj = 0.0;
-        ai = sum;
-      }
-      if (sum > Cj) {
-        if (aj > Cj) {
-          aj = Cj;
-          ai = sum - Cj;
-        }
-      } else if (ai < 0.0) {
-        ai = 0.0;
-        aj = sum;
-      }
+      clip_same_label(ai, aj, sum, Ci);
+      clip_same_label(aj, ai, sum, Cj);
     }
     // G += Q_i da_i + Q_j da_j over the active set, Q_it = y_i y_t K_it.
     const double ci = yd_[i] * (ai - old_ai);

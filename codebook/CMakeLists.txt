@@ -22,5 +22,6 @@ target_sources(centrist_codebook PRIVATE
   codeword_map.cpp
   codeword_map_render.cpp
   descriptor_cache.cpp
+  descriptor_store.cpp
   feature_file.cpp
 )

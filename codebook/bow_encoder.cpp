@@ -62,15 +62,14 @@ RowMatrixXf BowEncoder::encode_all(const PackedDescriptors& set, Progress& progr
   return encode_images(set, all, progress);
 }
 
-RowMatrixXf BowEncoder::encode_images(const PackedDescriptors& set, const std::vector<std::size_t>& images,
-                                      Progress& progress) const {
-  RowMatrixXf out(static_cast<Eigen::Index>(images.size()), static_cast<Eigen::Index>(dimension_));
+void BowEncoder::encode_rows(const PackedDescriptors& set, const std::vector<std::size_t>& images,
+                             RowMatrixXf& out, ProgressTask& task) const {
+  out.resize(static_cast<Eigen::Index>(images.size()), static_cast<Eigen::Index>(dimension_));
   struct Scratch {
     core::DenseDescriptors descriptors;
     std::vector<int> words;
   };
   tbb::enumerable_thread_specific<Scratch> scratch;
-  ProgressTask task(progress, "encoding images", images.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, images.size()), [&](const tbb::blocked_range<std::size_t>& r) {
     Scratch& s = scratch.local();
     for (std::size_t row = r.begin(); row != r.end(); ++row) {
@@ -83,6 +82,33 @@ RowMatrixXf BowEncoder::encode_images(const PackedDescriptors& set, const std::v
     }
     task.advance(r.size());
   });
+}
+
+RowMatrixXf BowEncoder::encode_images(const PackedDescriptors& set, const std::vector<std::size_t>& images,
+                                      Progress& progress) const {
+  RowMatrixXf out;
+  ProgressTask task(progress, "encoding images", images.size());
+  encode_rows(set, images, out, task);
+  return out;
+}
+
+void BowEncoder::encode_stored_batches(const DescriptorStore& store, const std::vector<std::size_t>& images,
+                                       std::uint64_t batch_bytes, const EncodedBatchFn& fn, Progress& progress) const {
+  ProgressTask task(progress, "encoding images", images.size());
+  RowMatrixXf rows;
+  store.for_each_batch(images, batch_bytes, [&](const PackedDescriptors& set, const std::vector<std::size_t>& batch,
+                                                std::size_t first) {
+    encode_rows(set, batch, rows, task);
+    fn(rows, first);
+  });
+}
+
+RowMatrixXf BowEncoder::encode_stored(const DescriptorStore& store, const std::vector<std::size_t>& images,
+                                      std::uint64_t batch_bytes, Progress& progress) const {
+  RowMatrixXf out(static_cast<Eigen::Index>(images.size()), static_cast<Eigen::Index>(dimension_));
+  encode_stored_batches(store, images, batch_bytes, [&](const RowMatrixXf& rows, std::size_t first) {
+    out.middleRows(static_cast<Eigen::Index>(first), rows.rows()) = rows;
+  }, progress);
   return out;
 }
 

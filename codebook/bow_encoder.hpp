@@ -21,6 +21,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -28,6 +30,7 @@
 #include "codebook/bow_pyramid.hpp"
 #include "codebook/cache_packed_descriptors.hpp"
 #include "codebook/codebook.hpp"
+#include "codebook/descriptor_store.hpp"
 #include "codebook/feature_matrix.hpp"
 #include "core/dense_grid.hpp"
 #include "core/progress.hpp"
@@ -74,7 +77,22 @@ class BowEncoder {
   RowMatrixXf encode_images(const PackedDescriptors& set, const std::vector<std::size_t>& images,
                             Progress& progress = no_progress()) const;
 
+  /// Called with each encoded batch: rows.row(k) encodes image images[first + k].
+  using EncodedBatchFn = std::function<void(const RowMatrixXf& rows, std::size_t first)>;
+  /// encode_images for the images `images` of a store (possibly on disk),
+  /// read and encoded in batches of at most batch_bytes of descriptors; fn
+  /// receives each batch's rows in order. Memory: one batch and its rows.
+  /// @throws as encode_images; InputError when the store's file cannot be read.
+  void encode_stored_batches(const DescriptorStore& store, const std::vector<std::size_t>& images,
+                             std::uint64_t batch_bytes, const EncodedBatchFn& fn,
+                             Progress& progress = no_progress()) const;
+  /// The same into one matrix (row r encodes images[r]): encode_images' values.
+  RowMatrixXf encode_stored(const DescriptorStore& store, const std::vector<std::size_t>& images,
+                            std::uint64_t batch_bytes, Progress& progress = no_progress()) const;
+
  private:
+  void encode_rows(const PackedDescriptors& set, const std::vector<std::size_t>& images, RowMatrixXf& out,
+                   ProgressTask& task) const;
   /// @throws std::invalid_argument unless patch_size is the codebook's.
   void check_patch_size(int patch_size) const;
   Codebook codebook_;

@@ -12,6 +12,35 @@
 
 namespace centrist::codebook {
 
+namespace {
+
+void check_grid(const PackedImageInfo& info, std::size_t i, const PatchSampleParams& params) {
+  const bool single = info.grid_cols * info.grid_rows == 1;
+  if (info.patch_size != params.dense.patch_size || (!single && info.step != params.dense.step)) {
+    throw std::invalid_argument("sample_packed_patches: image " + std::to_string(i) + " was described with " +
+                                std::to_string(info.patch_size) + "x" + std::to_string(info.patch_size) +
+                                " patches every " + std::to_string(info.step) + " px, the sample asks for " +
+                                std::to_string(params.dense.patch_size) + " every " +
+                                std::to_string(params.dense.step));
+  }
+}
+
+// The samples of set images `rows`, the first at list position `first`.
+std::vector<PatchSet> sample_rows(const PackedDescriptors& set, const std::vector<std::size_t>& rows,
+                                  const PatchSampleParams& params, std::size_t first, ProgressTask& task) {
+  std::vector<PatchSet> per_image(rows.size());
+  tbb::enumerable_thread_specific<core::DenseDescriptors> scratch;
+  tbb::parallel_for(std::size_t{0}, rows.size(), [&](std::size_t f) {
+    core::DenseDescriptors& d = scratch.local();
+    set.unpack(rows[f], d);
+    per_image[f] = sample_image_patches(d, params, first + f);
+    task.advance();
+  });
+  return per_image;
+}
+
+}  // namespace
+
 PatchSet sample_packed_patches(const PackedDescriptors& set, const std::vector<std::size_t>& images,
                                const PatchSampleParams& params, Progress& progress) {
   params.validate();
@@ -20,34 +49,36 @@ PatchSet sample_packed_patches(const PackedDescriptors& set, const std::vector<s
       throw std::invalid_argument("sample_packed_patches: image " + std::to_string(i) + " of a set of " +
                                   std::to_string(set.image_count()));
     }
-    const PackedImageInfo& info = set.image(i);
-    const bool single = info.grid_cols * info.grid_rows == 1;
-    if (info.patch_size != params.dense.patch_size || (!single && info.step != params.dense.step)) {
-      throw std::invalid_argument("sample_packed_patches: image " + std::to_string(i) + " was described with " +
-                                  std::to_string(info.patch_size) + "x" + std::to_string(info.patch_size) +
-                                  " patches every " + std::to_string(info.step) + " px, the sample asks for " +
-                                  std::to_string(params.dense.patch_size) + " every " +
-                                  std::to_string(params.dense.step));
-    }
+    check_grid(set.image(i), i, params);
   }
-  std::vector<PatchSet> per_image(images.size());
-  tbb::enumerable_thread_specific<core::DenseDescriptors> scratch;
-  {
-    ProgressTask task(progress, "sampling patches", images.size());
-    tbb::parallel_for(std::size_t{0}, images.size(), [&](std::size_t f) {
-      core::DenseDescriptors& d = scratch.local();
-      set.unpack(images[f], d);
-      per_image[f] = sample_image_patches(d, params, f);
-      task.advance();
-    });
-  }
+  ProgressTask task(progress, "sampling patches", images.size());
+  std::vector<PatchSet> per_image = sample_rows(set, images, params, 0, task);
   return concatenate_patch_sets(per_image);
 }
 
-KMeansResult train_codebook_packed(const PackedDescriptors& set, const std::vector<std::size_t>& images,
-                                   const CodebookTrainingParams& params, Progress& progress) {
+PatchSet sample_stored_patches(const DescriptorStore& store, const std::vector<std::size_t>& images,
+                               const PatchSampleParams& params, std::uint64_t batch_bytes, Progress& progress) {
   params.validate();
-  const PatchSet patches = sample_packed_patches(set, images, params.sample, progress);
+  for (const std::size_t i : images) {
+    if (i >= store.image_count()) {
+      throw std::invalid_argument("sample_stored_patches: image " + std::to_string(i) + " of a store of " +
+                                  std::to_string(store.image_count()));
+    }
+    check_grid(store.image(i), i, params);
+  }
+  ProgressTask task(progress, "sampling patches", images.size());
+  std::vector<PatchSet> per_image;
+  per_image.reserve(images.size());
+  store.for_each_batch(images, batch_bytes, [&](const PackedDescriptors& set, const std::vector<std::size_t>& rows,
+                                                std::size_t first) {
+    for (PatchSet& p : sample_rows(set, rows, params, first, task)) per_image.push_back(std::move(p));
+  });
+  return concatenate_patch_sets(per_image);
+}
+
+namespace {
+
+KMeansResult train_on_sample(const PatchSet& patches, const CodebookTrainingParams& params, Progress& progress) {
   if (patches.size() < static_cast<std::size_t>(params.kmeans.k)) {
     throw std::invalid_argument("train_codebook_packed: the images gave " + std::to_string(patches.size()) +
                                 " usable patches, fewer than the " + std::to_string(params.kmeans.k) +
@@ -56,6 +87,21 @@ KMeansResult train_codebook_packed(const PackedDescriptors& set, const std::vect
   KMeansResult r = kmeans(patches, params.kmeans, params.sample.patch, progress);
   r.codebook.set_dense_params(params.sample.dense);
   return r;
+}
+
+}  // namespace
+
+KMeansResult train_codebook_packed(const PackedDescriptors& set, const std::vector<std::size_t>& images,
+                                   const CodebookTrainingParams& params, Progress& progress) {
+  params.validate();
+  return train_on_sample(sample_packed_patches(set, images, params.sample, progress), params, progress);
+}
+
+KMeansResult train_codebook_stored(const DescriptorStore& store, const std::vector<std::size_t>& images,
+                                   const CodebookTrainingParams& params, std::uint64_t batch_bytes,
+                                   Progress& progress) {
+  params.validate();
+  return train_on_sample(sample_stored_patches(store, images, params.sample, batch_bytes, progress), params, progress);
 }
 
 }  // namespace centrist::codebook

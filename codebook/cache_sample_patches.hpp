@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "codebook/cache_packed_descriptors.hpp"
+#include "codebook/descriptor_store.hpp"
 #include "codebook/kmeans.hpp"
 #include "codebook/patch_set.hpp"
 #include "codebook/train_codebook.hpp"
@@ -38,5 +39,18 @@ PatchSet sample_packed_patches(const PackedDescriptors& set, const std::vector<s
 ///         usable patches than codewords.
 KMeansResult train_codebook_packed(const PackedDescriptors& set, const std::vector<std::size_t>& images,
                                    const CodebookTrainingParams& params, Progress& progress = no_progress());
+
+/// sample_packed_patches for the images `images` of a store (possibly on
+/// disk), read in batches of at most batch_bytes: the same patches.
+/// Memory: the sample plus one batch.
+/// @throws as sample_packed_patches; InputError when the store's file cannot be read.
+PatchSet sample_stored_patches(const DescriptorStore& store, const std::vector<std::size_t>& images,
+                               const PatchSampleParams& params, std::uint64_t batch_bytes,
+                               Progress& progress = no_progress());
+
+/// sample_stored_patches then kmeans: the codebook train_codebook_packed gives.
+KMeansResult train_codebook_stored(const DescriptorStore& store, const std::vector<std::size_t>& images,
+                                   const CodebookTrainingParams& params, std::uint64_t batch_bytes,
+                                   Progress& progress = no_progress());
 
 }  // namespace centrist::codebook

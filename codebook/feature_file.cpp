@@ -6,6 +6,7 @@
 #include <deque>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <limits>
 #include <sstream>
@@ -14,6 +15,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/checksum.hpp"
+#include "core/spill_file.hpp"
 #include "core/errors.hpp"
 
 namespace centrist::codebook {
@@ -238,13 +240,32 @@ std::size_t count_lines(const std::string& text, std::size_t end) {
 
 // ---- writers ----------------------------------------------------------------
 
-void write_binary(const fs::path& file, const FeatureTable& t) {
+// The rows a writer emits, a chunk at a time: in memory (write_features) or
+// read back from a spill file (FeatureFileWriter).
+struct RowSource {
+  std::size_t rows = 0;
+  std::size_t dims = 0;
+  /// Rows [first, first + count) as a pointer valid until the next call.
+  std::function<const float*(std::size_t first, std::size_t count)> chunk;
+};
+
+constexpr std::size_t kChunkRows = 1024;
+
+template <typename Fn>
+void for_chunks(const RowSource& src, const Fn& fn) {
+  for (std::size_t first = 0; first < src.rows; first += kChunkRows) {
+    const std::size_t count = std::min(kChunkRows, src.rows - first);
+    fn(first, count, src.chunk(first, count));
+  }
+}
+
+void write_binary(const fs::path& file, const FeatureTable& t, const RowSource& src) {
   std::string head;
   head.append(kMagic, sizeof kMagic);
   put<std::uint32_t>(head, kFeatureFileVersion);
   put<std::uint32_t>(head, 0);  // header size, patched below
-  put<std::uint64_t>(head, t.rows());
-  put<std::uint64_t>(head, t.dims());
+  put<std::uint64_t>(head, src.rows);
+  put<std::uint64_t>(head, src.dims);
   put<std::uint32_t>(head, static_cast<std::uint32_t>(t.class_names.size()));
   put<std::uint32_t>(head, static_cast<std::uint32_t>(t.metadata.size()));
   for (const auto& [k, v] : t.metadata) {
@@ -252,7 +273,7 @@ void write_binary(const fs::path& file, const FeatureTable& t) {
     put_string(head, v);
   }
   for (const auto& c : t.class_names) put_string(head, c);
-  for (std::size_t i = 0; i < t.rows(); ++i) {
+  for (std::size_t i = 0; i < src.rows; ++i) {
     put<std::int32_t>(head, t.labels[i]);
     put_string(head, t.paths[i]);
   }
@@ -261,39 +282,43 @@ void write_binary(const fs::path& file, const FeatureTable& t) {
   std::memcpy(head.data() + 12, &header_size, 4);
   core::write_file_atomically(file, [&](std::ostream& out) {
     out.write(head.data(), static_cast<std::streamsize>(head.size()));
-    const auto* data = reinterpret_cast<const char*>(t.features.data());
-    const std::size_t bytes = t.rows() * t.dims() * sizeof(float);
-    out.write(data, static_cast<std::streamsize>(bytes));
-    const std::uint32_t sum = core::crc32(data, bytes, core::crc32(head.data(), head.size()));
+    std::uint32_t sum = core::crc32(head.data(), head.size());
+    for_chunks(src, [&](std::size_t, std::size_t count, const float* rows) {
+      const std::size_t bytes = count * src.dims * sizeof(float);
+      out.write(reinterpret_cast<const char*>(rows), static_cast<std::streamsize>(bytes));
+      sum = core::crc32(rows, bytes, sum);
+    });
     out.write(reinterpret_cast<const char*>(&sum), 4);
   });
 }
 
-void write_csv(const fs::path& file, const FeatureTable& t) {
+void write_csv(const fs::path& file, const FeatureTable& t, const RowSource& src) {
   core::write_file_atomically(file, [&](std::ostream& out) {
     std::string line = metadata_lines(t);
     line += "path,label,class";
-    for (std::size_t d = 0; d < t.dims(); ++d) line += ",f" + std::to_string(d);
+    for (std::size_t d = 0; d < src.dims; ++d) line += ",f" + std::to_string(d);
     line += '\n';
     out << line;
-    for (std::size_t i = 0; i < t.rows(); ++i) {
-      line = csv_field(t.paths[i]);
-      line += ',' + std::to_string(t.labels[i]) + ',';
-      if (t.labels[i] >= 0) line += csv_field(t.class_names[static_cast<std::size_t>(t.labels[i])]);
-      const float* row = t.features.row(static_cast<Eigen::Index>(i)).data();
-      for (std::size_t d = 0; d < t.dims(); ++d) {
-        line += ',';
-        append_float(line, row[d]);
+    for_chunks(src, [&](std::size_t first, std::size_t count, const float* rows) {
+      for (std::size_t i = first; i < first + count; ++i) {
+        line = csv_field(t.paths[i]);
+        line += ',' + std::to_string(t.labels[i]) + ',';
+        if (t.labels[i] >= 0) line += csv_field(t.class_names[static_cast<std::size_t>(t.labels[i])]);
+        const float* row = rows + (i - first) * src.dims;
+        for (std::size_t d = 0; d < src.dims; ++d) {
+          line += ',';
+          append_float(line, row[d]);
+        }
+        line += '\n';
+        out << line;
       }
-      line += '\n';
-      out << line;
-    }
+    });
   });
 }
 
-void write_npy(const fs::path& file, const FeatureTable& t) {
-  std::string dict = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + std::to_string(t.rows()) + ", " +
-                     std::to_string(t.dims()) + "), }";
+void write_npy(const fs::path& file, const FeatureTable& t, const RowSource& src) {
+  std::string dict = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + std::to_string(src.rows) + ", " +
+                     std::to_string(src.dims) + "), }";
   // Magic (6) + version (2) + header length (2) + dict + padding + '\n' is a
   // multiple of 64 (NumPy format 1.0).
   const std::size_t unpadded = 10 + dict.size() + 1;
@@ -307,13 +332,14 @@ void write_npy(const fs::path& file, const FeatureTable& t) {
   head += dict;
   core::write_file_atomically(file, [&](std::ostream& out) {
     out.write(head.data(), static_cast<std::streamsize>(head.size()));
-    out.write(reinterpret_cast<const char*>(t.features.data()),
-              static_cast<std::streamsize>(t.rows() * t.dims() * sizeof(float)));
+    for_chunks(src, [&](std::size_t, std::size_t count, const float* rows) {
+      out.write(reinterpret_cast<const char*>(rows), static_cast<std::streamsize>(count * src.dims * sizeof(float)));
+    });
   });
   core::write_file_atomically(npy_labels_path(file), [&](std::ostream& out) {
     std::string text = metadata_lines(t);
     text += "index,label,class,path\n";
-    for (std::size_t i = 0; i < t.rows(); ++i) {
+    for (std::size_t i = 0; i < src.rows; ++i) {
       text += std::to_string(i) + ',' + std::to_string(t.labels[i]) + ',';
       if (t.labels[i] >= 0) text += csv_field(t.class_names[static_cast<std::size_t>(t.labels[i])]);
       text += ',' + csv_field(t.paths[i]) + '\n';
@@ -487,9 +513,11 @@ std::optional<std::string> FeatureTable::meta(std::string_view key) const {
   return std::nullopt;
 }
 
-void FeatureTable::validate() const {
-  if (paths.size() != rows() || labels.size() != rows()) {
-    throw std::invalid_argument("FeatureTable: " + std::to_string(rows()) + " feature rows, " +
+void FeatureTable::validate() const { validate_rows(rows()); }
+
+void FeatureTable::validate_rows(std::size_t rows) const {
+  if (paths.size() != rows || labels.size() != rows) {
+    throw std::invalid_argument("FeatureTable: " + std::to_string(rows) + " feature rows, " +
                                 std::to_string(labels.size()) + " labels and " + std::to_string(paths.size()) +
                                 " paths");
   }
@@ -518,14 +546,63 @@ fs::path npy_labels_path(const fs::path& npy_file) {
   return p;
 }
 
-void write_features(const fs::path& file, const FeatureTable& table, FeatureFormat format) {
-  table.validate();
+namespace {
+
+void write_rows(const fs::path& file, const FeatureTable& table, const RowSource& src, FeatureFormat format) {
   switch (format) {
-    case FeatureFormat::binary: write_binary(file, table); return;
-    case FeatureFormat::csv: write_csv(file, table); return;
-    case FeatureFormat::npy: write_npy(file, table); return;
+    case FeatureFormat::binary: write_binary(file, table, src); return;
+    case FeatureFormat::csv: write_csv(file, table, src); return;
+    case FeatureFormat::npy: write_npy(file, table, src); return;
   }
   throw std::invalid_argument("write_features: invalid format");
+}
+
+}  // namespace
+
+void write_features(const fs::path& file, const FeatureTable& table, FeatureFormat format) {
+  table.validate();
+  RowSource src{table.rows(), table.dims(), [&table](std::size_t first, std::size_t) {
+                  return table.features.data() + first * table.dims();
+                }};
+  write_rows(file, table, src, format);
+}
+
+FeatureFileWriter::FeatureFileWriter(fs::path file, FeatureFormat format, FeatureTable header, std::size_t dims,
+                                     const fs::path& spill_directory)
+    : file_(std::move(file)), format_(format), table_(std::move(header)), dims_(dims),
+      rows_(std::make_unique<core::SpillFile>(spill_directory.empty() ? fs::temp_directory_path() : spill_directory)) {
+  table_.features.resize(0, static_cast<Eigen::Index>(dims));
+  table_.validate();
+}
+
+FeatureFileWriter::~FeatureFileWriter() = default;
+
+void FeatureFileWriter::append(const RowMatrixXf& rows, const std::vector<std::string>& paths,
+                               const std::vector<int>& labels) {
+  if (finished_) throw std::logic_error("FeatureFileWriter::append after finish");
+  if (static_cast<std::size_t>(rows.cols()) != dims_ || paths.size() != static_cast<std::size_t>(rows.rows()) ||
+      labels.size() != paths.size()) {
+    throw std::invalid_argument("FeatureFileWriter::append: " + std::to_string(rows.rows()) + " x " +
+                                std::to_string(rows.cols()) + " rows with " + std::to_string(paths.size()) +
+                                " paths and " + std::to_string(labels.size()) + " labels (dimension " +
+                                std::to_string(dims_) + ")");
+  }
+  rows_->append(rows.data(), static_cast<std::uint64_t>(rows.size()) * sizeof(float));
+  table_.paths.insert(table_.paths.end(), paths.begin(), paths.end());
+  table_.labels.insert(table_.labels.end(), labels.begin(), labels.end());
+}
+
+void FeatureFileWriter::finish() {
+  if (finished_) return;
+  table_.validate_rows(table_.paths.size());
+  std::vector<float> buffer;
+  RowSource src{table_.paths.size(), dims_, [&](std::size_t first, std::size_t count) {
+                  buffer.resize(count * dims_);
+                  rows_->read(first * dims_ * sizeof(float), buffer.data(), buffer.size() * sizeof(float));
+                  return static_cast<const float*>(buffer.data());
+                }};
+  write_rows(file_, table_, src, format_);
+  finished_ = true;
 }
 
 FeatureTable read_features(const fs::path& file) {

@@ -22,6 +22,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -29,6 +30,7 @@
 #include <vector>
 
 #include "codebook/feature_matrix.hpp"
+#include "core/spill_file.hpp"
 
 namespace centrist::codebook {
 
@@ -58,12 +60,47 @@ struct FeatureTable {
   /// @throws std::invalid_argument when sizes disagree, a label is out of
   ///         range, or a metadata entry / class name / path cannot be stored.
   void validate() const;
+  /// validate() for `rows` rows whatever `features` holds (streamed writing).
+  void validate_rows(std::size_t rows) const;
 };
 
 /// Writes `table` atomically (npy: the .npy and then its labels file).
 /// @throws std::invalid_argument for an invalid table; InputError naming the
 ///         file when it cannot be written.
 void write_features(const std::filesystem::path& file, const FeatureTable& table, FeatureFormat format);
+
+/// Writes a feature file batch by batch, for datasets whose matrix does not
+/// fit in memory: the rows go to an anonymous spill file as they come
+/// (core/spill_file.hpp) and finish() writes the file atomically, reading
+/// them back a chunk at a time. The bytes are exactly write_features' for the
+/// same rows. Memory: the paths and labels (~100 bytes per row) and one
+/// chunk of 1024 rows; disk: rows x dims x 4 bytes of spill.
+///
+///   FeatureFileWriter out("all.cfeat", FeatureFormat::binary, header, encoder.dimension());
+///   for (batch ...) out.append(rows, paths, labels);
+///   out.finish();   // without it (an exception), the target is not touched
+class FeatureFileWriter {
+ public:
+  /// `header`: class names and metadata (no rows); spill folder empty: the
+  /// system's temporary folder.
+  /// @throws std::invalid_argument for an invalid header; InputError when the spill file cannot be made.
+  FeatureFileWriter(std::filesystem::path file, FeatureFormat format, FeatureTable header, std::size_t dims,
+                    const std::filesystem::path& spill_directory = {});
+  ~FeatureFileWriter();
+  /// @throws std::invalid_argument when the sizes disagree; InputError when the disk is full.
+  void append(const RowMatrixXf& rows, const std::vector<std::string>& paths, const std::vector<int>& labels);
+  /// @throws std::invalid_argument for an invalid label or path; InputError naming the file.
+  void finish();
+  std::size_t rows() const noexcept { return table_.paths.size(); }
+
+ private:
+  std::filesystem::path file_;
+  FeatureFormat format_;
+  FeatureTable table_;  ///< header, paths and labels; no features
+  std::size_t dims_;
+  std::unique_ptr<core::SpillFile> rows_;
+  bool finished_ = false;
+};
 
 /// Reads a file written by write_features; the format is recognised from
 /// its first bytes (binary magic, npy magic, otherwise CSV).

@@ -16,6 +16,7 @@ add_library(centrist_core
   model_file.cpp
   peak_memory.cpp
   progress.cpp
+  spill_file.cpp
   spatial_pyramid.cpp
   working_resolution.cpp
 )

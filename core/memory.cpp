@@ -3,6 +3,10 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -66,6 +70,57 @@ std::uint64_t address_space_left() {
 }
 
 }  // namespace
+
+std::uint64_t machine_memory_bytes() {
+  rlimit limit{};
+  const std::uint64_t rlimit_as = (::getrlimit(RLIMIT_AS, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY)
+                                      ? kUnknownMemory
+                                      : static_cast<std::uint64_t>(limit.rlim_cur);
+  const std::string dir = cgroup_dir();
+  const std::uint64_t cgroup = dir.empty() ? kUnknownMemory : read_number(dir + "/memory.max");
+  return std::min({proc_kb_field("/proc/meminfo", "MemTotal"), rlimit_as, cgroup});
+}
+
+std::uint64_t default_memory_limit() {
+  const std::uint64_t machine = machine_memory_bytes();
+  if (machine == kUnknownMemory) return kUnknownMemory;
+  return static_cast<std::uint64_t>(static_cast<double>(machine) * kDefaultMemoryShare);
+}
+
+std::uint64_t parse_memory_size(std::string_view text) {
+  const std::string s(text);
+  auto bad = [&](const char* why) {
+    return std::invalid_argument("memory size '" + s + "': " + why +
+                                 " (examples: 6G, 1500M, 512MiB, 50% of the machine's memory)");
+  };
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(s, &used);
+  } catch (const std::exception&) {
+    throw bad("not a number");
+  }
+  if (!(value > 0) || !std::isfinite(value)) throw bad("must be positive");
+  std::string unit = s.substr(used);
+  for (char& c : unit) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (unit == "%") {
+    const std::uint64_t machine = machine_memory_bytes();
+    if (machine == kUnknownMemory) throw bad("a percentage needs the machine's memory, which is unknown here");
+    if (value > 100) throw bad("more than 100%");
+    return static_cast<std::uint64_t>(static_cast<double>(machine) * value / 100.0);
+  }
+  static const std::pair<const char*, int> units[] = {{"", 0},    {"B", 0},   {"K", 1},  {"KB", 1}, {"KIB", 1},
+                                                      {"M", 2},   {"MB", 2},  {"MIB", 2}, {"G", 3},  {"GB", 3},
+                                                      {"GIB", 3}, {"T", 4},   {"TB", 4}, {"TIB", 4}};
+  for (const auto& [name, power] : units) {
+    if (unit != name) continue;
+    const double bytes = value * std::pow(1024.0, power);
+    if (bytes >= 1.8e19) throw bad("too large");
+    if (bytes < 1) throw bad("less than one byte");
+    return static_cast<std::uint64_t>(bytes);
+  }
+  throw bad("unknown unit");
+}
 
 std::uint64_t available_memory_bytes() {
   return std::min({proc_kb_field("/proc/meminfo", "MemAvailable"), address_space_left(), cgroup_left()});

@@ -36,6 +36,23 @@ std::uint64_t matrix_bytes(std::uint64_t rows, std::uint64_t cols, std::uint64_t
 void require_memory(std::string_view what, std::uint64_t rows, std::uint64_t cols, std::uint64_t element_size,
                     std::uint64_t available = available_memory_bytes());
 
+/// What the machine gives this process at most: the least of physical RAM
+/// (MemTotal), the soft RLIMIT_AS and the cgroup v2 memory.max; kUnknownMemory
+/// when none is known. Unlike available_memory_bytes(), it does not move with
+/// other processes, so a default derived from it is reproducible.
+std::uint64_t machine_memory_bytes();
+
+/// The default --memory-limit: kDefaultMemoryShare of machine_memory_bytes()
+/// (3/4, leaving room for the page cache and the rest of the machine).
+inline constexpr double kDefaultMemoryShare = 0.75;
+std::uint64_t default_memory_limit();
+
+/// A --memory-limit value: bytes with an optional binary suffix
+/// ("6G", "1500M", "512MiB", "2g", "4096"; K, M, G, T are powers of 1024)
+/// or a percentage of machine_memory_bytes() ("50%").
+/// @throws std::invalid_argument naming the text when it is not a size, or is 0.
+std::uint64_t parse_memory_size(std::string_view text);
+
 /// Human-readable byte count ("1.50 GiB", "512 B").
 std::string format_bytes(std::uint64_t bytes);
 

@@ -5,6 +5,7 @@
 #include <tbb/info.h>
 
 #include "core/image_input.hpp"
+#include "core/memory.hpp"
 
 namespace centrist::tools {
 namespace fs = std::filesystem;
@@ -31,6 +32,25 @@ void add_image_size_option(CLI::App& c, std::string& value) {
         }
       })
       ->capture_default_str();
+}
+
+void add_memory_limit_option(CLI::App& c, std::string& value) {
+  c.add_option("--memory-limit", value,
+               "memory the job may use: bytes with K, M, G or T (powers of 1024) or a percentage of the machine's "
+               "memory (default " + core::format_bytes(core::default_memory_limit()) +
+                   ", 3/4 of the least of RAM, RLIMIT_AS and the cgroup limit); checked before work starts")
+      ->check([](const std::string& v) {
+        try {
+          (void)core::parse_memory_size(v);
+          return std::string();
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+      });
+}
+
+std::uint64_t memory_limit_from(const std::string& value) {
+  return value.empty() ? core::default_memory_limit() : core::parse_memory_size(value);
 }
 
 void add_common_options(CLI::App& command, CommonOptions& options) {

@@ -2,6 +2,7 @@
 // everywhere (--data, --out, --seed, --threads, --format, --quiet).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -27,6 +28,13 @@ void add_mirror_flags(CLI::App& command, bool& mirror);
 /// Adds `--image-size auto|native|N` (the working resolution of
 /// core/working_resolution.hpp: auto, the training images' median), bound to `value`.
 void add_image_size_option(CLI::App& command, std::string& value);
+
+/// Adds `--memory-limit SIZE` (core::parse_memory_size: 6G, 1500M, 50%),
+/// bound to `value` (empty: core::default_memory_limit()).
+void add_memory_limit_option(CLI::App& command, std::string& value);
+/// The limit in bytes of a --memory-limit value (empty: the default).
+/// @throws std::invalid_argument for a bad size.
+std::uint64_t memory_limit_from(const std::string& value);
 
 /// Limits TBB to the requested number of threads for the scope's lifetime.
 class ThreadLimit {

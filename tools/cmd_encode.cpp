@@ -1,10 +1,12 @@
 // `centrist encode`: the bag-of-words feature vectors (spatial pyramid of
 // codeword histograms) of every image of a dataset, written with their
 // labels and image paths (docs/formats.md).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
 #include "centrist_version.hpp"
+#include "classifiers/pipeline/memory_plan.hpp"
 #include "codebook/bow_encoder.hpp"
 #include "codebook/descriptor_cache.hpp"
 #include "codebook/feature_file.hpp"
@@ -28,8 +30,78 @@ struct EncodeOptions {
   std::string assign = "exact";
   std::string cache;
   std::size_t limit = 0;
+  std::string memory_limit;  // empty: core::default_memory_limit()
   CommonOptions common;
 };
+
+codebook::FeatureTable feature_header(const EncodeOptions& o, const codebook::Codebook& book,
+                                      const codebook::AssignOptions& assign, const std::filesystem::path& root,
+                                      const std::vector<std::string>& class_names) {
+  codebook::FeatureTable table;
+  table.class_names = class_names;
+  table.metadata = {
+      {"encoder", "bow"},
+      {"centrist_version", CENTRIST_VERSION_STRING},
+      {"codebook", o.codebook},
+      {"words", std::to_string(book.size())},
+      {"kernel", codebook::to_string(book.kernel())},
+      {"patch_normalization", codebook::to_string(book.patch_params().normalization)},
+      {"patch_size", std::to_string(book.dense_params().patch_size)},
+      {"step", std::to_string(book.dense_params().step)},
+      {"levels", std::to_string(o.bow.levels)},
+      {"normalization", codebook::to_string(o.bow.normalization)},
+      {"weighting", codebook::to_string(o.bow.weighting)},
+      {"assign", codebook::to_string(assign.method)},
+      {"data", root.string()},
+  };
+  return table;
+}
+
+// Images per batch: a batch's packed descriptors and its rows take at most
+// a quarter of the limit (beyond the program itself), at most 1024 images.
+// @throws ResourceError before any work when not even one image fits.
+std::size_t encode_batch_images(const codebook::Codebook& book, std::size_t dims, std::uint64_t limit) {
+  const std::uint64_t per_image = pipeline::estimated_image_descriptor_bytes(book.resolution().side, book.dense_params()) +
+                                  dims * sizeof(float) + 4096;
+  pipeline::MemoryPlan plan;
+  plan.items = {{"program", pipeline::kBaseMemory}, {"one image's descriptors and vector", 4 * per_image}};
+  plan.require_within(limit, "encode", "encode at a smaller working resolution");
+  return static_cast<std::size_t>(std::clamp<std::uint64_t>((limit - pipeline::kBaseMemory) / 4 / per_image, 1, 1024));
+}
+
+// Describes and encodes `files` a batch at a time into `writer`; returns the
+// images that could not be used (indices into files).
+std::vector<core::ImageFailure> encode_in_batches(const EncodeOptions& o, const codebook::Codebook& book,
+                                                  const codebook::BowEncoder& encoder,
+                                                  const std::vector<std::filesystem::path>& files,
+                                                  const std::vector<int>& labels, std::size_t batch,
+                                                  codebook::FeatureFileWriter& writer, Progress& progress) {
+  codebook::DescriptorCache cache =
+      o.cache.empty() ? codebook::DescriptorCache() : codebook::DescriptorCache(o.cache, false);
+  const core::ImageParams image{book.resolution(), core::min_image_side(book.dense_params())};
+  std::vector<core::ImageFailure> failures;
+  ProgressTask task(progress, "encoding images", files.size());
+  for (std::size_t first = 0; first < files.size(); first += batch) {
+    const std::size_t end = std::min(files.size(), first + batch);
+    const std::vector<std::filesystem::path> part(files.begin() + static_cast<std::ptrdiff_t>(first),
+                                                  files.begin() + static_cast<std::ptrdiff_t>(end));
+    const codebook::DescribedSet described = cache.describe(part, image, book.dense_params());
+    cache.clear_memory();
+    std::vector<std::string> paths;
+    std::vector<int> row_labels;
+    for (const std::size_t i : described.file_index) {
+      paths.push_back(part[i].string());
+      row_labels.push_back(labels[first + i]);
+    }
+    writer.append(encoder.encode_all(described.descriptors), paths, row_labels);
+    for (core::ImageFailure f : described.failures) {
+      f.index += first;
+      failures.push_back(std::move(f));
+    }
+    task.advance(end - first);
+  }
+  return failures;
+}
 
 int run_encode(EncodeOptions o) {
   ThreadLimit threads(o.common.threads);
@@ -57,45 +129,24 @@ int run_encode(EncodeOptions o) {
     ++n;
   }
 
+  const std::uint64_t limit = memory_limit_from(o.memory_limit);
+  const std::size_t batch = encode_batch_images(book, encoder.dimension(), limit);
   const auto start = std::chrono::steady_clock::now();
-  codebook::DescriptorCache cache = o.cache.empty() ? codebook::DescriptorCache() : codebook::DescriptorCache(o.cache, false);
-  const core::ImageParams image{book.resolution(), core::min_image_side(book.dense_params())};
-  const codebook::DescribedSet described = cache.describe(files, image, book.dense_params(), progress);
-  codebook::FeatureTable table;
-  table.features = encoder.encode_all(described.descriptors, progress);
+  codebook::FeatureFileWriter writer(o.out, format, feature_header(o, book, assign, root, data.class_names),
+                                     encoder.dimension());
+  const std::vector<core::ImageFailure> failures = encode_in_batches(o, book, encoder, files, labels, batch, writer, progress);
+  writer.finish();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  table.class_names = data.class_names;
-  for (const std::size_t i : described.file_index) {
-    table.paths.push_back(files[i].string());
-    table.labels.push_back(labels[i]);
-  }
-  table.metadata = {
-      {"encoder", "bow"},
-      {"centrist_version", CENTRIST_VERSION_STRING},
-      {"codebook", o.codebook},
-      {"words", std::to_string(book.size())},
-      {"kernel", codebook::to_string(book.kernel())},
-      {"patch_normalization", codebook::to_string(book.patch_params().normalization)},
-      {"patch_size", std::to_string(book.dense_params().patch_size)},
-      {"step", std::to_string(book.dense_params().step)},
-      {"levels", std::to_string(o.bow.levels)},
-      {"normalization", codebook::to_string(o.bow.normalization)},
-      {"weighting", codebook::to_string(o.bow.weighting)},
-      {"assign", codebook::to_string(assign.method)},
-      {"data", root.string()},
-  };
-  codebook::write_features(o.out, table, format);
-
-  const std::size_t images = table.rows();
+  const std::size_t images = writer.rows();
   std::printf("encoded %zu images (%zu classes) into %zu-dimensional vectors in %.2f s (%.0f images/s, decode included)\n",
-              images, data.class_names.size(), table.dims(), seconds, seconds > 0 ? images / seconds : 0.0);
+              images, data.class_names.size(), encoder.dimension(), seconds, seconds > 0 ? images / seconds : 0.0);
   std::printf("wrote %s (%s)%s\n", o.out.c_str(), codebook::to_string(format).c_str(),
               format == codebook::FeatureFormat::npy
                   ? (" and " + codebook::npy_labels_path(o.out).string()).c_str()
                   : "");
-  for (const auto& f : described.failures) std::fprintf(stderr, "centrist: skipped %s\n", f.message.c_str());
-  return described.failures.empty() ? 0 : 3;
+  for (const auto& f : failures) std::fprintf(stderr, "centrist: skipped %s\n", f.message.c_str());
+  return failures.empty() ? 0 : 3;
 }
 
 }  // namespace
@@ -123,6 +174,7 @@ void add_encode_command(CLI::App& app) {
       ->check(CLI::IsMember({"exact", "flann"}));
   cmd->add_option("--cache", o->cache, "folder of the descriptor cache (reused across runs; default: none)");
   cmd->add_option("--limit", o->limit, "at most this many images per class (0: all)")->capture_default_str();
+  add_memory_limit_option(*cmd, o->memory_limit);
   add_common_options(*cmd, o->common);
   cmd->callback([o] {
     const int code = run_encode(*o);

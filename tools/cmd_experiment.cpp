@@ -11,6 +11,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "classifiers/pipeline/experiment.hpp"
+#include "classifiers/pipeline/memory_plan.hpp"
+#include "core/random.hpp"
 #include "core/atomic_file.hpp"
 #include "core/dataset.hpp"
 #include "tools/cli_common.hpp"
@@ -44,8 +46,30 @@ struct ExperimentOptions {
   double kmeans_tolerance = -1;  // < 0: the library default
   bool mirror = true;            // --no-mirror: train on the originals only
   std::string image_size = "auto";
+  std::string memory_limit;  // empty: core::default_memory_limit()
   CommonOptions common;
 };
+
+// Stops before any image is decoded when the largest configuration's
+// estimated peak (memory_plan.hpp) exceeds the limit; first split's resolution.
+void check_experiment_memory(const std::vector<ExperimentConfig>& configs, const ExperimentParams& params,
+                             const core::Dataset& data) {
+  const core::Split split = core::random_split(data, params.train_per_class, core::derive_seed(params.seed, 0));
+  const core::WorkingResolution resolution = training_resolution(configs.front().params, data, split.train);
+  LoadOptions load = experiment_load_options(configs, resolution);
+  fit_load_options(load, params.memory_limit_bytes);
+  MemoryPlan largest;
+  for (const auto& c : configs) {
+    const std::size_t n = split.train.size();
+    const std::size_t copies = c.params.mirror_training ? 2 * n : n;  // select_rows copies of the training rows
+    MemoryPlan plan = training_memory_plan(c.params, load, n, data.images.size(), resolution.side,
+                                           data.images.size() + copies);
+    if (plan.total() > largest.total()) largest = std::move(plan);
+  }
+  largest.require_within(params.memory_limit_bytes, "experiment",
+                         "use fewer training images per class (--train-per-class) or, for the n x n Gram matrix, "
+                         "the hik-linear configurations (--configs bow-hik-linear)");
+}
 
 void apply_overrides(const ExperimentOptions& o, std::vector<ExperimentConfig>& configs) {
   for (auto& c : configs) apply_svm_probability(c.params, o.svm_probability, false);
@@ -233,7 +257,9 @@ int run_experiment_command(ExperimentOptions o) {
   params.splits = o.splits;
   params.train_per_class = o.train_per_class;
   params.seed = o.seed;
+  params.memory_limit_bytes = memory_limit_from(o.memory_limit);
   params.validate();
+  for (auto& c : configs) c.params.memory_limit_bytes = params.memory_limit_bytes;
 
   const fs::path root = resolve_data_dir(o.data);
   const core::Dataset data = core::scan_dataset(root);
@@ -245,6 +271,7 @@ int run_experiment_command(ExperimentOptions o) {
   fs::create_directories(o.out, ec);
   if (ec) throw InputError(o.out, "cannot create output folder (" + ec.message() + ")");
 
+  check_experiment_memory(configs, params, data);
   const ExperimentResult result = run_experiment(data, configs, params, progress);
   // Skipped images are warnings: printed even with --quiet, and exit code 3.
   for (const auto& f : result.failures) std::fprintf(stderr, "centrist: skipped %s\n", f.c_str());
@@ -317,6 +344,7 @@ void add_experiment_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0));
   add_image_size_option(*cmd, o->image_size);
   add_mirror_flags(*cmd, o->mirror);
+  add_memory_limit_option(*cmd, o->memory_limit);
   add_common_options(*cmd, o->common);
   cmd->callback([o] {
     const int code = run_experiment_command(*o);

@@ -5,6 +5,7 @@
 
 #include "classifiers/metrics.hpp"
 #include "classifiers/pipeline/bow_features.hpp"
+#include "classifiers/pipeline/memory_plan.hpp"
 #include "classifiers/pipeline/pact_features.hpp"
 #include "classifiers/pipeline/train_model.hpp"
 #include "core/dataset.hpp"
@@ -22,6 +23,7 @@ struct TrainOptions {
   std::string out;
   std::size_t train_per_class = 0;
   std::string archive = "binary";
+  std::string memory_limit;  // empty: core::default_memory_limit()
   PipelineOptions pipeline;
   CommonOptions common;
 };
@@ -30,7 +32,9 @@ struct TrainOptions {
 int run_train(const TrainOptions& o) {
   ThreadLimit threads(o.common.threads);
   TerminalProgress progress(o.common.quiet);
-  const TrainParams params = to_train_params(o.pipeline);
+  TrainParams params = to_train_params(o.pipeline);
+  const std::uint64_t limit = memory_limit_from(o.memory_limit);
+  params.memory_limit_bytes = limit;
   const core::ArchiveFormat archive = core::archive_format_from_string(o.archive);
   const auto start = std::chrono::steady_clock::now();
   // Fail before the long work when the model cannot be written there.
@@ -52,8 +56,12 @@ int run_train(const TrainOptions& o) {
     for (std::size_t i = 0; i < data.images.size(); ++i) train.push_back(i);
   }
   const core::WorkingResolution resolution = training_resolution(params, data, train);
-  const LoadedImages images =
-      load_images(data, load_options_for(params, resolution), params.codebook.sample.dense, progress);
+  LoadOptions load = load_options_for(params, resolution);
+  fit_load_options(load, limit);
+  training_memory_plan(params, load, train.size(), train.size() + held_out.size(), resolution.side)
+      .require_within(limit, "train", "train on fewer images (--train-per-class) or, for the n x n Gram matrix, "
+                                      "use --classifier hik-linear or --classifier auto");
+  const LoadedImages images = load_images(data, load, params.codebook.sample.dense, progress);
   // Skipped images are warnings: printed even with --quiet, and exit code 3.
   for (const auto& failure : images.failures) std::fprintf(stderr, "centrist: skipped %s\n", failure.c_str());
 
@@ -108,6 +116,7 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--archive", o->archive, "model archive: binary, text or xml (for inspection)")
       ->check(CLI::IsMember({"binary", "text", "xml"}))->capture_default_str();
   add_pipeline_options(*cmd, o->pipeline);
+  add_memory_limit_option(*cmd, o->memory_limit);
   add_common_options(*cmd, o->common);
   cmd->callback([o] {
     const int code = run_train(*o);

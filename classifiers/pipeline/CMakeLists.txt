@@ -8,6 +8,7 @@ add_library(centrist_pipeline
   experiment_configs.cpp
   feature_rows.cpp
   loaded_images.cpp
+  memory_plan.cpp
   model.cpp
   pact_features.cpp
   stage_bench.cpp

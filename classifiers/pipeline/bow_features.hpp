@@ -18,6 +18,11 @@
 
 namespace centrist::pipeline {
 
+/// At most max_images of `images` (all when 0 or fewer): a subset drawn
+/// with Rng(seed), in the order of `images` (TrainParams::codebook_max_images).
+std::vector<std::size_t> codebook_images(const std::vector<std::size_t>& images, std::size_t max_images,
+                                         std::uint64_t seed);
+
 /// Codebook from the patches of the training images `images` (indices into
 /// loaded.data.images, all usable): a fraction of each image's kept patches,
 /// sampled with a per-image random stream, then k-means.
@@ -33,6 +38,15 @@ RowMatrixXf bow_features(const codebook::BowEncoder& encoder, const LoadedImages
 /// per row, encoding only those images.
 RowMatrixXf bow_features(const codebook::BowEncoder& encoder, const LoadedImages& loaded,
                          const std::vector<std::size_t>& images, Progress& progress = no_progress());
+
+/// bow_features (or mirrored_bow_features) of `images` written into rows
+/// first_row, first_row + 1, ... of `out` (sized by the caller), so that the
+/// originals and the mirror images can be encoded into one training matrix
+/// without a copy. Memory: one batch.
+/// @throws std::invalid_argument when `out` is too small or mirror images were not described.
+void bow_features_into(const codebook::BowEncoder& encoder, const LoadedImages& loaded,
+                       const std::vector<std::size_t>& images, bool mirrored, RowMatrixXf& out,
+                       std::size_t first_row, Progress& progress = no_progress());
 
 /// BoW features of the mirror images of `images` (loaded with LoadOptions::mirrored).
 /// @throws std::invalid_argument when the mirror images were not described.

@@ -11,6 +11,7 @@
 
 #include "classifiers/pipeline/bow_features.hpp"
 #include "classifiers/pipeline/feature_rows.hpp"
+#include "classifiers/pipeline/memory_plan.hpp"
 #include "classifiers/pipeline/pact_features.hpp"
 #include "core/clock.hpp"
 #include "core/random.hpp"
@@ -31,7 +32,7 @@ std::string encoder_key(const TrainParams& p) {
         << s.dense.patch_size << '/' << s.dense.step << '/' << to_string(s.patch.normalization) << '/' << s.patch.scale
         << '/' << s.patch.min_variance << '/' << p.codebook.kmeans.max_iterations << '/' << p.codebook.kmeans.tolerance
         << '/' << p.bow.levels << '/' << to_string(p.bow.normalization) << '/' << to_string(p.bow.weighting) << '/'
-        << to_string(p.assign.method);
+        << to_string(p.assign.method) << '/' << p.codebook_max_images;
   } else {
     key << '/' << p.pact.levels << '/' << p.pact.components << '/' << p.pact.sobel << '/' << p.pact.block_stats << '/'
         << p.pact.pca_images_per_class;
@@ -80,7 +81,8 @@ SplitFeatures compute_features(const LoadedImages& images, const std::map<int, P
     cp.sample.dense = images.dense;
     cp.sample.seed = core::derive_seed(split_seed, 1);
     cp.kmeans.seed = core::derive_seed(split_seed, 2);
-    const codebook::Codebook words = train_codebook_on(images, train, cp, progress);
+    const codebook::Codebook words = train_codebook_on(
+        images, codebook_images(train, params.codebook_max_images, core::derive_seed(split_seed, 4)), cp, progress);
     f.seconds["codebook"] = core::seconds_since(t);
     t = Clock::now();
     const codebook::BowEncoder encoder(words, params.bow, params.assign);
@@ -365,8 +367,9 @@ ExperimentResult run_experiment(const core::Dataset& data, const std::vector<Exp
   }
   std::set<std::string> failures;
   for (int side : order) {
-    const LoadedImages images =
-        load_images(data, experiment_load_options(configs, core::WorkingResolution{side}), core::DenseParams{}, progress);
+    LoadOptions load = experiment_load_options(configs, core::WorkingResolution{side});
+    if (params.memory_limit_bytes > 0) fit_load_options(load, params.memory_limit_bytes);
+    const LoadedImages images = load_images(data, load, core::DenseParams{}, progress);
     for (const auto& f : images.failures) {
       if (failures.insert(f).second) result.failures.push_back(f);
     }

@@ -31,6 +31,10 @@ struct ExperimentParams {
   int splits = 5;                      ///< SPEC 5: 5 random splits
   std::size_t train_per_class = 100;   ///< SPEC 5: 100 training images per class
   std::uint64_t seed = 0;
+  /// Sizes the descriptor stores and their batches (fit_load_options in
+  /// classifiers/pipeline/memory_plan.hpp); 0: LoadOptions' defaults. The
+  /// results do not depend on it.
+  std::uint64_t memory_limit_bytes = 0;
   void validate() const;
 };
 

@@ -49,41 +49,48 @@ std::vector<std::size_t> LoadedImages::usable_only(const std::vector<std::size_t
 
 namespace {
 
-// Describes image i (already at the working resolution) into the per-image stores.
+// Describes image i (already at the working resolution) into the stores,
+// which keep them in memory up to their budget and on disk beyond.
 struct ImageSink {
   const LoadOptions& options;
   const core::DenseParams& dense;
   LoadedImages& loaded;
-  std::vector<codebook::PackedDescriptors> packed, mirrored;
+  std::vector<std::size_t> slot, mirrored_slot;  // image -> its slot in the store
 
   ImageSink(const LoadOptions& o, const core::DenseParams& d, LoadedImages& l, std::size_t n)
-      : options(o), dense(d), loaded(l), packed(o.descriptors ? n : 0),
-        mirrored(o.descriptors && o.mirrored ? n : 0) {
+      : options(o), dense(d), loaded(l), slot(n, 0), mirrored_slot(n, 0) {
+    const std::filesystem::path dir =
+        options.spill_directory.empty() ? std::filesystem::temp_directory_path() : options.spill_directory;
+    loaded.descriptors = codebook::DescriptorStore(options.descriptor_memory_bytes, dir);
+    loaded.mirrored_descriptors = codebook::DescriptorStore(options.descriptor_memory_bytes, dir);
+    loaded.batch_bytes = options.batch_bytes;
     if (options.gray) loaded.gray.resize(n);
   }
   void operator()(std::size_t i, const cv::Mat1b& gray) {
-    if (options.descriptors) packed[i].append(core::dense_centrist(gray, dense));
-    if (!mirrored.empty()) mirrored[i].append(core::dense_centrist(core::mirror_image(gray), dense));
+    codebook::PackedDescriptors one;
+    if (options.descriptors) {
+      one.append(core::dense_centrist(gray, dense));
+      slot[i] = loaded.descriptors.append(one);
+    }
+    if (options.descriptors && options.mirrored) {
+      one = codebook::PackedDescriptors();
+      one.append(core::dense_centrist(core::mirror_image(gray), dense));
+      mirrored_slot[i] = loaded.mirrored_descriptors.append(one);
+    }
     if (options.gray) loaded.gray[i] = gray;
   }
+  // The stores number the usable images in dataset order.
+  void select(const std::vector<bool>& usable) {
+    std::vector<std::size_t> kept, kept_mirrored;
+    for (std::size_t i = 0; i < usable.size(); ++i) {
+      if (!usable[i]) continue;
+      kept.push_back(slot[i]);
+      kept_mirrored.push_back(mirrored_slot[i]);
+    }
+    if (options.descriptors) loaded.descriptors.select(kept);
+    if (options.descriptors && options.mirrored) loaded.mirrored_descriptors.select(kept_mirrored);
+  }
 };
-
-// One allocation for a whole store: growing it image by image copied the
-// ~660 MB of 15-scene several times over.
-void gather(codebook::PackedDescriptors& store, std::vector<codebook::PackedDescriptors>& parts,
-            const std::vector<bool>& usable) {
-  std::size_t patches = 0, entries = 0;
-  for (const auto& p : parts) {
-    patches += p.patch_count();
-    entries += p.entries().size();
-  }
-  store.reserve(parts.size(), patches, entries);
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    if (!usable[i]) continue;
-    store.append(parts[i]);
-    parts[i] = codebook::PackedDescriptors();
-  }
-}
 
 // Marks the usable images, numbers them in the packed stores and checks
 // that every class kept one.
@@ -101,8 +108,7 @@ void finish(LoadedImages& loaded, ImageSink& sink, const std::vector<core::Image
     loaded.packed_index[i] = next++;
     ++usable_per_class[static_cast<std::size_t>(data.images[i].label)];
   }
-  if (sink.options.descriptors) gather(loaded.descriptors, sink.packed, loaded.usable);
-  if (!sink.mirrored.empty()) gather(loaded.mirrored_descriptors, sink.mirrored, loaded.usable);
+  sink.select(loaded.usable);
   for (std::size_t c = 0; c < usable_per_class.size(); ++c) {
     if (usable_per_class[c] == 0) {
       throw InputError(data.root / data.class_names[c], "class has no readable image (" +

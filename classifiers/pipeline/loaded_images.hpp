@@ -4,18 +4,22 @@
 //   LoadedImages images = load_images(data, load_options_for(params), dense, progress);
 //   for (const std::string& f : images.failures) warn(f);     // unreadable images, named
 //
-// Memory: the packed descriptors (~0.65 GB for 15-scene, twice that with
-// the mirror images), the gray images when PACT is used (~0.3 GB).
+// Memory: the packed descriptors up to LoadOptions::descriptor_memory_bytes
+// per store (256 MiB by default; all of 15-scene would be ~0.65 GB, twice that
+// with the mirror images), the rest in a temporary file; the gray images when
+// PACT is used (~0.3 GB for 15-scene).
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
 #include "classifiers/pipeline/train_params.hpp"
-#include "codebook/cache_packed_descriptors.hpp"
+#include "codebook/descriptor_store.hpp"
 #include "core/dataset.hpp"
 #include "core/dense_grid.hpp"
 #include "core/image_input.hpp"
@@ -35,6 +39,17 @@ struct LoadOptions {
   /// How every image is read: the working resolution (native unless set)
   /// and the smallest usable side (smaller images are reported, left out).
   core::ImageParams image;
+  /// Descriptor bytes each store (originals, mirror images) keeps in
+  /// memory; beyond it the store moves to a temporary file in
+  /// spill_directory and is read back in batches (codebook/descriptor_store.hpp).
+  /// The results are the same either way.
+  std::uint64_t descriptor_memory_bytes = kDefaultDescriptorMemory;
+  /// Largest batch read back from a store on disk, in descriptor bytes.
+  std::uint64_t batch_bytes = kDefaultBatchBytes;
+  /// Empty: std::filesystem::temp_directory_path() ($TMPDIR, else /tmp).
+  std::filesystem::path spill_directory;
+  static constexpr std::uint64_t kDefaultDescriptorMemory = std::uint64_t{256} << 20;
+  static constexpr std::uint64_t kDefaultBatchBytes = std::uint64_t{64} << 20;
 };
 
 /// What `train` / `experiment` must load for `params` (one encoder), with
@@ -56,11 +71,13 @@ struct LoadedImages {
   core::DenseParams dense;
   /// Descriptors of the usable images; packed_index[i] is image i's index
   /// in `descriptors` (only valid when usable[i]).
-  codebook::PackedDescriptors descriptors;
+  codebook::DescriptorStore descriptors;
   std::vector<std::size_t> packed_index;
+  /// Batch size for reading the stores (LoadOptions::batch_bytes).
+  std::uint64_t batch_bytes = LoadOptions::kDefaultBatchBytes;
   /// Descriptors of the mirror images (same packing as `descriptors`), when
   /// loaded with LoadOptions::mirrored; empty otherwise.
-  codebook::PackedDescriptors mirrored_descriptors;
+  codebook::DescriptorStore mirrored_descriptors;
   /// Gray images (empty Mat for unusable ones), when asked for.
   std::vector<cv::Mat1b> gray;
   std::size_t usable_count() const;

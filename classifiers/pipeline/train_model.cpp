@@ -29,8 +29,11 @@ Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& tr
   provenance.image_size = params.resolution.to_string();
 
   auto t = std::chrono::steady_clock::now();
-  RowMatrixXf X;
-  RowMatrixXf X_mirrored;  // rows in the order of X (with mirror_training)
+  // The training matrix: the originals' rows, then (mirror_training) the
+  // mirror images' rows in the same order, encoded in place so that the
+  // classifier's input is never copied (at 60,000 images a copy is 3 GB).
+  const std::size_t n = train.size();
+  RowMatrixXf X_all;
   std::optional<codebook::BowEncoder> bow;
   core::SpatialPact pact;
   if (params.encoder == EncoderKind::bow) {
@@ -38,19 +41,23 @@ Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& tr
     cp.sample.seed = core::derive_seed(params.seed, 1);
     cp.kmeans.seed = core::derive_seed(params.seed, 2);
     cp.sample.dense = loaded.dense;
-    codebook::Codebook words = train_codebook_on(loaded, train, cp, progress);
+    codebook::Codebook words = train_codebook_on(
+        loaded, codebook_images(train, params.codebook_max_images, core::derive_seed(params.seed, 4)), cp, progress);
     provenance.stage_seconds["codebook"] = core::seconds_since(t);
     t = std::chrono::steady_clock::now();
     bow.emplace(words, params.bow, params.assign);
-    X = bow_features(*bow, loaded, train, progress);
-    if (params.mirror_training) X_mirrored = mirrored_bow_features(*bow, loaded, train, progress);
+    X_all.resize(static_cast<Eigen::Index>(params.mirror_training ? 2 * n : n),
+                 static_cast<Eigen::Index>(bow->dimension()));
+    bow_features_into(*bow, loaded, train, false, X_all, 0, progress);
+    if (params.mirror_training) bow_features_into(*bow, loaded, train, true, X_all, n, progress);
   } else {
     pact = train_pact_on(loaded, train, params.pact, progress);
     provenance.stage_seconds["pca"] = core::seconds_since(t);
     t = std::chrono::steady_clock::now();
-    X = pact_features(pact, loaded, train, progress);
-    if (params.mirror_training) X_mirrored = mirrored_pact_features(pact, loaded, train, progress);
+    X_all = pact_features(pact, loaded, train, progress);
+    if (params.mirror_training) X_all = stack_rows(X_all, mirrored_pact_features(pact, loaded, train, progress));
   }
+  const RowsRef X = X_all.topRows(static_cast<Eigen::Index>(n));
   provenance.stage_seconds["encode"] = core::seconds_since(t);
   t = std::chrono::steady_clock::now();
 
@@ -61,10 +68,8 @@ Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& tr
     provenance.stage_seconds["cross-validation"] = core::seconds_since(t);
     t = std::chrono::steady_clock::now();
   }
-  classifiers::AnyClassifier classifier =
-      params.mirror_training
-          ? classifiers::AnyClassifier::train(cp, stack_rows(X, X_mirrored), twice(labels), classes, progress)
-          : classifiers::AnyClassifier::train(cp, X, labels, classes, progress);
+  classifiers::AnyClassifier classifier = classifiers::AnyClassifier::train(
+      cp, X_all, params.mirror_training ? twice(labels) : labels, classes, progress);
   provenance.stage_seconds["classifier"] = core::seconds_since(t);
   const std::vector<int> predicted = classifier.get().predict_all(X);
   provenance.training_accuracy = classifiers::ConfusionMatrix(labels, predicted, classes).mean_per_class_accuracy();

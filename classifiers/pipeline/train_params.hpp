@@ -72,6 +72,13 @@ struct TrainParams {
   /// Memory limit of the classifier choice, in bytes; 0: what the process
   /// can still allocate (core::available_memory_bytes()).
   std::uint64_t memory_limit_bytes = 0;
+  /// Bag of words: the codebook is trained on the patches of at most this
+  /// many training images (a subset drawn with derive_seed(seed, 4), kept in
+  /// list order; 0: all). k-means time and its sample's memory grow with the
+  /// sample, and 1500 images (15-scene's training set, 360k patches for 200
+  /// words) already give ~1800 patches per word: our choice, so that 60,000
+  /// training images do not need a 3.3 GB sample. 15-scene is below the cap.
+  std::size_t codebook_max_images = 3000;
   /// @throws std::invalid_argument for invalid nested params, or auto_C with
   ///         the nearest-neighbour classifier (no C).
   void validate() const;

@@ -13,5 +13,6 @@ centrist_add_test_suite(centrist_encoding_tests
   cache_sample_patches_test.cpp
   codeword_map_test.cpp
   descriptor_cache_test.cpp
+  descriptor_store_test.cpp
   feature_file_test.cpp
   LIBS centrist::codebook)

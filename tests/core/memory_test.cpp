@@ -72,6 +72,29 @@ TEST(Memory, AvailableIsPositiveAndAtMostMemAvailable) {
   EXPECT_LE(available, mem_available + mem_available / 20);
 }
 
+TEST(Memory, ParseMemorySize) {
+  EXPECT_EQ(parse_memory_size("4096"), 4096u);
+  EXPECT_EQ(parse_memory_size("1500M"), 1500ull << 20);
+  EXPECT_EQ(parse_memory_size("6G"), 6ull << 30);
+  EXPECT_EQ(parse_memory_size("6g"), 6ull << 30);
+  EXPECT_EQ(parse_memory_size("512MiB"), 512ull << 20);
+  EXPECT_EQ(parse_memory_size("1.5G"), 3ull << 29);
+  EXPECT_EQ(parse_memory_size("2TB"), 2ull << 40);
+  for (const char* bad : {"", "G", "-1G", "0", "12Q", "1e30T", "101%"}) {
+    EXPECT_THROW(parse_memory_size(bad), std::invalid_argument) << bad;
+  }
+  try {
+    parse_memory_size("12Q");
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'12Q'"), std::string::npos) << e.what();
+  }
+  const std::uint64_t machine = machine_memory_bytes();
+  if (machine != kUnknownMemory) {
+    EXPECT_EQ(parse_memory_size("50%"), machine / 2);
+    EXPECT_EQ(default_memory_limit(), static_cast<std::uint64_t>(static_cast<double>(machine) * kDefaultMemoryShare));
+  }
+}
+
 // Runs in a child process (re-executed by the test below with the variable
 // set): a real RLIMIT_AS must bound the estimate, and a request above it must
 // be refused before any allocation.

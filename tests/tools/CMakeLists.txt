@@ -9,6 +9,7 @@ centrist_add_test_suite(centrist_tools_tests
   bench_cli_test.cpp
   hik_linear_cli_test.cpp
   isa_cli_test.cpp
+  streaming_cli_test.cpp
   LIBS centrist::codebook centrist::pipeline)
 add_dependencies(centrist_tools_tests centrist)
 # Reliability: bad inputs, interrupts and failing output locations,

@@ -4,4 +4,5 @@ centrist_add_test_suite(centrist_pipeline_tests
   pact_experiment_test.cpp
   train_model_test.cpp
   classifier_choice_test.cpp
+  streaming_test.cpp
   LIBS centrist::pipeline)

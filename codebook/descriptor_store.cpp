@@ -28,17 +28,12 @@ std::uint64_t packed_image_bytes(const PackedImageInfo& info) noexcept {
 DescriptorStore::DescriptorStore(std::uint64_t memory_budget, std::filesystem::path spill_directory)
     : budget_(memory_budget), directory_(std::move(spill_directory)) {}
 
-std::uint64_t DescriptorStore::memory_bytes() const noexcept {
-  std::uint64_t bytes = 0;
-  for (const PackedImageInfo& info : memory_.images()) bytes += packed_image_bytes(info);
-  return bytes;
-}
-
 // Moves what is in memory to a new spill file.
 void DescriptorStore::spill_locked() {
   file_ = std::make_unique<core::SpillFile>(directory_);
   PackedDescriptors held = std::move(memory_);
   memory_ = PackedDescriptors();
+  memory_bytes_ = 0;
   write_locked(held);
 }
 
@@ -60,7 +55,11 @@ std::size_t DescriptorStore::append(const PackedDescriptors& images) {
   if (!file_) {
     std::uint64_t incoming = 0;
     for (const PackedImageInfo& info : images.images()) incoming += packed_image_bytes(info);
-    if (budget_ != kUnlimited && memory_bytes() + incoming > budget_) spill_locked();
+    if (budget_ != kUnlimited && memory_bytes_ + incoming > budget_) {
+      spill_locked();
+    } else {
+      memory_bytes_ += incoming;
+    }
   }
   if (file_) {
     write_locked(images);

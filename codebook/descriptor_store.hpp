@@ -74,7 +74,7 @@ class DescriptorStore {
   /// @throws std::out_of_range
   const PackedImageInfo& image(std::size_t i) const;
   /// Descriptor bytes held in memory, and written to the file.
-  std::uint64_t memory_bytes() const noexcept;
+  std::uint64_t memory_bytes() const noexcept { return memory_bytes_; }
   std::uint64_t disk_bytes() const noexcept { return file_ ? file_->size() : 0; }
 
   /// Calls fn on consecutive batches of `images` (indices < image_count(),
@@ -99,6 +99,7 @@ class DescriptorStore {
   std::filesystem::path directory_;
   std::unique_ptr<std::mutex> mutex_ = std::make_unique<std::mutex>();
   PackedDescriptors memory_;          ///< in memory: every appended image
+  std::uint64_t memory_bytes_ = 0;    ///< packed_image_bytes of memory_'s images
   std::vector<Record> records_;       ///< on disk: every appended image
   std::vector<std::size_t> order_;    ///< logical image -> slot
   std::unique_ptr<core::SpillFile> file_;  ///< null while in memory

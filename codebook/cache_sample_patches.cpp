@@ -25,6 +25,20 @@ void check_grid(const PackedImageInfo& info, std::size_t i, const PatchSamplePar
   }
 }
 
+// Every index is in `set` (a PackedDescriptors or a DescriptorStore) and
+// described with the sample's grid.
+template <typename Set>
+void check_images(const Set& set, const std::vector<std::size_t>& images, const PatchSampleParams& params,
+                  const char* who) {
+  for (const std::size_t i : images) {
+    if (i >= set.image_count()) {
+      throw std::invalid_argument(std::string(who) + ": image " + std::to_string(i) + " of a set of " +
+                                  std::to_string(set.image_count()));
+    }
+    check_grid(set.image(i), i, params);
+  }
+}
+
 // The samples of set images `rows`, the first at list position `first`.
 std::vector<PatchSet> sample_rows(const PackedDescriptors& set, const std::vector<std::size_t>& rows,
                                   const PatchSampleParams& params, std::size_t first, ProgressTask& task) {
@@ -44,13 +58,7 @@ std::vector<PatchSet> sample_rows(const PackedDescriptors& set, const std::vecto
 PatchSet sample_packed_patches(const PackedDescriptors& set, const std::vector<std::size_t>& images,
                                const PatchSampleParams& params, Progress& progress) {
   params.validate();
-  for (const std::size_t i : images) {
-    if (i >= set.image_count()) {
-      throw std::invalid_argument("sample_packed_patches: image " + std::to_string(i) + " of a set of " +
-                                  std::to_string(set.image_count()));
-    }
-    check_grid(set.image(i), i, params);
-  }
+  check_images(set, images, params, "sample_packed_patches");
   ProgressTask task(progress, "sampling patches", images.size());
   std::vector<PatchSet> per_image = sample_rows(set, images, params, 0, task);
   return concatenate_patch_sets(per_image);
@@ -59,13 +67,7 @@ PatchSet sample_packed_patches(const PackedDescriptors& set, const std::vector<s
 PatchSet sample_stored_patches(const DescriptorStore& store, const std::vector<std::size_t>& images,
                                const PatchSampleParams& params, std::uint64_t batch_bytes, Progress& progress) {
   params.validate();
-  for (const std::size_t i : images) {
-    if (i >= store.image_count()) {
-      throw std::invalid_argument("sample_stored_patches: image " + std::to_string(i) + " of a store of " +
-                                  std::to_string(store.image_count()));
-    }
-    check_grid(store.image(i), i, params);
-  }
+  check_images(store, images, params, "sample_stored_patches");
   ProgressTask task(progress, "sampling patches", images.size());
   std::vector<PatchSet> per_image;
   per_image.reserve(images.size());

@@ -53,6 +53,19 @@ std::uint64_t memory_limit_from(const std::string& value) {
   return value.empty() ? core::default_memory_limit() : core::parse_memory_size(value);
 }
 
+LimitedFiles limited_files(const core::Dataset& data, std::size_t per_class) {
+  LimitedFiles out;
+  std::vector<std::size_t> taken(data.class_names.size(), 0);
+  for (const auto& image : data.images) {
+    auto& n = taken[static_cast<std::size_t>(image.label)];
+    if (per_class != 0 && n >= per_class) continue;
+    out.files.push_back(image.path);
+    out.labels.push_back(image.label);
+    ++n;
+  }
+  return out;
+}
+
 void add_common_options(CLI::App& command, CommonOptions& options) {
   command.add_option("--threads", options.threads, "worker threads (0: all cores); results do not depend on it")
       ->check(CLI::Range(0, 1024));

@@ -7,9 +7,12 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
+
+#include "core/dataset.hpp"
 
 namespace centrist::tools {
 
@@ -35,6 +38,14 @@ void add_memory_limit_option(CLI::App& command, std::string& value);
 /// The limit in bytes of a --memory-limit value (empty: the default).
 /// @throws std::invalid_argument for a bad size.
 std::uint64_t memory_limit_from(const std::string& value);
+
+/// The images of `data` with at most `per_class` per class (0: all), in
+/// dataset order: their files and labels (describe, encode: --limit).
+struct LimitedFiles {
+  std::vector<std::filesystem::path> files;
+  std::vector<int> labels;
+};
+LimitedFiles limited_files(const core::Dataset& data, std::size_t per_class);
 
 /// Limits TBB to the requested number of threads for the scope's lifetime.
 class ThreadLimit {

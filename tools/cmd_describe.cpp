@@ -134,17 +134,7 @@ int run_describe(const DescribeOptions& o) {
   TerminalProgress progress(o.common.quiet);
   const auto root = resolve_data_dir(o.data);
   const core::Dataset data = core::scan_dataset(root);
-  std::vector<std::filesystem::path> files;
-  std::vector<int> labels;
-  std::vector<std::size_t> taken(data.class_names.size(), 0);
-  for (const auto& image : data.images) {
-    auto& n = taken[static_cast<std::size_t>(image.label)];
-    if (o.limit == 0 || n < o.limit) {
-      files.push_back(image.path);
-      labels.push_back(image.label);
-      ++n;
-    }
-  }
+  const auto [files, labels] = limited_files(data, o.limit);
   const core::ImageParams image{core::ResolutionChoice::parse(o.image_size).resolve(files), core::min_image_side(o.dense)};
   const std::size_t batch = describe_batch_images(image, o.dense, memory_limit_from(o.memory_limit));
   const auto start = std::chrono::steady_clock::now();

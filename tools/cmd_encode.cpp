@@ -118,16 +118,7 @@ int run_encode(EncodeOptions o) {
   const codebook::BowEncoder encoder(book, o.bow, assign);
   const auto root = resolve_data_dir(o.data);
   const core::Dataset data = core::scan_dataset(root);
-  std::vector<std::filesystem::path> files;
-  std::vector<int> labels;
-  std::vector<std::size_t> taken(data.class_names.size(), 0);
-  for (const auto& image : data.images) {
-    auto& n = taken[static_cast<std::size_t>(image.label)];
-    if (o.limit != 0 && n >= o.limit) continue;
-    files.push_back(image.path);
-    labels.push_back(image.label);
-    ++n;
-  }
+  const auto [files, labels] = limited_files(data, o.limit);
 
   const std::uint64_t limit = memory_limit_from(o.memory_limit);
   const std::size_t batch = encode_batch_images(book, encoder.dimension(), limit);

@@ -272,6 +272,8 @@ void run_split(const LoadedImages& images, const std::vector<ExperimentConfig>& 
   const std::vector<std::size_t> train = images.usable_only(split.train);
   const std::vector<std::size_t> test = images.usable_only(split.test);
   std::map<std::string, std::shared_ptr<const SplitFeatures>> features;  // by encoder_key
+  std::map<std::string, std::size_t> last_use;                           // encoder_key -> last configuration
+  for (std::size_t ci = 0; ci < configs.size(); ++ci) last_use[encoder_key(configs[ci].params)] = ci;
   for (std::size_t ci = 0; ci < configs.size(); ++ci) {
     const ExperimentConfig& config = configs[ci];
     progress.note("split " + std::to_string(s + 1) + "/" + std::to_string(params.splits) + ": " + config.name);
@@ -287,6 +289,9 @@ void run_split(const LoadedImages& images, const std::vector<ExperimentConfig>& 
     const ConfigLabels labels(config, data.class_names);
     const SplitRows rows = split_rows(images, *shared, labels, config.params.mirror_training, train, test);
     train_and_test(config, *shared, labels, rows, sr, progress);
+    // No later configuration of the split reads these features: free them
+    // now rather than at the end of the split (0.15 GB per BoW encoder on 15-scene).
+    if (last_use[encoder_key(config.params)] == ci) shared.reset();
     for (const auto& [stage, sec] : sr.stage_seconds) result.stage_seconds[stage] += sec;
     progress.note("  " + config.name + ": mean per-class accuracy " +
                   std::to_string(100.0 * sr.mean_per_class_accuracy).substr(0, 5) + "%");
@@ -308,12 +313,19 @@ ExperimentResult start_experiment(const core::Dataset& data, const std::vector<E
   return result;
 }
 
-// Runs the splits `splits` on images loaded at one working resolution.
-void run_splits(const LoadedImages& images, const std::vector<ExperimentConfig>& configs, const std::vector<int>& splits,
-                ExperimentResult& result, Progress& progress) {
+// The PACT block caches of `configs`, timed as the "pact blocks" stage.
+std::map<int, PactBlockCache> timed_pact_caches(const LoadedImages& images, const std::vector<ExperimentConfig>& configs,
+                                                ExperimentResult& result, Progress& progress) {
   const auto t_blocks = Clock::now();
-  const std::map<int, PactBlockCache> pact_caches = pact_block_caches(images, configs, progress);
+  std::map<int, PactBlockCache> pact_caches = pact_block_caches(images, configs, progress);
   if (!pact_caches.empty()) result.stage_seconds["pact blocks"] += core::seconds_since(t_blocks);
+  return pact_caches;
+}
+
+// Runs the splits `splits` on images loaded at one working resolution.
+void run_splits(const LoadedImages& images, const std::map<int, PactBlockCache>& pact_caches,
+                const std::vector<ExperimentConfig>& configs, const std::vector<int>& splits, ExperimentResult& result,
+                Progress& progress) {
   for (int s : splits) run_split(images, configs, pact_caches, result.params, s, result, progress);
 }
 
@@ -324,7 +336,7 @@ ExperimentResult run_experiment(const LoadedImages& images, const std::vector<Ex
   ExperimentResult result = start_experiment(images.data, configs, params);
   std::vector<int> all(static_cast<std::size_t>(params.splits));
   std::iota(all.begin(), all.end(), 0);
-  run_splits(images, configs, all, result, progress);
+  run_splits(images, timed_pact_caches(images, configs, result, progress), configs, all, result, progress);
   result.failures = images.failures;
   return result;
 }
@@ -369,11 +381,15 @@ ExperimentResult run_experiment(const core::Dataset& data, const std::vector<Exp
   for (int side : order) {
     LoadOptions load = experiment_load_options(configs, core::WorkingResolution{side});
     if (params.memory_limit_bytes > 0) fit_load_options(load, params.memory_limit_bytes);
-    const LoadedImages images = load_images(data, load, core::DenseParams{}, progress);
+    LoadedImages images = load_images(data, load, core::DenseParams{}, progress);
     for (const auto& f : images.failures) {
       if (failures.insert(f).second) result.failures.push_back(f);
     }
-    run_splits(images, configs, splits_at[side], result, progress);
+    const std::map<int, PactBlockCache> pact_caches = timed_pact_caches(images, configs, result, progress);
+    // From here on PACT reads only the block caches: the gray images (0.3 GB
+    // on 15-scene) can go.
+    std::vector<cv::Mat1b>().swap(images.gray);
+    run_splits(images, pact_caches, configs, splits_at[side], result, progress);
   }
   return result;
 }

@@ -47,8 +47,8 @@ TEST(StreamingCli, EncodeInSmallBatchesWritesTheSameBytes) {
     const std::string common = "--codebook " + quote(f.dir / "words.cnt") + " --data " + quote(f.dir / "data");
     std::string output;
     ASSERT_EQ(run_command(centrist_command("encode", {common, "--out", quote(whole)}), &output), 0) << output;
-    // 68 MiB: the 64 MiB base plus room for ~5 of the 12 images per batch.
-    ASSERT_EQ(run_command(centrist_command("encode", {common, "--out", quote(batched), "--memory-limit 68M"}), &output), 0)
+    // The 64 MiB base plus room for ~3 of the 12 images (~25 KB each) per batch.
+    ASSERT_EQ(run_command(centrist_command("encode", {common, "--out", quote(batched), "--memory-limit 64.3M"}), &output), 0)
         << output;
     EXPECT_NE(output.find("encoded 12 images"), std::string::npos) << output;
     EXPECT_EQ(slurp(whole), slurp(batched)) << ext;
@@ -58,8 +58,8 @@ TEST(StreamingCli, EncodeInSmallBatchesWritesTheSameBytes) {
 TEST(StreamingCli, DescribeInSmallBatchesPrintsTheSameStatistics) {
   Data f("cli-stream-describe");
   std::string whole, batched;
-  ASSERT_EQ(run_command(centrist_command("describe", {"--data", quote(f.dir / "data")}) + " 2>&1", &whole), 0) << whole;
-  ASSERT_EQ(run_command(centrist_command("describe", {"--data", quote(f.dir / "data"), "--memory-limit 66M"}), &batched), 0)
+  ASSERT_EQ(run_command(centrist_command("describe", {"-q", "--data", quote(f.dir / "data")}), &whole), 0) << whole;
+  ASSERT_EQ(run_command(centrist_command("describe", {"-q", "--data", quote(f.dir / "data"), "--memory-limit 64.5M"}), &batched), 0)
       << batched;
   EXPECT_NE(whole.find("12 images"), std::string::npos) << whole;
   EXPECT_EQ(without_timing(whole), without_timing(batched));
@@ -71,10 +71,10 @@ TEST(StreamingCli, TooSmallMemoryLimitIsAClearErrorBeforeWork) {
   struct Case {
     std::string command, needs;
   } cases[] = {
-      {centrist_command("train", {data, "--out", quote(f.dir / "m.cnt"), "--words 10", "--memory-limit 65M"}),
+      {centrist_command("train", {data, "--out", quote(f.dir / "m.cnt"), "--words 10", "--memory-limit 64M"}),
        "train needs about"},
       {centrist_command("experiment", {data, "--out", quote(f.dir / "exp"), "--configs bow-hik", "--splits 1",
-                                       "--train-per-class 2", "--words 10", "--memory-limit 65M"}),
+                                       "--train-per-class 2", "--words 10", "--memory-limit 64M"}),
        "experiment needs about"},
       {centrist_command("encode", {"--codebook", quote(f.dir / "words.cnt"), data, "--out", quote(f.dir / "f.cfeat"),
                                    "--memory-limit 64M"}),
@@ -87,7 +87,7 @@ TEST(StreamingCli, TooSmallMemoryLimitIsAClearErrorBeforeWork) {
     EXPECT_NE(output.find(c.needs), std::string::npos) << output;
     EXPECT_NE(output.find("the memory limit is"), std::string::npos) << output;
     EXPECT_NE(output.find("raise --memory-limit"), std::string::npos) << output;
-    EXPECT_EQ(output.find("loading images"), std::string::npos) << "work started: " << output;
+    EXPECT_EQ(output.find("images:"), std::string::npos) << "work started: " << output;
   }
   EXPECT_FALSE(fs::exists(f.dir / "m.cnt"));
   EXPECT_FALSE(fs::exists(f.dir / "f.cfeat"));

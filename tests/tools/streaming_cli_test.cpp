@@ -47,8 +47,8 @@ TEST(StreamingCli, EncodeInSmallBatchesWritesTheSameBytes) {
     const std::string common = "--codebook " + quote(f.dir / "words.cnt") + " --data " + quote(f.dir / "data");
     std::string output;
     ASSERT_EQ(run_command(centrist_command("encode", {common, "--out", quote(whole)}), &output), 0) << output;
-    // The 64 MiB base plus room for ~3 of the 12 images (~25 KB each) per batch.
-    ASSERT_EQ(run_command(centrist_command("encode", {common, "--out", quote(batched), "--memory-limit 64.3M"}), &output), 0)
+    // The 64 MiB base plus room for one image per batch (the estimate assumes 256 px images).
+    ASSERT_EQ(run_command(centrist_command("encode", {common, "--out", quote(batched), "--memory-limit 65M"}), &output), 0)
         << output;
     EXPECT_NE(output.find("encoded 12 images"), std::string::npos) << output;
     EXPECT_EQ(slurp(whole), slurp(batched)) << ext;

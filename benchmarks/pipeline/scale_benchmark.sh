@@ -44,7 +44,7 @@ echo "run,n,seconds,peak_kb" > "$csv"
 measure() {
   local run=$1 n=$2
   shift 2
-  local log="$out/logs/$(tr ' ()' '_--' <<<"$run")-$n.log"
+  local log="$out/logs/$(sed 's/[ ()]/_/g' <<<"$run")-$n.log"
   if ! /usr/bin/time -f "%e %M" -o "$tmp/time" "$@" > "$log" 2>&1; then
     echo "scale_benchmark: $run at n = $n failed (see $log)" >&2
     return 0
@@ -59,7 +59,9 @@ for n in $ns; do
   data=$tmp/train-$n
   "$gen" --source "$scene15" --out "$data" --count "$n" --seed 1 --from-split train > /dev/null
   measure "describe" "$n" "$centrist" describe -q --data "$data"
-  measure "codebook" "$n" "$centrist" codebook -q --data "$data" --train-per-class 200 --out "$tmp/words.cnt"
+  # 200 images per class (train's 3000-image cap), fewer when a class has no more.
+  per_class=$(( n / 15 - 1 < 200 ? n / 15 - 1 : 200 ))
+  measure "codebook" "$n" "$centrist" codebook -q --data "$data" --train-per-class "$per_class" --out "$tmp/words.cnt"
   measure "encode" "$n" "$centrist" encode -q --codebook "$tmp/words.cnt" --data "$data" --out "$tmp/f.cfeat"
   rm -f "$tmp/f.cfeat"
   for classifier in hik-linear hik-svm; do

@@ -5,7 +5,8 @@
 # wall time and peak resident memory (/usr/bin/time, "Maximum resident set
 # size") of each `centrist` stage on it, for the exact HIK SVM and for
 # hik-linear. Writes <out>/scale.csv (run,n,seconds,peak_kb), <out>/scale.md
-# (the table) and <out>/scale.png (log-log chart, scale_chart).
+# (the table) and <out>/scale.png (log-log chart, scale_chart); the output
+# of a stage that fails goes to <out>/logs/.
 #
 #   benchmarks/pipeline/scale_benchmark.sh [build-dir] [out-dir]
 #       default build-dir: build; out-dir: benchmarks/results/scale
@@ -44,9 +45,11 @@ echo "run,n,seconds,peak_kb" > "$csv"
 measure() {
   local run=$1 n=$2
   shift 2
-  local log="$out/logs/$(sed 's/[ ()]/_/g' <<<"$run")-$n.log"
+  local log="$tmp/logs/$(sed 's/[ ()]/_/g' <<<"$run")-$n.log"
+  mkdir -p "$tmp/logs"
   if ! /usr/bin/time -f "%e %M" -o "$tmp/time" "$@" > "$log" 2>&1; then
-    echo "scale_benchmark: $run at n = $n failed (see $log)" >&2
+    cp "$log" "$out/logs/"
+    echo "scale_benchmark: $run at n = $n failed (see $out/logs/$(basename "$log"))" >&2
     return 0
   fi
   read -r seconds kb < "$tmp/time"

@@ -5,7 +5,6 @@
 #include <charconv>
 #include <deque>
 #include <cstring>
-#include <fstream>
 #include <functional>
 #include <iterator>
 #include <limits>
@@ -15,8 +14,10 @@
 
 #include "core/atomic_file.hpp"
 #include "core/checksum.hpp"
-#include "core/spill_file.hpp"
+#include "core/enum_names.hpp"
 #include "core/errors.hpp"
+#include "core/file_bytes.hpp"
+#include "core/spill_file.hpp"
 
 namespace centrist::codebook {
 namespace fs = std::filesystem;
@@ -81,17 +82,6 @@ class Reader {
   std::size_t pos_ = 0;
   const fs::path& file_;
 };
-
-std::string read_all(const fs::path& file) {
-  std::error_code ec;
-  if (!fs::exists(file, ec)) throw InputError(file, "no such file");
-  if (fs::is_directory(file, ec)) throw InputError(file, "is a directory, not a features file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file, "cannot open for reading");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(file, "read error");
-  return bytes;
-}
 
 // ---- CSV helpers ----------------------------------------------------------
 
@@ -454,7 +444,7 @@ FeatureTable read_npy(const std::string& bytes, const fs::path& file) {
   const fs::path labels_file = npy_labels_path(file);
   std::error_code ec;
   if (!fs::exists(labels_file, ec)) throw InputError(labels_file, "labels file of " + file.string() + " is missing");
-  const std::string text = read_all(labels_file);
+  const std::string text = core::read_file_text(labels_file, "a labels file");
   FeatureTable t;
   const std::size_t pos = parse_metadata(text, labels_file, t);
   const std::size_t header_line_no = count_lines(text, pos) + 1;
@@ -484,20 +474,15 @@ FeatureTable read_npy(const std::string& bytes, const fs::path& file) {
 
 }  // namespace
 
-std::string to_string(FeatureFormat format) {
-  switch (format) {
-    case FeatureFormat::binary: return "binary";
-    case FeatureFormat::csv: return "csv";
-    case FeatureFormat::npy: return "npy";
-  }
-  return "unknown";
-}
+namespace {
+constexpr core::EnumName<FeatureFormat> kFormatNames[] = {
+    {FeatureFormat::binary, "binary"}, {FeatureFormat::csv, "csv"}, {FeatureFormat::npy, "npy"}};
+}  // namespace
+
+std::string to_string(FeatureFormat format) { return core::name_of(kFormatNames, format); }
 
 FeatureFormat feature_format_from_string(std::string_view name) {
-  if (name == "binary") return FeatureFormat::binary;
-  if (name == "csv") return FeatureFormat::csv;
-  if (name == "npy") return FeatureFormat::npy;
-  throw std::invalid_argument("feature format must be binary, csv or npy, got '" + std::string(name) + "'");
+  return core::value_of(kFormatNames, name, "feature format");
 }
 
 std::optional<FeatureFormat> feature_format_from_extension(const fs::path& file) {
@@ -568,9 +553,10 @@ void write_features(const fs::path& file, const FeatureTable& table, FeatureForm
 }
 
 FeatureFileWriter::FeatureFileWriter(fs::path file, FeatureFormat format, FeatureTable header, std::size_t dims,
-                                     const fs::path& spill_directory)
+                                     const fs::path& spill_directory, std::uint64_t memory_budget)
     : file_(std::move(file)), format_(format), table_(std::move(header)), dims_(dims),
-      rows_(std::make_unique<core::SpillFile>(spill_directory.empty() ? fs::temp_directory_path() : spill_directory)) {
+      spill_directory_(spill_directory.empty() ? fs::temp_directory_path() : spill_directory),
+      memory_budget_(memory_budget) {
   table_.features.resize(0, static_cast<Eigen::Index>(dims));
   table_.validate();
 }
@@ -587,7 +573,17 @@ void FeatureFileWriter::append(const RowMatrixXf& rows, const std::vector<std::s
                                 " paths and " + std::to_string(labels.size()) + " labels (dimension " +
                                 std::to_string(dims_) + ")");
   }
-  rows_->append(rows.data(), static_cast<std::uint64_t>(rows.size()) * sizeof(float));
+  const auto values = static_cast<std::size_t>(rows.size());
+  if (!rows_ && (memory_.size() + values) * sizeof(float) > memory_budget_) {
+    rows_ = std::make_unique<core::SpillFile>(spill_directory_);
+    rows_->append(memory_.data(), static_cast<std::uint64_t>(memory_.size()) * sizeof(float));
+    std::vector<float>().swap(memory_);
+  }
+  if (rows_) {
+    rows_->append(rows.data(), static_cast<std::uint64_t>(values) * sizeof(float));
+  } else {
+    memory_.insert(memory_.end(), rows.data(), rows.data() + values);
+  }
   table_.paths.insert(table_.paths.end(), paths.begin(), paths.end());
   table_.labels.insert(table_.labels.end(), labels.begin(), labels.end());
 }
@@ -596,17 +592,18 @@ void FeatureFileWriter::finish() {
   if (finished_) return;
   table_.validate_rows(table_.paths.size());
   std::vector<float> buffer;
-  RowSource src{table_.paths.size(), dims_, [&](std::size_t first, std::size_t count) {
+  RowSource src{table_.paths.size(), dims_, [&](std::size_t first, std::size_t count) -> const float* {
+                  if (!rows_) return memory_.data() + first * dims_;
                   buffer.resize(count * dims_);
                   rows_->read(first * dims_ * sizeof(float), buffer.data(), buffer.size() * sizeof(float));
-                  return static_cast<const float*>(buffer.data());
+                  return buffer.data();
                 }};
   write_rows(file_, table_, src, format_);
   finished_ = true;
 }
 
 FeatureTable read_features(const fs::path& file) {
-  const std::string bytes = read_all(file);
+  const std::string bytes = core::read_file_text(file, "a features file");
   FeatureTable t;
   if (bytes.size() >= sizeof kMagic && std::memcmp(bytes.data(), kMagic, sizeof kMagic) == 0) {
     t = read_binary(bytes, file);

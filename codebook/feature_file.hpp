@@ -21,6 +21,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -70,11 +71,14 @@ struct FeatureTable {
 void write_features(const std::filesystem::path& file, const FeatureTable& table, FeatureFormat format);
 
 /// Writes a feature file batch by batch, for datasets whose matrix does not
-/// fit in memory: the rows go to an anonymous spill file as they come
-/// (core/spill_file.hpp) and finish() writes the file atomically, reading
-/// them back a chunk at a time. The bytes are exactly write_features' for the
-/// same rows. Memory: the paths and labels (~100 bytes per row) and one
-/// chunk of 1024 rows; disk: rows x dims x 4 bytes of spill.
+/// fit in memory: the rows are kept in memory up to `memory_budget` bytes,
+/// and beyond it all go to an anonymous spill file (core/spill_file.hpp,
+/// made at the first row over the budget); finish() writes the file
+/// atomically, reading them back a chunk at a time. Below the budget no
+/// temporary file is written, so a full disk shows at the output file
+/// itself. The bytes are exactly write_features' for the same rows. Memory:
+/// the paths and labels (~100 bytes per row), the rows up to the budget and
+/// one chunk of 1024 rows; disk beyond the budget: rows x dims x 4 bytes.
 ///
 ///   FeatureFileWriter out("all.cfeat", FeatureFormat::binary, header, encoder.dimension());
 ///   for (batch ...) out.append(rows, paths, labels);
@@ -83,22 +87,28 @@ class FeatureFileWriter {
  public:
   /// `header`: class names and metadata (no rows); spill folder empty: the
   /// system's temporary folder.
-  /// @throws std::invalid_argument for an invalid header; InputError when the spill file cannot be made.
+  /// @throws std::invalid_argument for an invalid header.
   FeatureFileWriter(std::filesystem::path file, FeatureFormat format, FeatureTable header, std::size_t dims,
-                    const std::filesystem::path& spill_directory = {});
+                    const std::filesystem::path& spill_directory = {}, std::uint64_t memory_budget = 64ull << 20);
   ~FeatureFileWriter();
-  /// @throws std::invalid_argument when the sizes disagree; InputError when the disk is full.
+  /// @throws std::invalid_argument when the sizes disagree; InputError when
+  ///         the spill file cannot be made or the disk is full.
   void append(const RowMatrixXf& rows, const std::vector<std::string>& paths, const std::vector<int>& labels);
   /// @throws std::invalid_argument for an invalid label or path; InputError naming the file.
   void finish();
   std::size_t rows() const noexcept { return table_.paths.size(); }
+  /// Whether the rows went to a spill file (more than the budget).
+  bool spilled() const noexcept { return rows_ != nullptr; }
 
  private:
   std::filesystem::path file_;
   FeatureFormat format_;
   FeatureTable table_;  ///< header, paths and labels; no features
   std::size_t dims_;
-  std::unique_ptr<core::SpillFile> rows_;
+  std::filesystem::path spill_directory_;
+  std::uint64_t memory_budget_;
+  std::vector<float> memory_;              ///< the rows while within the budget
+  std::unique_ptr<core::SpillFile> rows_;  ///< every row, once over the budget
   bool finished_ = false;
 };
 

@@ -6,9 +6,11 @@ add_library(centrist_core
   centrist.cpp
   checksum.cpp
   clock.cpp
+  collective.cpp
   dataset.cpp
   dense_grid.cpp
   describe.cpp
+  file_bytes.cpp
   image.cpp
   image_input.cpp
   isa_kernels.cpp
@@ -18,6 +20,7 @@ add_library(centrist_core
   progress.cpp
   spill_file.cpp
   spatial_pyramid.cpp
+  text_format.cpp
   working_resolution.cpp
 )
 add_library(centrist::core ALIAS centrist_core)

@@ -12,6 +12,7 @@
 #include "core/describe.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/commands.hpp"
+#include "tools/rank_bytes.hpp"
 #include "tools/terminal_progress.hpp"
 
 namespace centrist::tools {
@@ -27,29 +28,45 @@ struct DescribeOptions {
   CommonOptions common;
 };
 
-// Statistics per class: images, patches, mean size, share of nearly
-// uniform patches (pixel variance < 5, the libHIK threshold), and the CT
-// values most frequent overall. Sums of integers and of sizes in file
-// order, so they do not depend on the batch size.
-struct DescribeStats {
-  std::vector<std::size_t> images, patches, flat;
-  std::vector<double> width, height;
-  std::vector<std::uint64_t> bins = std::vector<std::uint64_t>(256, 0);
+// Statistics per class: images, patches, summed sizes, nearly uniform
+// patches (pixel variance < 5, the libHIK threshold), and the CT value
+// counts overall; integers, so the batches' and the ranks' partial counts
+// add up exactly.
+struct DescribeCounts {
+  explicit DescribeCounts(std::size_t classes) : images(classes), patches(classes), flat(classes), width(classes), height(classes), bins(256) {}
+  std::vector<std::uint64_t> images, patches, flat, width, height, bins;
   std::vector<core::ImageFailure> failures;
+  void add(const core::BatchDescriptors& batch, const std::vector<int>& labels, std::size_t first);
+  void combine(core::Collective& world);
+};
 
-  explicit DescribeStats(std::size_t classes)
-      : images(classes, 0), patches(classes, 0), flat(classes, 0), width(classes, 0), height(classes, 0) {}
-  void add(const core::DenseDescriptors& d, std::size_t c) {
-    if (d.count() == 0) return;
+void DescribeCounts::add(const core::BatchDescriptors& batch, const std::vector<int>& labels, std::size_t first) {
+  for (std::size_t i = 0; i < batch.images.size(); ++i) {
+    const auto& d = batch.images[i];
+    if (d.count() == 0) continue;
+    const auto c = static_cast<std::size_t>(labels[first + i]);
     ++images[c];
     patches[c] += d.count();
-    width[c] += d.image_width;
-    height[c] += d.image_height;
+    width[c] += static_cast<std::uint64_t>(d.image_width);
+    height[c] += static_cast<std::uint64_t>(d.image_height);
     flat[c] += static_cast<std::size_t>(std::count_if(d.variances.begin(), d.variances.end(), [](float v) { return v < 5.0f; }));
     for (std::size_t p = 0; p < d.count(); ++p)
       for (int b = 0; b < 256; ++b) bins[static_cast<std::size_t>(b)] += d.row(p)[b];
   }
-};
+  for (const auto& f : batch.failures) failures.push_back({f.index + first, f.message, f.problem});
+}
+
+void DescribeCounts::combine(core::Collective& world) {
+  if (!world.distributed()) return;
+  for (auto* v : {&images, &patches, &flat, &width, &height, &bins}) world.sum(*v);
+  ByteWriter w;
+  put_failures(w, failures, 0);
+  failures.clear();
+  for (const auto& part : world.gather(w.bytes(), 0)) {
+    ByteReader r(part);
+    get_failures(r, failures);
+  }
+}
 
 // Images per batch: one batch of full descriptors (512 bytes per patch)
 // in a quarter of the limit, at most 256 images; a limit below one image is
@@ -63,30 +80,26 @@ std::size_t describe_batch_images(const core::ImageParams& image, const core::De
   return static_cast<std::size_t>(std::clamp<std::uint64_t>((limit - pipeline::kBaseMemory) / 4 / per_image, 1, 256));
 }
 
-DescribeStats describe_in_batches(const std::vector<std::filesystem::path>& files, const std::vector<int>& labels,
-                                  const core::ImageParams& image, const core::DenseParams& dense, std::size_t classes,
-                                  std::size_t batch, Progress& progress) {
-  DescribeStats stats(classes);
-  ProgressTask task(progress, "describing images", files.size());
-  for (std::size_t first = 0; first < files.size(); first += batch) {
-    const std::size_t end = std::min(files.size(), first + batch);
-    const std::vector<std::filesystem::path> part(files.begin() + static_cast<std::ptrdiff_t>(first),
-                                                  files.begin() + static_cast<std::ptrdiff_t>(end));
-    const core::BatchDescriptors described = core::describe_files(part, image, dense);
-    for (std::size_t i = 0; i < part.size(); ++i)
-      stats.add(described.images[i], static_cast<std::size_t>(labels[first + i]));
-    for (core::ImageFailure f : described.failures) {
-      f.index += first;
-      stats.failures.push_back(std::move(f));
-    }
-    task.advance(end - first);
+// This rank's shard of the files, described a batch at a time into `counts`
+// (one task on the progress output, advancing per image).
+void describe_in_batches(const std::vector<std::filesystem::path>& files, const std::vector<int>& labels,
+                         const core::Shard& shard, const core::ImageParams& image, const core::DenseParams& dense,
+                         std::size_t batch, DescribeCounts& counts, Progress& progress) {
+  ProgressTask task(progress, "describing images", shard.size());
+  NestedProgress steps(progress);
+  for (std::size_t first = shard.begin; first < shard.end; first += batch) {
+    const core::Shard part{first, std::min(shard.end, first + batch)};
+    counts.add(core::describe_files(shard_items(files, part), image, dense, steps), labels, first);
   }
-  return stats;
 }
 
 void print_describe(const DescribeOptions& o, const std::filesystem::path& root,
-                    const std::vector<std::string>& class_names, const DescribeStats& st, double seconds) {
-  const auto& [images, patches, flat, width, height, bins, failures] = st;
+                    const std::vector<std::string>& class_names, const DescribeCounts& counts, double seconds) {
+  const auto& images = counts.images;
+  const auto& patches = counts.patches;
+  const auto& flat = counts.flat;
+  const auto& bins = counts.bins;
+  std::vector<double> width(counts.width.begin(), counts.width.end()), height(counts.height.begin(), counts.height.end());
   const std::size_t classes = class_names.size();
   const std::size_t total_images = std::accumulate(images.begin(), images.end(), std::size_t{0});
   const std::size_t total_patches = std::accumulate(patches.begin(), patches.end(), std::size_t{0});
@@ -103,7 +116,7 @@ void print_describe(const DescribeOptions& o, const std::filesystem::path& root,
     j["images"] = total_images;
     j["patches"] = total_patches;
     j["failures"] = nlohmann::json::array();
-    for (const auto& f : st.failures) j["failures"].push_back(f.message);
+    for (const auto& f : counts.failures) j["failures"].push_back(f.message);
     j["seconds"] = seconds;
     j["images_per_second"] = total_images / seconds;
     for (std::size_t c = 0; c < classes; ++c) {
@@ -129,26 +142,34 @@ void print_describe(const DescribeOptions& o, const std::filesystem::path& root,
   }
 }
 
-int run_describe(const DescribeOptions& o) {
+int run_describe(const DescribeOptions& o, core::Collective& world) {
   ThreadLimit threads(o.common.threads);
-  TerminalProgress progress(o.common.quiet);
-  const auto root = resolve_data_dir(o.data);
-  const core::Dataset data = core::scan_dataset(root);
+  TerminalProgress progress(o.common.quiet || world.rank() != 0);
+  std::filesystem::path root;
+  core::Dataset data;
+  core::run_stage(world, [&] {
+    root = resolve_data_dir(o.data);
+    data = core::scan_dataset(root);
+  });
   const auto [files, labels] = limited_files(data, o.limit);
-  const core::ImageParams image{core::ResolutionChoice::parse(o.image_size).resolve(files), core::min_image_side(o.dense)};
-  const std::size_t batch = describe_batch_images(image, o.dense, memory_limit_from(o.memory_limit));
   const auto start = std::chrono::steady_clock::now();
-  const std::size_t classes = data.class_names.size();
-  const DescribeStats st = describe_in_batches(files, labels, image, o.dense, classes, batch, progress);
+  DescribeCounts counts(data.class_names.size());
+  core::run_stage(world, [&] {
+    const core::ImageParams image{core::ResolutionChoice::parse(o.image_size).resolve(files), core::min_image_side(o.dense)};
+    const std::size_t batch = describe_batch_images(image, o.dense, memory_limit_from(o.memory_limit));
+    describe_in_batches(files, labels, core::shard_of(files.size(), world), image, o.dense, batch, counts, progress);
+  });
+  counts.combine(world);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  print_describe(o, root, data.class_names, st, seconds);
-  for (const auto& f : st.failures) std::fprintf(stderr, "centrist: skipped %s\n", f.message.c_str());
-  return st.failures.empty() ? 0 : 3;
+  if (world.rank() != 0) return 0;  // rank 0 prints and sets the job's status
+  print_describe(o, root, data.class_names, counts, seconds);
+  for (const auto& f : counts.failures) std::fprintf(stderr, "centrist: skipped %s\n", f.message.c_str());
+  return counts.failures.empty() ? 0 : 3;
 }
 
 }  // namespace
 
-void add_describe_command(CLI::App& app) {
+void add_describe_command(CLI::App& app, core::Collective& world) {
   auto options = std::make_shared<DescribeOptions>();
   CLI::App* cmd = app.add_subcommand("describe", "compute dense CENTRIST descriptors of a dataset and print their statistics");
   cmd->add_option("--data", options->data, "dataset folder, one sub-folder per class (default ../shared/datasets/scene15)");
@@ -159,8 +180,8 @@ void add_describe_command(CLI::App& app) {
   add_image_size_option(*cmd, options->image_size);
   add_memory_limit_option(*cmd, options->memory_limit);
   add_common_options(*cmd, options->common);
-  cmd->callback([options] {
-    const int code = run_describe(*options);
+  cmd->callback([options, &world] {
+    const int code = run_describe(*options, world);
     if (code != 0) throw CLI::RuntimeError(code);
   });
 }

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <optional>
+#include <span>
 
 #include "centrist_version.hpp"
 #include "classifiers/pipeline/memory_plan.hpp"
@@ -14,6 +16,7 @@
 #include "core/errors.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/commands.hpp"
+#include "tools/rank_bytes.hpp"
 #include "tools/terminal_progress.hpp"
 
 namespace centrist::tools {
@@ -69,43 +72,113 @@ std::size_t encode_batch_images(const codebook::Codebook& book, std::size_t dims
   return static_cast<std::size_t>(std::clamp<std::uint64_t>((limit - pipeline::kBaseMemory) / 4 / per_image, 1, 1024));
 }
 
-// Describes and encodes `files` a batch at a time into `writer`; returns the
-// images that could not be used (indices into files).
+// Some of the files, described and encoded: rows in file order.
+struct EncodedPart {
+  codebook::RowMatrixXf features;
+  std::vector<std::size_t> file_index;  // into all files
+  std::vector<core::ImageFailure> failures;
+};
+
+// Files [first, end), described and encoded; steps go to `progress`.
+EncodedPart encode_part(const std::vector<std::filesystem::path>& files, std::size_t first, std::size_t end,
+                        const codebook::Codebook& book, const codebook::BowEncoder& encoder,
+                        codebook::DescriptorCache& cache, Progress& progress) {
+  const core::ImageParams image{book.resolution(), core::min_image_side(book.dense_params())};
+  const core::Shard part{first, end};
+  NestedProgress cancel_only(progress, false);
+  codebook::DescribedSet described = cache.describe(shard_items(files, part), image, book.dense_params(), cancel_only);
+  cache.clear_memory();
+  EncodedPart out;
+  NestedProgress steps(progress);
+  out.features = encoder.encode_all(described.descriptors, steps);
+  for (const std::size_t i : described.file_index) out.file_index.push_back(i + first);
+  out.failures = std::move(described.failures);
+  for (auto& f : out.failures) f.index += first;
+  return out;
+}
+
+// Every rank's part on rank 0, in rank order (empty on the others).
+EncodedPart gather_parts(core::Collective& world, EncodedPart mine) {
+  if (!world.distributed()) return mine;
+  ByteWriter w;
+  w.put<std::uint64_t>(static_cast<std::uint64_t>(mine.features.cols()));
+  w.put_vector(mine.file_index);
+  w.raw(mine.features.data(), static_cast<std::size_t>(mine.features.size()) * sizeof(float));
+  put_failures(w, mine.failures, 0);
+  mine = EncodedPart();
+  const auto parts = world.gather(w.bytes(), 0);
+  EncodedPart all;
+  std::vector<codebook::RowMatrixXf> blocks;
+  std::size_t rows = 0, cols = 0;
+  for (const auto& part : parts) {
+    ByteReader r(part);
+    cols = r.get<std::uint64_t>();
+    const auto index = r.get_vector<std::size_t>();
+    all.file_index.insert(all.file_index.end(), index.begin(), index.end());
+    blocks.emplace_back(static_cast<Eigen::Index>(index.size()), static_cast<Eigen::Index>(cols));
+    r.raw(blocks.back().data(), index.size() * cols * sizeof(float));
+    rows += index.size();
+    get_failures(r, all.failures);
+  }
+  all.features.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+  Eigen::Index at = 0;
+  for (const auto& b : blocks) {
+    if (b.rows() > 0) all.features.middleRows(at, b.rows()) = b;
+    at += b.rows();
+  }
+  return all;
+}
+
+// The encoding in bounded memory over the ranks: batch b of the files goes
+// to rank b mod size, so round t's batches gathered in rank order are the
+// next files in order, and rank 0 appends them to `writer` (rank 0 only):
+// the bytes of one process, with each rank holding one batch at a time.
+// Returns the images that could not be used (rank 0; indices into files).
 std::vector<core::ImageFailure> encode_in_batches(const EncodeOptions& o, const codebook::Codebook& book,
                                                   const codebook::BowEncoder& encoder,
                                                   const std::vector<std::filesystem::path>& files,
                                                   const std::vector<int>& labels, std::size_t batch,
-                                                  codebook::FeatureFileWriter& writer, Progress& progress) {
+                                                  codebook::FeatureFileWriter* writer, core::Collective& world,
+                                                  Progress& progress) {
   codebook::DescriptorCache cache =
       o.cache.empty() ? codebook::DescriptorCache() : codebook::DescriptorCache(o.cache, false);
-  const core::ImageParams image{book.resolution(), core::min_image_side(book.dense_params())};
+  const auto size = static_cast<std::size_t>(world.size()), rank = static_cast<std::size_t>(world.rank());
+  const std::size_t per_round = batch * size;
   std::vector<core::ImageFailure> failures;
   ProgressTask task(progress, "encoding images", files.size());
-  for (std::size_t first = 0; first < files.size(); first += batch) {
+  for (std::size_t round = 0; round * per_round < files.size(); ++round) {
+    const std::size_t first = std::min(files.size(), round * per_round + rank * batch);
     const std::size_t end = std::min(files.size(), first + batch);
-    const std::vector<std::filesystem::path> part(files.begin() + static_cast<std::ptrdiff_t>(first),
-                                                  files.begin() + static_cast<std::ptrdiff_t>(end));
-    const codebook::DescribedSet described = cache.describe(part, image, book.dense_params());
-    cache.clear_memory();
-    std::vector<std::string> paths;
-    std::vector<int> row_labels;
-    for (const std::size_t i : described.file_index) {
-      paths.push_back(part[i].string());
-      row_labels.push_back(labels[first + i]);
-    }
-    writer.append(encoder.encode_all(described.descriptors), paths, row_labels);
-    for (core::ImageFailure f : described.failures) {
-      f.index += first;
-      failures.push_back(std::move(f));
-    }
-    task.advance(end - first);
+    EncodedPart mine;
+    core::run_stage(world, [&] { mine = encode_part(files, first, end, book, encoder, cache, progress); });
+    EncodedPart part = gather_parts(world, std::move(mine));
+    core::run_stage(world, [&] {
+      if (writer == nullptr) return;  // not rank 0
+      // The other ranks' images of the round, as steps of rank 0's bar.
+      task.advance(std::min(files.size(), (round + 1) * per_round) - round * per_round - (end - first));
+      std::vector<std::string> paths;
+      std::vector<int> row_labels;
+      for (const std::size_t i : part.file_index) {
+        paths.push_back(files[i].string());
+        row_labels.push_back(labels[i]);
+      }
+      writer->append(part.features, paths, row_labels);
+      failures.insert(failures.end(), part.failures.begin(), part.failures.end());
+    });
   }
   return failures;
 }
 
-int run_encode(EncodeOptions o) {
+// The same batch size on every rank: rank 0's (the limit may differ per machine).
+std::size_t agreed_batch(core::Collective& world, std::size_t batch) {
+  std::uint64_t value = batch;
+  world.broadcast(std::as_writable_bytes(std::span(&value, 1)), 0);
+  return static_cast<std::size_t>(value);
+}
+
+int run_encode(EncodeOptions o, core::Collective& world) {
   ThreadLimit threads(o.common.threads);
-  TerminalProgress progress(o.common.quiet);
+  TerminalProgress progress(o.common.quiet || world.rank() != 0);
   o.bow.normalization = codebook::bow_normalization_from_string(o.normalization);
   o.bow.weighting = codebook::level_weighting_from_string(o.weighting);
   codebook::AssignOptions assign;
@@ -114,22 +187,39 @@ int run_encode(EncodeOptions o) {
       !o.format.empty() ? codebook::feature_format_from_string(o.format)
                         : codebook::feature_format_from_extension(o.out).value_or(codebook::FeatureFormat::binary);
 
-  const codebook::Codebook book = codebook::Codebook::load(o.codebook);
-  const codebook::BowEncoder encoder(book, o.bow, assign);
-  const auto root = resolve_data_dir(o.data);
-  const core::Dataset data = core::scan_dataset(root);
+  std::optional<codebook::Codebook> book;
+  std::optional<core::Dataset> scanned;
+  std::filesystem::path root;
+  std::size_t batch = 0;
+  std::uint64_t limit = 0;
+  core::run_stage(world, [&] {
+    book = codebook::Codebook::load(o.codebook);
+    root = resolve_data_dir(o.data);
+    scanned = core::scan_dataset(root);
+    limit = memory_limit_from(o.memory_limit);
+    batch = encode_batch_images(*book, codebook::BowEncoder(*book, o.bow, assign).dimension(), limit);
+  });
+  batch = agreed_batch(world, batch);
+  const codebook::BowEncoder encoder(*book, o.bow, assign);
+  const core::Dataset& data = *scanned;
   const auto [files, labels] = limited_files(data, o.limit);
 
-  const std::uint64_t limit = memory_limit_from(o.memory_limit);
-  const std::size_t batch = encode_batch_images(book, encoder.dimension(), limit);
   const auto start = std::chrono::steady_clock::now();
-  codebook::FeatureFileWriter writer(o.out, format, feature_header(o, book, assign, root, data.class_names),
-                                     encoder.dimension());
-  const std::vector<core::ImageFailure> failures = encode_in_batches(o, book, encoder, files, labels, batch, writer, progress);
-  writer.finish();
+  std::optional<codebook::FeatureFileWriter> writer;
+  core::run_stage(world, [&] {
+    // The rows stay in memory up to a quarter of the limit (beside the batch's quarter).
+    if (world.rank() == 0)
+      writer.emplace(o.out, format, feature_header(o, *book, assign, root, data.class_names), encoder.dimension(),
+                     std::filesystem::path(), (limit - pipeline::kBaseMemory) / 4);
+  });
+  const std::vector<core::ImageFailure> failures = encode_in_batches(
+      o, *book, encoder, files, labels, batch, writer ? &*writer : nullptr, world, progress);
+  core::run_stage(world, [&] {
+    if (writer) writer->finish();
+  });
+  if (world.rank() != 0) return 0;  // rank 0 reports for the job
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  const std::size_t images = writer.rows();
+  const std::size_t images = writer->rows();
   std::printf("encoded %zu images (%zu classes) into %zu-dimensional vectors in %.2f s (%.0f images/s, decode included)\n",
               images, data.class_names.size(), encoder.dimension(), seconds, seconds > 0 ? images / seconds : 0.0);
   std::printf("wrote %s (%s)%s\n", o.out.c_str(), codebook::to_string(format).c_str(),
@@ -142,7 +232,7 @@ int run_encode(EncodeOptions o) {
 
 }  // namespace
 
-void add_encode_command(CLI::App& app) {
+void add_encode_command(CLI::App& app, core::Collective& world) {
   auto o = std::make_shared<EncodeOptions>();
   CLI::App* cmd = app.add_subcommand(
       "encode", "encode every image of a dataset as a spatial pyramid of codeword histograms (bag of visual words)");
@@ -167,8 +257,8 @@ void add_encode_command(CLI::App& app) {
   cmd->add_option("--limit", o->limit, "at most this many images per class (0: all)")->capture_default_str();
   add_memory_limit_option(*cmd, o->memory_limit);
   add_common_options(*cmd, o->common);
-  cmd->callback([o] {
-    const int code = run_encode(*o);
+  cmd->callback([o, &world] {
+    const int code = run_encode(*o, world);
     if (code != 0) throw CLI::RuntimeError(code);
   });
 }

@@ -7,6 +7,7 @@
 #include "classifiers/pipeline/bow_features.hpp"
 #include "classifiers/pipeline/memory_plan.hpp"
 #include "classifiers/pipeline/pact_features.hpp"
+#include "classifiers/pipeline/protocol.hpp"
 #include "classifiers/pipeline/train_model.hpp"
 #include "core/dataset.hpp"
 #include "tools/cli_common.hpp"
@@ -25,6 +26,7 @@ struct TrainOptions {
   std::string archive = "binary";
   std::string memory_limit;  // empty: core::default_memory_limit()
   PipelineOptions pipeline;
+  std::string protocol = "default";
   CommonOptions common;
 };
 
@@ -35,6 +37,7 @@ int run_train(const TrainOptions& o) {
   TrainParams params = to_train_params(o.pipeline);
   const std::uint64_t limit = memory_limit_from(o.memory_limit);
   params.memory_limit_bytes = limit;
+  apply_protocol(protocol_from_string(o.protocol), params);
   const core::ArchiveFormat archive = core::archive_format_from_string(o.archive);
   const auto start = std::chrono::steady_clock::now();
   // Fail before the long work when the model cannot be written there.
@@ -117,8 +120,10 @@ void add_train_command(CLI::App& app) {
       ->check(CLI::IsMember({"binary", "text", "xml"}))->capture_default_str();
   add_pipeline_options(*cmd, o->pipeline);
   add_memory_limit_option(*cmd, o->memory_limit);
+  add_protocol_option(*cmd, o->protocol, false);
   add_common_options(*cmd, o->common);
-  cmd->callback([o] {
+  cmd->callback([o, cmd] {
+    check_protocol_flags(*cmd, o->protocol);
     const int code = run_train(*o);
     if (code != 0) throw CLI::RuntimeError(code);
   });

@@ -47,6 +47,7 @@
 #include "codebook/codeword_map.hpp"
 #include "codebook/train_codebook.hpp"
 #include "core/dense_grid.hpp"
+#include "core/file_bytes.hpp"
 #include "core/image.hpp"
 #include "core/spatial_pyramid.hpp"
 #include "benchmarks/tools/comparison.hpp"
@@ -389,14 +390,10 @@ int main(int argc, char** argv) try {
     if (args.rest[i] == "--reps") reps = std::max(1, std::atoi(args.rest[i + 1].c_str()));
   }
   bench::print_machine(std::cout);
-  const auto root = bench::scene15_dir();
-  if (!root) {
-    std::printf("15-scene not found (set CENTRIST_SCENE15): nothing measured\n");
-    if (args.json) bench::write_json(*args.json, {});
-    return 0;
-  }
+  const auto root = bench::scene15_or_skip("bench_encode_compare", args);
+  if (!root) return 0;
   std::vector<Image> images;
-  for (const auto& f : bench::scene15_sample(*root, n_images)) images.push_back({f, bench::read_bytes(f)});
+  for (const auto& f : bench::scene15_sample(*root, n_images)) images.push_back({f, core::read_file_bytes(f, "an image")});
   EncodeComparison c(std::move(images), reps);
   c.whole_pipeline();
   c.given_descriptors();

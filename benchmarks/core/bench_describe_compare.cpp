@@ -29,6 +29,7 @@
 #include "benchmarks/tools/comparison.hpp"
 #include "core/census_transform.hpp"
 #include "core/dense_grid.hpp"
+#include "core/file_bytes.hpp"
 #include "core/image.hpp"
 
 namespace fs = std::filesystem;
@@ -76,19 +77,15 @@ int main(int argc, char** argv) try {
   const bench::ComparisonArgs args = bench::parse_comparison_args(argc, argv);
   bench::print_machine(std::cout);
   const Options opt = parse(args.rest);
-  const auto root = bench::scene15_dir();
-  if (!root) {
-    std::cout << "bench_describe_compare: 15-scene dataset not found (set CENTRIST_SCENE15); skipping\n";
-    if (args.json) bench::write_json(*args.json, {});
-    return 0;
-  }
+  const auto root = bench::scene15_or_skip("bench_describe_compare", args);
+  if (!root) return 0;
   // One core, as the targets are stated: no TBB or OpenCV worker threads.
   tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
   cv::setNumThreads(1);
 
   const std::vector<fs::path> files = bench::scene15_sample(*root, opt.images);
   std::vector<std::vector<unsigned char>> jpeg;
-  for (const fs::path& f : files) jpeg.push_back(bench::read_bytes(f));
+  for (const fs::path& f : files) jpeg.push_back(core::read_file_bytes(f, "an image"));
   const std::size_t n = files.size();
   constexpr double kInf = std::numeric_limits<double>::infinity();
   std::vector<double> decode(n, kInf), census(n, kInf), dense(n, kInf), naive(n, kInf);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <sstream>
 #include <stdexcept>
@@ -121,6 +122,15 @@ std::optional<fs::path> scene15_dir() {
   return std::nullopt;
 }
 
+std::optional<fs::path> scene15_or_skip(const char* program, const ComparisonArgs& args) {
+  auto root = scene15_dir();
+  if (!root) {
+    std::cout << program << ": 15-scene dataset not found (set CENTRIST_SCENE15); nothing measured\n";
+    if (args.json) write_json(*args.json, {});
+  }
+  return root;
+}
+
 std::vector<fs::path> scene15_sample(const fs::path& root, std::size_t n) {
   std::vector<std::vector<fs::path>> classes;
   std::vector<fs::path> dirs;
@@ -149,14 +159,6 @@ std::vector<fs::path> scene15_sample(const fs::path& root, std::size_t n) {
     if (!any) break;
   }
   return out;
-}
-
-std::vector<unsigned char> read_bytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::runtime_error(file.string() + ": cannot open for reading");
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw std::runtime_error(file.string() + ": read error");
-  return bytes;
 }
 
 }  // namespace centrist::bench

@@ -78,14 +78,15 @@ std::string format_seconds(double seconds);
 /// CENTRIST_BENCH_SCENE15_DIR), or nullopt when it is absent.
 std::optional<std::filesystem::path> scene15_dir();
 
+/// scene15_dir(), or, when it is absent, a line saying `program` measured
+/// nothing and an empty --json file (so that run_all.sh merges no rows).
+std::optional<std::filesystem::path> scene15_or_skip(const char* program, const ComparisonArgs& args);
+
 /// `n` image files of the dataset under `root`, taken round-robin over the
 /// classes (class folders and files in byte order), so that a few images
 /// already cover every class. Deterministic.
 std::vector<std::filesystem::path> scene15_sample(const std::filesystem::path& root, std::size_t n);
 
-/// Reads a whole file into memory.
-/// @throws std::runtime_error naming the file when it cannot be read.
-std::vector<unsigned char> read_bytes(const std::filesystem::path& file);
 
 /// Seconds of the fastest of `reps` runs of f().
 template <class F>

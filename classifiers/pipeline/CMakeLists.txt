@@ -6,9 +6,13 @@ add_library(centrist_pipeline
   bow_features.cpp
   experiment.cpp
   experiment_configs.cpp
+  experiment_exchange.cpp
   feature_rows.cpp
   loaded_images.cpp
   memory_plan.cpp
+  protocol.cpp
+  selection.cpp
+  selection_cv.cpp
   model.cpp
   pact_features.cpp
   stage_bench.cpp

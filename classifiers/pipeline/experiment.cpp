@@ -10,20 +10,17 @@
 #include <stdexcept>
 
 #include "classifiers/pipeline/bow_features.hpp"
+#include "classifiers/pipeline/experiment_exchange.hpp"
 #include "classifiers/pipeline/feature_rows.hpp"
 #include "classifiers/pipeline/memory_plan.hpp"
 #include "classifiers/pipeline/pact_features.hpp"
+#include "classifiers/pipeline/selection_cv.hpp"
 #include "core/clock.hpp"
 #include "core/random.hpp"
 
 namespace centrist::pipeline {
-namespace {
 
-using Clock = std::chrono::steady_clock;
-
-// Settings that determine an encoder's features: configurations with the
-// same key share them within a split.
-std::string encoder_key(const TrainParams& p) {
+std::string detail::encoder_key(const TrainParams& p) {
   std::ostringstream key;
   key << to_string(p.encoder);
   if (p.encoder == EncoderKind::bow) {
@@ -40,6 +37,11 @@ std::string encoder_key(const TrainParams& p) {
   key << "/mirror" << p.mirror_training;
   return key.str();
 }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using detail::encoder_key;
 
 // Features of every usable image of one split, for one encoder.
 struct SplitFeatures {
@@ -82,7 +84,7 @@ SplitFeatures compute_features(const LoadedImages& images, const std::map<int, P
     cp.sample.seed = core::derive_seed(split_seed, 1);
     cp.kmeans.seed = core::derive_seed(split_seed, 2);
     const codebook::Codebook words = train_codebook_on(
-        images, codebook_images(train, params.codebook_max_images, core::derive_seed(split_seed, 4)), cp, progress);
+        images, codebook_images(train, params.codebook_max_images, core::derive_seed(split_seed, 5)), cp, progress);
     f.seconds["codebook"] = core::seconds_since(t);
     t = Clock::now();
     const codebook::BowEncoder encoder(words, params.bow, params.assign);
@@ -184,7 +186,7 @@ void note_cv_choice(const std::string& config, const classifiers::CvResult& cv, 
 
 // Trains one configuration on a split's training rows and scores its test rows.
 void train_and_test(const ExperimentConfig& config, const SplitFeatures& f, const ConfigLabels& labels,
-                    const SplitRows& rows, SplitResult& sr, Progress& progress) {
+                    const SplitRows& rows, int selection_folds, SplitResult& sr, Progress& progress) {
   auto t = Clock::now();
   const RowMatrixXf X_train = select_rows(f.X, rows.train);
   classifiers::CvResult cv;
@@ -195,6 +197,15 @@ void train_and_test(const ExperimentConfig& config, const SplitFeatures& f, cons
     t = Clock::now();
     note_cv_choice(config.name, cv, progress);
     sr.cv = std::move(cv);
+  }
+  if (selection_folds > 0) {
+    t = Clock::now();
+    const RowMatrixXf X_mirrored = config.params.mirror_training ? select_rows(f.X_mirrored, rows.mirrored) : RowMatrixXf();
+    sr.selection_accuracy =
+        cross_validated_accuracy(cp, X_train, config.params.mirror_training ? &X_mirrored : nullptr, rows.train_labels,
+                                 labels.train_classes, selection_folds, core::derive_seed(sr.seed, 4), progress);
+    sr.stage_seconds["selection"] = core::seconds_since(t);
+    t = Clock::now();
   }
   // Cross-validation (above) saw the originals only, so that no image and
   // its mirror fall on both sides of a fold.
@@ -240,6 +251,9 @@ std::vector<ConfigResult> empty_results(const std::vector<ExperimentConfig>& con
 void ExperimentParams::validate() const {
   if (splits < 1) throw std::invalid_argument("ExperimentParams: splits must be >= 1");
   if (train_per_class < 1) throw std::invalid_argument("ExperimentParams: train_per_class must be >= 1");
+  if (selection_folds == 1 || selection_folds < 0) {
+    throw std::invalid_argument("ExperimentParams: selection_folds must be 0 (none) or >= 2");
+  }
 }
 
 double ConfigResult::mean() const { return split_mean(splits, &SplitResult::mean_per_class_accuracy); }
@@ -265,7 +279,7 @@ namespace {
 // each configuration's splits).
 void run_split(const LoadedImages& images, const std::vector<ExperimentConfig>& configs,
                const std::map<int, PactBlockCache>& pact_caches, const ExperimentParams& params, int s,
-               ExperimentResult& result, Progress& progress) {
+               const detail::UnitOwners& owners, ExperimentResult& result, Progress& progress) {
   const auto& data = images.data;
   const std::uint64_t seed = result.split_seeds[static_cast<std::size_t>(s)];
   const core::Split split = core::random_split(data, params.train_per_class, seed);
@@ -273,9 +287,12 @@ void run_split(const LoadedImages& images, const std::vector<ExperimentConfig>& 
   const std::vector<std::size_t> test = images.usable_only(split.test);
   std::map<std::string, std::shared_ptr<const SplitFeatures>> features;  // by encoder_key
   std::map<std::string, std::size_t> last_use;                           // encoder_key -> last configuration
-  for (std::size_t ci = 0; ci < configs.size(); ++ci) last_use[encoder_key(configs[ci].params)] = ci;
+  for (std::size_t ci = 0; ci < configs.size(); ++ci) {
+    if (owners.mine(s, ci)) last_use[encoder_key(configs[ci].params)] = ci;
+  }
   for (std::size_t ci = 0; ci < configs.size(); ++ci) {
     const ExperimentConfig& config = configs[ci];
+    if (!owners.mine(s, ci)) continue;  // another rank's
     progress.note("split " + std::to_string(s + 1) + "/" + std::to_string(params.splits) + ": " + config.name);
     SplitResult& sr = result.configs[ci].splits[static_cast<std::size_t>(s)];
     sr.seed = seed;
@@ -288,7 +305,7 @@ void run_split(const LoadedImages& images, const std::vector<ExperimentConfig>& 
     }
     const ConfigLabels labels(config, data.class_names);
     const SplitRows rows = split_rows(images, *shared, labels, config.params.mirror_training, train, test);
-    train_and_test(config, *shared, labels, rows, sr, progress);
+    train_and_test(config, *shared, labels, rows, params.selection_folds, sr, progress);
     // No later configuration of the split reads these features: free them
     // now rather than at the end of the split (0.15 GB per BoW encoder on 15-scene).
     if (last_use[encoder_key(config.params)] == ci) shared.reset();
@@ -324,9 +341,9 @@ std::map<int, PactBlockCache> timed_pact_caches(const LoadedImages& images, cons
 
 // Runs the splits `splits` on images loaded at one working resolution.
 void run_splits(const LoadedImages& images, const std::map<int, PactBlockCache>& pact_caches,
-                const std::vector<ExperimentConfig>& configs, const std::vector<int>& splits, ExperimentResult& result,
-                Progress& progress) {
-  for (int s : splits) run_split(images, configs, pact_caches, result.params, s, result, progress);
+                const std::vector<ExperimentConfig>& configs, const std::vector<int>& splits,
+                const detail::UnitOwners& owners, ExperimentResult& result, Progress& progress) {
+  for (int s : splits) run_split(images, configs, pact_caches, result.params, s, owners, result, progress);
 }
 
 }  // namespace
@@ -336,7 +353,8 @@ ExperimentResult run_experiment(const LoadedImages& images, const std::vector<Ex
   ExperimentResult result = start_experiment(images.data, configs, params);
   std::vector<int> all(static_cast<std::size_t>(params.splits));
   std::iota(all.begin(), all.end(), 0);
-  run_splits(images, timed_pact_caches(images, configs, result, progress), configs, all, result, progress);
+  run_splits(images, timed_pact_caches(images, configs, result, progress), configs, all,
+             detail::UnitOwners(configs, core::single_process()), result, progress);
   result.failures = images.failures;
   return result;
 }
@@ -357,7 +375,7 @@ LoadOptions experiment_load_options(const std::vector<ExperimentConfig>& configs
 }
 
 ExperimentResult run_experiment(const core::Dataset& data, const std::vector<ExperimentConfig>& configs,
-                                const ExperimentParams& params, Progress& progress) {
+                                const ExperimentParams& params, Progress& progress, core::Collective& world) {
   if (configs.empty()) throw std::invalid_argument("run_experiment: no configuration");
   const core::ResolutionChoice& choice = configs.front().params.resolution;
   for (const auto& c : configs) {
@@ -378,19 +396,23 @@ ExperimentResult run_experiment(const core::Dataset& data, const std::vector<Exp
     splits_at[side].push_back(s);
   }
   std::set<std::string> failures;
-  for (int side : order) {
-    LoadOptions load = experiment_load_options(configs, core::WorkingResolution{side});
-    if (params.memory_limit_bytes > 0) fit_load_options(load, params.memory_limit_bytes);
-    LoadedImages images = load_images(data, load, core::DenseParams{}, progress);
-    for (const auto& f : images.failures) {
-      if (failures.insert(f).second) result.failures.push_back(f);
+  const detail::UnitOwners owners(configs, world);
+  core::run_stage(world, [&] {
+    for (int side : order) {
+      LoadOptions load = experiment_load_options(configs, core::WorkingResolution{side});
+      if (params.memory_limit_bytes > 0) fit_load_options(load, params.memory_limit_bytes);
+      LoadedImages images = load_images(data, load, core::DenseParams{}, progress);
+      for (const auto& f : images.failures) {
+        if (failures.insert(f).second) result.failures.push_back(f);
+      }
+      const std::map<int, PactBlockCache> pact_caches = timed_pact_caches(images, configs, result, progress);
+      // From here on PACT reads only the block caches: the gray images (0.3 GB
+      // on 15-scene) can go.
+      std::vector<cv::Mat1b>().swap(images.gray);
+      run_splits(images, pact_caches, configs, splits_at[side], owners, result, progress);
     }
-    const std::map<int, PactBlockCache> pact_caches = timed_pact_caches(images, configs, result, progress);
-    // From here on PACT reads only the block caches: the gray images (0.3 GB
-    // on 15-scene) can go.
-    std::vector<cv::Mat1b>().swap(images.gray);
-    run_splits(images, pact_caches, configs, splits_at[side], result, progress);
-  }
+  });
+  detail::exchange_results(world, owners, result);
   return result;
 }
 

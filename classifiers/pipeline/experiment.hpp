@@ -24,6 +24,7 @@
 #include "classifiers/metrics.hpp"
 #include "classifiers/pipeline/experiment_configs.hpp"
 #include "classifiers/pipeline/loaded_images.hpp"
+#include "core/collective.hpp"
 
 namespace centrist::pipeline {
 
@@ -35,6 +36,11 @@ struct ExperimentParams {
   /// classifiers/pipeline/memory_plan.hpp); 0: LoadOptions' defaults. The
   /// results do not depend on it.
   std::uint64_t memory_limit_bytes = 0;
+  /// 0: none. k >= 2: also cross-validate each configuration's classifier,
+  /// as set, with k folds of the split's training images
+  /// (cross_validated_accuracy; folds from derive_seed(split seed, 4)) into
+  /// SplitResult::selection_accuracy: the criterion of `experiment --select`.
+  int selection_folds = 0;
   void validate() const;
 };
 
@@ -48,6 +54,9 @@ struct SplitResult {
   /// The cross-validation table when the configuration chose C automatically
   /// (TrainParams::auto_C; folds seeded from this split's seed).
   std::optional<classifiers::CvResult> cv;
+  /// With ExperimentParams::selection_folds: the cross-validated mean
+  /// per-class accuracy on the training images, in [0, 1].
+  std::optional<double> selection_accuracy;
 };
 
 struct ConfigResult {
@@ -80,11 +89,17 @@ ExperimentResult run_experiment(const LoadedImages& images, const std::vector<Ex
 /// (TrainParams::resolution, which every configuration must share), and the
 /// images are loaded and described once per distinct resolution (once on
 /// 15-scene, whose splits all choose 256 px).
+/// Over several ranks (`world`), every rank loads the images and runs its
+/// share of the (split, encoder) units (experiment_exchange.hpp); the
+/// results are exchanged, and every rank returns the one-process result
+/// (timings aside).
 /// @throws std::invalid_argument as above, or for configurations that
 ///         choose the resolution differently; InputError for a class without
-///         a usable image.
+///         a usable image; over several ranks, core::RankFailure naming the
+///         first rank that failed.
 ExperimentResult run_experiment(const core::Dataset& data, const std::vector<ExperimentConfig>& configs,
-                                const ExperimentParams& params, Progress& progress = no_progress());
+                                const ExperimentParams& params, Progress& progress = no_progress(),
+                                core::Collective& world = core::single_process());
 
 /// What every configuration needs, together (load_options_for of each), at `resolution`.
 LoadOptions experiment_load_options(const std::vector<ExperimentConfig>& configs,

@@ -42,7 +42,7 @@ Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& tr
     cp.kmeans.seed = core::derive_seed(params.seed, 2);
     cp.sample.dense = loaded.dense;
     codebook::Codebook words = train_codebook_on(
-        loaded, codebook_images(train, params.codebook_max_images, core::derive_seed(params.seed, 4)), cp, progress);
+        loaded, codebook_images(train, params.codebook_max_images, core::derive_seed(params.seed, 5)), cp, progress);
     provenance.stage_seconds["codebook"] = core::seconds_since(t);
     t = std::chrono::steady_clock::now();
     bow.emplace(words, params.bow, params.assign);

@@ -73,11 +73,13 @@ struct TrainParams {
   /// can still allocate (core::available_memory_bytes()).
   std::uint64_t memory_limit_bytes = 0;
   /// Bag of words: the codebook is trained on the patches of at most this
-  /// many training images (a subset drawn with derive_seed(seed, 4), kept in
+  /// many training images (a subset drawn with derive_seed(seed, 5), kept in
   /// list order; 0: all). k-means time and its sample's memory grow with the
   /// sample, and 1500 images (15-scene's training set, 360k patches for 200
-  /// words) already give ~1800 patches per word: our choice, so that 60,000
-  /// training images do not need a 3.3 GB sample. 15-scene is below the cap.
+  /// words) already give ~1800 patches per word. A bound on cost, not a
+  /// cross-validated choice: no 15-scene run reaches it (1500 training
+  /// images), so no 15-scene result depends on it; it keeps 60,000 training
+  /// images from needing a 3.3 GB sample.
   std::size_t codebook_max_images = 3000;
   /// @throws std::invalid_argument for invalid nested params, or auto_C with
   ///         the nearest-neighbour classifier (no C).

@@ -151,18 +151,25 @@ TEST(FeatureFileWriter, WritesTheBytesOfWriteFeatures) {
     FeatureTable header;
     header.class_names = table.class_names;
     header.metadata = table.metadata;
-    FeatureFileWriter writer(streamed, format, header, 7, dir.path());
-    for (Eigen::Index first = 0; first < 2500; first += 999) {
-      const Eigen::Index n = std::min<Eigen::Index>(999, 2500 - first);
-      writer.append(table.features.middleRows(first, n),
-                    {table.paths.begin() + first, table.paths.begin() + first + n},
-                    {table.labels.begin() + first, table.labels.begin() + first + n});
-    }
-    EXPECT_FALSE(fs::exists(streamed));  // only finish() writes the target
-    writer.finish();
-    EXPECT_EQ(read_bytes(whole), read_bytes(streamed)) << to_string(format);
-    if (format == FeatureFormat::npy) {
-      EXPECT_EQ(read_bytes(npy_labels_path(whole)), read_bytes(npy_labels_path(streamed)));
+    // Budgets: every row in memory; spilled from the third batch on.
+    for (const std::uint64_t budget : {std::uint64_t{1} << 20, std::uint64_t{2500 * 7 * 4 / 2}}) {
+      SCOPED_TRACE(budget);
+      FeatureFileWriter writer(streamed, format, header, 7, dir.path(), budget);
+      for (Eigen::Index first = 0; first < 2500; first += 999) {
+        const Eigen::Index n = std::min<Eigen::Index>(999, 2500 - first);
+        writer.append(table.features.middleRows(first, n),
+                      {table.paths.begin() + first, table.paths.begin() + first + n},
+                      {table.labels.begin() + first, table.labels.begin() + first + n});
+      }
+      EXPECT_EQ(writer.spilled(), budget < 2500 * 7 * 4);
+      EXPECT_FALSE(fs::exists(streamed));  // only finish() writes the target
+      writer.finish();
+      EXPECT_EQ(read_bytes(whole), read_bytes(streamed)) << to_string(format);
+      if (format == FeatureFormat::npy) {
+        EXPECT_EQ(read_bytes(npy_labels_path(whole)), read_bytes(npy_labels_path(streamed)));
+      }
+      fs::remove(streamed);
+      if (format == FeatureFormat::npy) fs::remove(npy_labels_path(streamed));
     }
   }
   FeatureTable header;

@@ -5,4 +5,5 @@ centrist_add_test_suite(centrist_pipeline_tests
   train_model_test.cpp
   classifier_choice_test.cpp
   streaming_test.cpp
+  protocol_test.cpp
   LIBS centrist::pipeline)

@@ -145,7 +145,8 @@ std::vector<core::ImageFailure> encode_in_batches(const EncodeOptions& o, const 
   const auto size = static_cast<std::size_t>(world.size()), rank = static_cast<std::size_t>(world.rank());
   const std::size_t per_round = batch * size;
   std::vector<core::ImageFailure> failures;
-  ProgressTask task(progress, "encoding images", files.size());
+  std::optional<ProgressTask> task;  // begun in a stage: an interrupt there stops every rank
+  core::run_stage(world, [&] { task.emplace(progress, "encoding images", files.size()); });
   for (std::size_t round = 0; round * per_round < files.size(); ++round) {
     const std::size_t first = std::min(files.size(), round * per_round + rank * batch);
     const std::size_t end = std::min(files.size(), first + batch);
@@ -155,7 +156,7 @@ std::vector<core::ImageFailure> encode_in_batches(const EncodeOptions& o, const 
     core::run_stage(world, [&] {
       if (writer == nullptr) return;  // not rank 0
       // The other ranks' images of the round, as steps of rank 0's bar.
-      task.advance(std::min(files.size(), (round + 1) * per_round) - round * per_round - (end - first));
+      task->advance(std::min(files.size(), (round + 1) * per_round) - round * per_round - (end - first));
       std::vector<std::string> paths;
       std::vector<int> row_labels;
       for (const std::size_t i : part.file_index) {

@@ -1,15 +1,13 @@
 // Bounded memory through the CLI: --memory-limit sizes the batches without
 // changing any output, and a limit that cannot fit is a clear error before
 // any work (no output written).
-#include <fstream>
-#include <iterator>
-
 #include <gtest/gtest.h>
 
 #include "codebook/bow_test_util.hpp"
 #include "core/dataset.hpp"
 #include "core/image.hpp"
 #include "support/test_support.hpp"
+#include "tools/cli_test_util.hpp"
 
 namespace centrist {
 namespace {
@@ -17,11 +15,7 @@ namespace fs = std::filesystem;
 using centrist::testing::centrist_command;
 using centrist::testing::quote;
 using centrist::testing::run_command;
-
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using centrist::testing::cli::slurp;
 
 // Everything but the last line (the timing).
 std::string without_timing(const std::string& out) {

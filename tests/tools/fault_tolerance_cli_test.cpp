@@ -88,10 +88,12 @@ void expect_complete(const Job& job, const fs::path& out) {
 }
 
 // Progress lines after which each job still has work left (a later task
-// begins, so the interrupt is certain to be seen).
+// begins, or every image is still to do, so the interrupt is certain to be
+// seen). encode is one task, "encoding images", describing and encoding a
+// batch at a time: both signals come at its start.
 std::vector<std::string> early_markers(const std::string& job) {
   if (job == "codebook") return {"describing images: started", "k-means++ seeding: started"};
-  if (job == "encode") return {"describing images: started", "encoding images: started"};
+  if (job == "encode") return {"encoding images: started", "encoding images: started"};
   if (job == "train") return {"loading images: started", "k-means++ seeding: started", "encoding images: started"};
   return {"loading images: started", "k-means++ seeding: started", "binary SVMs: started"};
 }

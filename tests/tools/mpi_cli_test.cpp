@@ -4,6 +4,7 @@
 // end the job with no output file. Registered only with CENTRIST_MPI.
 #include <algorithm>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -69,23 +70,31 @@ TEST_F(MpiCli, CodebookIsByteIdenticalOnOneTwoAndThreeRanks) {
 
 TEST_F(MpiCli, EncodeAndDescribeAreByteIdentical) {
   std::string features, stats;
-  for (int ranks : {1, 2, 3}) {
-    const fs::path out = file("features-" + std::to_string(ranks) + ".cfeat");
-    std::string log;
-    ASSERT_EQ(run_command(ranks_command(ranks, {"encode -q --codebook", quote(words()), "--data", quote(data()), "--out",
-                                                quote(out)}), &log), 0) << log;
-    const fs::path json = file("describe-" + std::to_string(ranks) + ".json");
-    ASSERT_EQ(run_command("{ " + ranks_command(ranks, {"describe -q --format json --data", quote(data())}) + " > " +
-                          quote(json) + "; }", &log), 0) << log;
-    nlohmann::json j = nlohmann::json::parse(slurp(json));
-    j.erase("seconds");
-    j.erase("images_per_second");
-    if (ranks == 1) {
-      features = slurp(out);
-      stats = j.dump();
+  // The default limit (one batch) and limits of about one image per batch
+  // (docs/streaming.md: encode deals batch b to rank b mod ranks, describe
+  // batches each rank's shard), every result compared with one process's.
+  for (const auto& [encode_limit, describe_limit] :
+       std::vector<std::pair<std::string, std::string>>{{"", ""}, {"--memory-limit 65M", "--memory-limit 64.5M"}}) {
+    for (int ranks : {1, 2, 3}) {
+      SCOPED_TRACE(std::to_string(ranks) + " ranks " + encode_limit);
+      const fs::path out = file("features-" + std::to_string(ranks) + ".cfeat");
+      std::string log;
+      ASSERT_EQ(run_command(ranks_command(ranks, {"encode -q --codebook", quote(words()), "--data", quote(data()),
+                                                  "--out", quote(out), encode_limit}), &log), 0) << log;
+      const fs::path json = file("describe-" + std::to_string(ranks) + ".json");
+      ASSERT_EQ(run_command("{ " + ranks_command(ranks, {"describe -q --format json --data", quote(data()),
+                                                         describe_limit}) + " > " + quote(json) + "; }", &log), 0)
+          << log;
+      nlohmann::json j = nlohmann::json::parse(slurp(json));
+      j.erase("seconds");
+      j.erase("images_per_second");
+      if (features.empty()) {
+        features = slurp(out);
+        stats = j.dump();
+      }
+      EXPECT_EQ(slurp(out), features);
+      EXPECT_EQ(j.dump(), stats);
     }
-    EXPECT_EQ(slurp(out), features) << ranks << " ranks";
-    EXPECT_EQ(j.dump(), stats) << ranks << " ranks";
   }
 }
 

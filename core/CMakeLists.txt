@@ -18,6 +18,7 @@ add_library(centrist_core
   model_file.cpp
   peak_memory.cpp
   progress.cpp
+  spill_file.cpp
   spatial_pyramid.cpp
   text_format.cpp
   working_resolution.cpp

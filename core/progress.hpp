@@ -54,4 +54,21 @@ class ProgressTask {
   bool ended_ = false;
 };
 
+/// A part of the caller's task: forwards the steps (and with them
+/// cancellation) to `outer` and swallows begin/end, so that work cut into
+/// batches shows one task, advancing per item, however many batches there
+/// are. count_steps false: cancellation only (the caller counts the steps).
+class NestedProgress final : public Progress {
+ public:
+  explicit NestedProgress(Progress& outer, bool count_steps = true) : outer_(outer), count_steps_(count_steps) {}
+  void begin(std::string_view, std::size_t) override { outer_.advance(0); }
+  void advance(std::size_t steps) override { outer_.advance(count_steps_ ? steps : 0); }
+  void end(std::string_view) override {}
+  void note(std::string_view line) override { outer_.note(line); }
+
+ private:
+  Progress& outer_;
+  bool count_steps_;
+};
+
 }  // namespace centrist

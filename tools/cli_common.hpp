@@ -2,13 +2,17 @@
 // everywhere (--data, --out, --seed, --threads, --format, --quiet).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
+
+#include "core/dataset.hpp"
 
 namespace centrist::tools {
 
@@ -27,6 +31,21 @@ void add_mirror_flags(CLI::App& command, bool& mirror);
 /// Adds `--image-size auto|native|N` (the working resolution of
 /// core/working_resolution.hpp: auto, the training images' median), bound to `value`.
 void add_image_size_option(CLI::App& command, std::string& value);
+
+/// Adds `--memory-limit SIZE` (core::parse_memory_size: 6G, 1500M, 50%),
+/// bound to `value` (empty: core::default_memory_limit()).
+void add_memory_limit_option(CLI::App& command, std::string& value);
+/// The limit in bytes of a --memory-limit value (empty: the default).
+/// @throws std::invalid_argument for a bad size.
+std::uint64_t memory_limit_from(const std::string& value);
+
+/// The images of `data` with at most `per_class` per class (0: all), in
+/// dataset order: their files and labels (describe, encode: --limit).
+struct LimitedFiles {
+  std::vector<std::filesystem::path> files;
+  std::vector<int> labels;
+};
+LimitedFiles limited_files(const core::Dataset& data, std::size_t per_class);
 
 /// Limits TBB to the requested number of threads for the scope's lifetime.
 class ThreadLimit {

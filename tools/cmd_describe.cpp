@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "classifiers/pipeline/memory_plan.hpp"
 #include "core/dataset.hpp"
 #include "core/describe.hpp"
 #include "tools/cli_common.hpp"
@@ -23,12 +24,14 @@ struct DescribeOptions {
   std::size_t limit = 0;
   std::string format = "table";
   std::string image_size = "auto";
+  std::string memory_limit;  // empty: core::default_memory_limit()
   CommonOptions common;
 };
 
 // Statistics per class: images, patches, summed sizes, nearly uniform
 // patches (pixel variance < 5, the libHIK threshold), and the CT value
-// counts overall; integers, so the ranks' partial counts add up exactly.
+// counts overall; integers, so the batches' and the ranks' partial counts
+// add up exactly.
 struct DescribeCounts {
   explicit DescribeCounts(std::size_t classes) : images(classes), patches(classes), flat(classes), width(classes), height(classes), bins(256) {}
   std::vector<std::uint64_t> images, patches, flat, width, height, bins;
@@ -65,42 +68,39 @@ void DescribeCounts::combine(core::Collective& world) {
   }
 }
 
-int run_describe(const DescribeOptions& o, core::Collective& world) {
-  ThreadLimit threads(o.common.threads);
-  TerminalProgress progress(o.common.quiet || world.rank() != 0);
-  std::filesystem::path root;
-  core::Dataset data;
-  core::run_stage(world, [&] {
-    root = resolve_data_dir(o.data);
-    data = core::scan_dataset(root);
-  });
-  std::vector<std::filesystem::path> files;
-  std::vector<int> labels;
-  std::vector<std::size_t> taken(data.class_names.size(), 0);
-  for (const auto& image : data.images) {
-    auto& n = taken[static_cast<std::size_t>(image.label)];
-    if (o.limit == 0 || n < o.limit) {
-      files.push_back(image.path);
-      labels.push_back(image.label);
-      ++n;
-    }
+// Images per batch: one batch of full descriptors (512 bytes per patch)
+// in a quarter of the limit, at most 256 images; a limit below one image is
+// an error before any work.
+std::size_t describe_batch_images(const core::ImageParams& image, const core::DenseParams& dense, std::uint64_t limit) {
+  const std::uint64_t per_image =
+      pipeline::estimated_image_descriptor_bytes(image.resolution.side, dense) / 155 * 524 + 4096;
+  pipeline::MemoryPlan plan;
+  plan.items = {{"program", pipeline::kBaseMemory}, {"one image's dense descriptors", 4 * per_image}};
+  plan.require_within(limit, "describe", "describe at a smaller working resolution (--image-size)");
+  return static_cast<std::size_t>(std::clamp<std::uint64_t>((limit - pipeline::kBaseMemory) / 4 / per_image, 1, 256));
+}
+
+// This rank's shard of the files, described a batch at a time into `counts`
+// (one task on the progress output, advancing per image).
+void describe_in_batches(const std::vector<std::filesystem::path>& files, const std::vector<int>& labels,
+                         const core::Shard& shard, const core::ImageParams& image, const core::DenseParams& dense,
+                         std::size_t batch, DescribeCounts& counts, Progress& progress) {
+  ProgressTask task(progress, "describing images", shard.size());
+  NestedProgress steps(progress);
+  for (std::size_t first = shard.begin; first < shard.end; first += batch) {
+    const core::Shard part{first, std::min(shard.end, first + batch)};
+    counts.add(core::describe_files(shard_items(files, part), image, dense, steps), labels, first);
   }
-  const auto start = std::chrono::steady_clock::now();
-  const std::size_t classes = data.class_names.size();
-  DescribeCounts counts(classes);
-  core::run_stage(world, [&] {
-    const core::ImageParams image{core::ResolutionChoice::parse(o.image_size).resolve(files), core::min_image_side(o.dense)};
-    const core::Shard mine = core::shard_of(files.size(), world);
-    counts.add(core::describe_files(shard_items(files, mine), image, o.dense, progress), labels, mine.begin);
-  });
-  counts.combine(world);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (world.rank() != 0) return 0;  // rank 0 prints and sets the job's status
+}
+
+void print_describe(const DescribeOptions& o, const std::filesystem::path& root,
+                    const std::vector<std::string>& class_names, const DescribeCounts& counts, double seconds) {
   const auto& images = counts.images;
   const auto& patches = counts.patches;
   const auto& flat = counts.flat;
   const auto& bins = counts.bins;
   std::vector<double> width(counts.width.begin(), counts.width.end()), height(counts.height.begin(), counts.height.end());
+  const std::size_t classes = class_names.size();
   const std::size_t total_images = std::accumulate(images.begin(), images.end(), std::size_t{0});
   const std::size_t total_patches = std::accumulate(patches.begin(), patches.end(), std::size_t{0});
   std::vector<int> order(256);
@@ -120,7 +120,7 @@ int run_describe(const DescribeOptions& o, core::Collective& world) {
     j["seconds"] = seconds;
     j["images_per_second"] = total_images / seconds;
     for (std::size_t c = 0; c < classes; ++c) {
-      j["classes"].push_back({{"name", data.class_names[c]}, {"images", images[c]}, {"patches", patches[c]},
+      j["classes"].push_back({{"name", class_names[c]}, {"images", images[c]}, {"patches", patches[c]},
                               {"mean_width", images[c] ? width[c] / images[c] : 0.0},
                               {"mean_height", images[c] ? height[c] / images[c] : 0.0},
                               {"uniform_patch_fraction", patches[c] ? double(flat[c]) / patches[c] : 0.0}});
@@ -132,7 +132,7 @@ int run_describe(const DescribeOptions& o, core::Collective& world) {
                 total_images, total_patches, o.dense.patch_size, o.dense.patch_size, o.dense.step);
     std::printf("%-16s %7s %9s %12s %9s\n", "class", "images", "patches", "mean size", "uniform");
     for (std::size_t c = 0; c < classes; ++c) {
-      std::printf("%-16s %7zu %9zu %5.0f x %-5.0f %8.1f%%\n", data.class_names[c].c_str(), images[c], patches[c],
+      std::printf("%-16s %7zu %9zu %5.0f x %-5.0f %8.1f%%\n", class_names[c].c_str(), images[c], patches[c],
                   images[c] ? width[c] / images[c] : 0.0, images[c] ? height[c] / images[c] : 0.0,
                   patches[c] ? 100.0 * flat[c] / patches[c] : 0.0);
     }
@@ -140,6 +140,29 @@ int run_describe(const DescribeOptions& o, core::Collective& world) {
     for (int k = 0; k < 5; ++k) std::printf(" %d (%.1f%%)", order[static_cast<std::size_t>(k)], 100.0 * bins[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] / all_bins);
     std::printf("\ndescribed %zu images in %.2f s (%.0f images/s, decode included)\n", total_images, seconds, total_images / seconds);
   }
+}
+
+int run_describe(const DescribeOptions& o, core::Collective& world) {
+  ThreadLimit threads(o.common.threads);
+  TerminalProgress progress(o.common.quiet || world.rank() != 0);
+  std::filesystem::path root;
+  core::Dataset data;
+  core::run_stage(world, [&] {
+    root = resolve_data_dir(o.data);
+    data = core::scan_dataset(root);
+  });
+  const auto [files, labels] = limited_files(data, o.limit);
+  const auto start = std::chrono::steady_clock::now();
+  DescribeCounts counts(data.class_names.size());
+  core::run_stage(world, [&] {
+    const core::ImageParams image{core::ResolutionChoice::parse(o.image_size).resolve(files), core::min_image_side(o.dense)};
+    const std::size_t batch = describe_batch_images(image, o.dense, memory_limit_from(o.memory_limit));
+    describe_in_batches(files, labels, core::shard_of(files.size(), world), image, o.dense, batch, counts, progress);
+  });
+  counts.combine(world);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (world.rank() != 0) return 0;  // rank 0 prints and sets the job's status
+  print_describe(o, root, data.class_names, counts, seconds);
   for (const auto& f : counts.failures) std::fprintf(stderr, "centrist: skipped %s\n", f.message.c_str());
   return counts.failures.empty() ? 0 : 3;
 }
@@ -155,6 +178,7 @@ void add_describe_command(CLI::App& app, core::Collective& world) {
   cmd->add_option("--limit", options->limit, "at most this many images per class (0: all)")->capture_default_str();
   cmd->add_option("--format", options->format, "table or json")->check(CLI::IsMember({"table", "json"}))->capture_default_str();
   add_image_size_option(*cmd, options->image_size);
+  add_memory_limit_option(*cmd, options->memory_limit);
   add_common_options(*cmd, options->common);
   cmd->callback([options, &world] {
     const int code = run_describe(*options, world);

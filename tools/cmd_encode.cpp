@@ -1,11 +1,14 @@
 // `centrist encode`: the bag-of-words feature vectors (spatial pyramid of
 // codeword histograms) of every image of a dataset, written with their
 // labels and image paths (docs/formats.md).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <optional>
+#include <span>
 
 #include "centrist_version.hpp"
+#include "classifiers/pipeline/memory_plan.hpp"
 #include "codebook/bow_encoder.hpp"
 #include "codebook/descriptor_cache.hpp"
 #include "codebook/feature_file.hpp"
@@ -30,28 +33,15 @@ struct EncodeOptions {
   std::string assign = "exact";
   std::string cache;
   std::size_t limit = 0;
+  std::string memory_limit;  // empty: core::default_memory_limit()
   CommonOptions common;
 };
 
-// This rank's shard of the files, described and encoded.
-struct EncodedShard {
-  codebook::RowMatrixXf features;
-  std::vector<std::size_t> file_index;  // into all files
-  std::vector<core::ImageFailure> failures;
-};
-
-// Rank 0: the features file and the summary.
-int write_encoded(const EncodeOptions& o, const codebook::Codebook& book, const codebook::AssignOptions& assign,
-                  const std::filesystem::path& root, const core::Dataset& data,
-                  const std::vector<std::filesystem::path>& files, const std::vector<int>& labels,
-                  const EncodedShard& described, codebook::FeatureFormat format, double seconds) {
+codebook::FeatureTable feature_header(const EncodeOptions& o, const codebook::Codebook& book,
+                                      const codebook::AssignOptions& assign, const std::filesystem::path& root,
+                                      const std::vector<std::string>& class_names) {
   codebook::FeatureTable table;
-  table.features = described.features;
-  table.class_names = data.class_names;
-  for (const std::size_t i : described.file_index) {
-    table.paths.push_back(files[i].string());
-    table.labels.push_back(labels[i]);
-  }
+  table.class_names = class_names;
   table.metadata = {
       {"encoder", "bow"},
       {"centrist_version", CENTRIST_VERSION_STRING},
@@ -67,45 +57,57 @@ int write_encoded(const EncodeOptions& o, const codebook::Codebook& book, const 
       {"assign", codebook::to_string(assign.method)},
       {"data", root.string()},
   };
-  codebook::write_features(o.out, table, format);
-
-  const std::size_t images = table.rows();
-  std::printf("encoded %zu images (%zu classes) into %zu-dimensional vectors in %.2f s (%.0f images/s, decode included)\n",
-              images, data.class_names.size(), table.dims(), seconds, seconds > 0 ? images / seconds : 0.0);
-  std::printf("wrote %s (%s)%s\n", o.out.c_str(), codebook::to_string(format).c_str(),
-              format == codebook::FeatureFormat::npy
-                  ? (" and " + codebook::npy_labels_path(o.out).string()).c_str()
-                  : "");
-  for (const auto& f : described.failures) std::fprintf(stderr, "centrist: skipped %s\n", f.message.c_str());
-  return described.failures.empty() ? 0 : 3;
+  return table;
 }
 
+// Images per batch: a batch's packed descriptors and its rows take at most
+// a quarter of the limit (beyond the program itself), at most 1024 images.
+// @throws ResourceError before any work when not even one image fits.
+std::size_t encode_batch_images(const codebook::Codebook& book, std::size_t dims, std::uint64_t limit) {
+  const std::uint64_t per_image = pipeline::estimated_image_descriptor_bytes(book.resolution().side, book.dense_params()) +
+                                  dims * sizeof(float) + 4096;
+  pipeline::MemoryPlan plan;
+  plan.items = {{"program", pipeline::kBaseMemory}, {"one image's descriptors and vector", 4 * per_image}};
+  plan.require_within(limit, "encode", "encode at a smaller working resolution");
+  return static_cast<std::size_t>(std::clamp<std::uint64_t>((limit - pipeline::kBaseMemory) / 4 / per_image, 1, 1024));
+}
 
-EncodedShard encode_shard(const std::vector<std::filesystem::path>& files, const core::Shard& shard,
-                          const codebook::Codebook& book, const codebook::BowEncoder& encoder, const std::string& cache_dir,
-                          Progress& progress) {
-  codebook::DescriptorCache cache = cache_dir.empty() ? codebook::DescriptorCache() : codebook::DescriptorCache(cache_dir, false);
+// Some of the files, described and encoded: rows in file order.
+struct EncodedPart {
+  codebook::RowMatrixXf features;
+  std::vector<std::size_t> file_index;  // into all files
+  std::vector<core::ImageFailure> failures;
+};
+
+// Files [first, end), described and encoded; steps go to `progress`.
+EncodedPart encode_part(const std::vector<std::filesystem::path>& files, std::size_t first, std::size_t end,
+                        const codebook::Codebook& book, const codebook::BowEncoder& encoder,
+                        codebook::DescriptorCache& cache, Progress& progress) {
   const core::ImageParams image{book.resolution(), core::min_image_side(book.dense_params())};
-  codebook::DescribedSet described = cache.describe(shard_items(files, shard), image, book.dense_params(), progress);
-  EncodedShard out;
-  out.features = encoder.encode_all(described.descriptors, progress);
-  for (const std::size_t i : described.file_index) out.file_index.push_back(i + shard.begin);
+  const core::Shard part{first, end};
+  NestedProgress cancel_only(progress, false);
+  codebook::DescribedSet described = cache.describe(shard_items(files, part), image, book.dense_params(), cancel_only);
+  cache.clear_memory();
+  EncodedPart out;
+  NestedProgress steps(progress);
+  out.features = encoder.encode_all(described.descriptors, steps);
+  for (const std::size_t i : described.file_index) out.file_index.push_back(i + first);
   out.failures = std::move(described.failures);
-  for (auto& f : out.failures) f.index += shard.begin;
+  for (auto& f : out.failures) f.index += first;
   return out;
 }
 
-// Every rank's shard on rank 0, in rank order: the rows one process makes.
-EncodedShard gather_shards(core::Collective& world, EncodedShard mine) {
+// Every rank's part on rank 0, in rank order (empty on the others).
+EncodedPart gather_parts(core::Collective& world, EncodedPart mine) {
   if (!world.distributed()) return mine;
   ByteWriter w;
   w.put<std::uint64_t>(static_cast<std::uint64_t>(mine.features.cols()));
   w.put_vector(mine.file_index);
   w.raw(mine.features.data(), static_cast<std::size_t>(mine.features.size()) * sizeof(float));
   put_failures(w, mine.failures, 0);
-  mine = EncodedShard();
+  mine = EncodedPart();
   const auto parts = world.gather(w.bytes(), 0);
-  EncodedShard all;
+  EncodedPart all;
   std::vector<codebook::RowMatrixXf> blocks;
   std::size_t rows = 0, cols = 0;
   for (const auto& part : parts) {
@@ -127,6 +129,54 @@ EncodedShard gather_shards(core::Collective& world, EncodedShard mine) {
   return all;
 }
 
+// The encoding in bounded memory over the ranks: batch b of the files goes
+// to rank b mod size, so round t's batches gathered in rank order are the
+// next files in order, and rank 0 appends them to `writer` (rank 0 only):
+// the bytes of one process, with each rank holding one batch at a time.
+// Returns the images that could not be used (rank 0; indices into files).
+std::vector<core::ImageFailure> encode_in_batches(const EncodeOptions& o, const codebook::Codebook& book,
+                                                  const codebook::BowEncoder& encoder,
+                                                  const std::vector<std::filesystem::path>& files,
+                                                  const std::vector<int>& labels, std::size_t batch,
+                                                  codebook::FeatureFileWriter* writer, core::Collective& world,
+                                                  Progress& progress) {
+  codebook::DescriptorCache cache =
+      o.cache.empty() ? codebook::DescriptorCache() : codebook::DescriptorCache(o.cache, false);
+  const auto size = static_cast<std::size_t>(world.size()), rank = static_cast<std::size_t>(world.rank());
+  const std::size_t per_round = batch * size;
+  std::vector<core::ImageFailure> failures;
+  std::optional<ProgressTask> task;  // begun in a stage: an interrupt there stops every rank
+  core::run_stage(world, [&] { task.emplace(progress, "encoding images", files.size()); });
+  for (std::size_t round = 0; round * per_round < files.size(); ++round) {
+    const std::size_t first = std::min(files.size(), round * per_round + rank * batch);
+    const std::size_t end = std::min(files.size(), first + batch);
+    EncodedPart mine;
+    core::run_stage(world, [&] { mine = encode_part(files, first, end, book, encoder, cache, progress); });
+    EncodedPart part = gather_parts(world, std::move(mine));
+    core::run_stage(world, [&] {
+      if (writer == nullptr) return;  // not rank 0
+      // The other ranks' images of the round, as steps of rank 0's bar.
+      task->advance(std::min(files.size(), (round + 1) * per_round) - round * per_round - (end - first));
+      std::vector<std::string> paths;
+      std::vector<int> row_labels;
+      for (const std::size_t i : part.file_index) {
+        paths.push_back(files[i].string());
+        row_labels.push_back(labels[i]);
+      }
+      writer->append(part.features, paths, row_labels);
+      failures.insert(failures.end(), part.failures.begin(), part.failures.end());
+    });
+  }
+  return failures;
+}
+
+// The same batch size on every rank: rank 0's (the limit may differ per machine).
+std::size_t agreed_batch(core::Collective& world, std::size_t batch) {
+  std::uint64_t value = batch;
+  world.broadcast(std::as_writable_bytes(std::span(&value, 1)), 0);
+  return static_cast<std::size_t>(value);
+}
+
 int run_encode(EncodeOptions o, core::Collective& world) {
   ThreadLimit threads(o.common.threads);
   TerminalProgress progress(o.common.quiet || world.rank() != 0);
@@ -141,34 +191,44 @@ int run_encode(EncodeOptions o, core::Collective& world) {
   std::optional<codebook::Codebook> book;
   std::optional<core::Dataset> scanned;
   std::filesystem::path root;
+  std::size_t batch = 0;
+  std::uint64_t limit = 0;
   core::run_stage(world, [&] {
     book = codebook::Codebook::load(o.codebook);
     root = resolve_data_dir(o.data);
     scanned = core::scan_dataset(root);
+    limit = memory_limit_from(o.memory_limit);
+    batch = encode_batch_images(*book, codebook::BowEncoder(*book, o.bow, assign).dimension(), limit);
   });
+  batch = agreed_batch(world, batch);
   const codebook::BowEncoder encoder(*book, o.bow, assign);
   const core::Dataset& data = *scanned;
-  std::vector<std::filesystem::path> files;
-  std::vector<int> labels;
-  std::vector<std::size_t> taken(data.class_names.size(), 0);
-  for (const auto& image : data.images) {
-    auto& n = taken[static_cast<std::size_t>(image.label)];
-    if (o.limit != 0 && n >= o.limit) continue;
-    files.push_back(image.path);
-    labels.push_back(image.label);
-    ++n;
-  }
+  const auto [files, labels] = limited_files(data, o.limit);
 
   const auto start = std::chrono::steady_clock::now();
-  EncodedShard mine;
-  core::run_stage(world, [&] { mine = encode_shard(files, core::shard_of(files.size(), world), *book, encoder, o.cache, progress); });
-  const EncodedShard described = gather_shards(world, std::move(mine));
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  int code = 0;
+  std::optional<codebook::FeatureFileWriter> writer;
   core::run_stage(world, [&] {
-    if (world.rank() == 0) code = write_encoded(o, *book, assign, root, data, files, labels, described, format, seconds);
+    // The rows stay in memory up to a quarter of the limit (beside the batch's quarter).
+    if (world.rank() == 0)
+      writer.emplace(o.out, format, feature_header(o, *book, assign, root, data.class_names), encoder.dimension(),
+                     std::filesystem::path(), (limit - pipeline::kBaseMemory) / 4);
   });
-  return code;
+  const std::vector<core::ImageFailure> failures = encode_in_batches(
+      o, *book, encoder, files, labels, batch, writer ? &*writer : nullptr, world, progress);
+  core::run_stage(world, [&] {
+    if (writer) writer->finish();
+  });
+  if (world.rank() != 0) return 0;  // rank 0 reports for the job
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::size_t images = writer->rows();
+  std::printf("encoded %zu images (%zu classes) into %zu-dimensional vectors in %.2f s (%.0f images/s, decode included)\n",
+              images, data.class_names.size(), encoder.dimension(), seconds, seconds > 0 ? images / seconds : 0.0);
+  std::printf("wrote %s (%s)%s\n", o.out.c_str(), codebook::to_string(format).c_str(),
+              format == codebook::FeatureFormat::npy
+                  ? (" and " + codebook::npy_labels_path(o.out).string()).c_str()
+                  : "");
+  for (const auto& f : failures) std::fprintf(stderr, "centrist: skipped %s\n", f.message.c_str());
+  return failures.empty() ? 0 : 3;
 }
 
 }  // namespace
@@ -196,6 +256,7 @@ void add_encode_command(CLI::App& app, core::Collective& world) {
       ->check(CLI::IsMember({"exact", "flann"}));
   cmd->add_option("--cache", o->cache, "folder of the descriptor cache (reused across runs; default: none)");
   cmd->add_option("--limit", o->limit, "at most this many images per class (0: all)")->capture_default_str();
+  add_memory_limit_option(*cmd, o->memory_limit);
   add_common_options(*cmd, o->common);
   cmd->callback([o, &world] {
     const int code = run_encode(*o, world);

@@ -11,9 +11,11 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "classifiers/pipeline/experiment.hpp"
+#include "classifiers/pipeline/memory_plan.hpp"
 #include "classifiers/pipeline/selection.hpp"
 #include "core/atomic_file.hpp"
 #include "core/dataset.hpp"
+#include "core/random.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/commands.hpp"
 #include "tools/draw_confusion.hpp"
@@ -46,11 +48,32 @@ struct ExperimentOptions {
   double kmeans_tolerance = -1;  // < 0: the library default
   bool mirror = true;            // --no-mirror: train on the originals only
   std::string image_size = "auto";
+  std::string memory_limit;         // empty: core::default_memory_limit()
   std::string protocol = "default";  // paper, default or both
   std::vector<std::string> select;   // --select SETTING=V1,V2,...
   CommonOptions common;
 };
 
+// Stops before any image is decoded when the largest configuration's
+// estimated peak (memory_plan.hpp) exceeds the limit; first split's resolution.
+void check_experiment_memory(const std::vector<ExperimentConfig>& configs, const ExperimentParams& params,
+                             const core::Dataset& data) {
+  const core::Split split = core::random_split(data, params.train_per_class, core::derive_seed(params.seed, 0));
+  const core::WorkingResolution resolution = training_resolution(configs.front().params, data, split.train);
+  LoadOptions load = experiment_load_options(configs, resolution);
+  fit_load_options(load, params.memory_limit_bytes);
+  MemoryPlan largest;
+  for (const auto& c : configs) {
+    const std::size_t n = split.train.size();
+    const std::size_t copies = c.params.mirror_training ? 2 * n : n;  // select_rows copies of the training rows
+    MemoryPlan plan = training_memory_plan(c.params, load, n, data.images.size(), resolution.side,
+                                           data.images.size() + copies);
+    if (plan.total() > largest.total()) largest = std::move(plan);
+  }
+  largest.require_within(params.memory_limit_bytes, "experiment",
+                         "use fewer training images per class (--train-per-class) or, for the n x n Gram matrix, "
+                         "the hik-linear configurations (--configs bow-hik-linear)");
+}
 
 // Appends the configurations of `more` (same splits) to `into`.
 void merge_results(ExperimentResult& into, ExperimentResult&& more) {
@@ -119,10 +142,12 @@ int run_experiment_command(ExperimentOptions o, core::Collective& world) {
   params.splits = o.splits;
   params.train_per_class = o.train_per_class;
   params.seed = o.seed;
+  params.memory_limit_bytes = memory_limit_from(o.memory_limit);
   std::vector<SelectionAxis> axes;
   for (const auto& text : o.select) axes.push_back(parse_selection_axis(text));
   if (!axes.empty()) params.selection_folds = o.cv_folds;
   params.validate();
+  for (auto& c : configs) c.params.memory_limit_bytes = params.memory_limit_bytes;
 
   fs::path root;
   core::Dataset data;
@@ -143,9 +168,9 @@ int run_experiment_command(ExperimentOptions o, core::Collective& world) {
   std::vector<Protocol> protocols;
   if (o.protocol != "default") protocols.push_back(Protocol::paper);
   if (o.protocol != "paper") protocols.push_back(Protocol::standard);
-  ExperimentResult result;
+  std::vector<std::vector<ExperimentConfig>> runs;  // one per protocol
   for (Protocol protocol : protocols) {
-    std::vector<ExperimentConfig> run;
+    std::vector<ExperimentConfig>& run = runs.emplace_back();
     for (const ExperimentConfig& c : with_protocol(configs, protocol)) {
       if (axes.empty()) {
         run.push_back(c);
@@ -153,8 +178,15 @@ int run_experiment_command(ExperimentOptions o, core::Collective& world) {
         for (auto& candidate : selection_candidates(c, axes)) run.push_back(std::move(candidate));
       }
     }
-    progress.note("protocol " + to_string(protocol));
-    merge_results(result, run_experiment(data, run, params, progress, world));
+  }
+  // Every protocol's plan is checked before any image is decoded.
+  core::run_stage(world, [&] {
+    for (const auto& run : runs) check_experiment_memory(run, params, data);
+  });
+  ExperimentResult result;
+  for (std::size_t p = 0; p < protocols.size(); ++p) {
+    progress.note("protocol " + to_string(protocols[p]));
+    merge_results(result, run_experiment(data, runs[p], params, progress, world));
   }
   if (world.rank() != 0) return 0;  // rank 0 reports for the job
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -238,6 +270,7 @@ void add_experiment_command(CLI::App& app, core::Collective& world) {
       ->check(CLI::Range(0.0, 1.0));
   add_image_size_option(*cmd, o->image_size);
   add_mirror_flags(*cmd, o->mirror);
+  add_memory_limit_option(*cmd, o->memory_limit);
   add_protocol_option(*cmd, o->protocol, true);
   cmd->add_option("--select", o->select,
                   "SETTING=V1,V2,...: run every configuration once per value (repeat for a grid) and choose per "

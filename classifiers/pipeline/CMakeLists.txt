@@ -9,6 +9,7 @@ add_library(centrist_pipeline
   experiment_exchange.cpp
   feature_rows.cpp
   loaded_images.cpp
+  memory_plan.cpp
   protocol.cpp
   selection.cpp
   selection_cv.cpp

@@ -12,6 +12,7 @@
 #include "classifiers/pipeline/bow_features.hpp"
 #include "classifiers/pipeline/experiment_exchange.hpp"
 #include "classifiers/pipeline/feature_rows.hpp"
+#include "classifiers/pipeline/memory_plan.hpp"
 #include "classifiers/pipeline/pact_features.hpp"
 #include "classifiers/pipeline/selection_cv.hpp"
 #include "core/clock.hpp"
@@ -28,7 +29,7 @@ std::string detail::encoder_key(const TrainParams& p) {
         << s.dense.patch_size << '/' << s.dense.step << '/' << to_string(s.patch.normalization) << '/' << s.patch.scale
         << '/' << s.patch.min_variance << '/' << p.codebook.kmeans.max_iterations << '/' << p.codebook.kmeans.tolerance
         << '/' << p.bow.levels << '/' << to_string(p.bow.normalization) << '/' << to_string(p.bow.weighting) << '/'
-        << to_string(p.assign.method);
+        << to_string(p.assign.method) << '/' << p.codebook_max_images;
   } else {
     key << '/' << p.pact.levels << '/' << p.pact.components << '/' << p.pact.sobel << '/' << p.pact.block_stats << '/'
         << p.pact.pca_images_per_class;
@@ -82,7 +83,8 @@ SplitFeatures compute_features(const LoadedImages& images, const std::map<int, P
     cp.sample.dense = images.dense;
     cp.sample.seed = core::derive_seed(split_seed, 1);
     cp.kmeans.seed = core::derive_seed(split_seed, 2);
-    const codebook::Codebook words = train_codebook_on(images, train, cp, progress);
+    const codebook::Codebook words = train_codebook_on(
+        images, codebook_images(train, params.codebook_max_images, core::derive_seed(split_seed, 5)), cp, progress);
     f.seconds["codebook"] = core::seconds_since(t);
     t = Clock::now();
     const codebook::BowEncoder encoder(words, params.bow, params.assign);
@@ -284,6 +286,10 @@ void run_split(const LoadedImages& images, const std::vector<ExperimentConfig>& 
   const std::vector<std::size_t> train = images.usable_only(split.train);
   const std::vector<std::size_t> test = images.usable_only(split.test);
   std::map<std::string, std::shared_ptr<const SplitFeatures>> features;  // by encoder_key
+  std::map<std::string, std::size_t> last_use;                           // encoder_key -> last configuration
+  for (std::size_t ci = 0; ci < configs.size(); ++ci) {
+    if (owners.mine(s, ci)) last_use[encoder_key(configs[ci].params)] = ci;
+  }
   for (std::size_t ci = 0; ci < configs.size(); ++ci) {
     const ExperimentConfig& config = configs[ci];
     if (!owners.mine(s, ci)) continue;  // another rank's
@@ -300,6 +306,9 @@ void run_split(const LoadedImages& images, const std::vector<ExperimentConfig>& 
     const ConfigLabels labels(config, data.class_names);
     const SplitRows rows = split_rows(images, *shared, labels, config.params.mirror_training, train, test);
     train_and_test(config, *shared, labels, rows, params.selection_folds, sr, progress);
+    // No later configuration of the split reads these features: free them
+    // now rather than at the end of the split (0.15 GB per BoW encoder on 15-scene).
+    if (last_use[encoder_key(config.params)] == ci) shared.reset();
     for (const auto& [stage, sec] : sr.stage_seconds) result.stage_seconds[stage] += sec;
     progress.note("  " + config.name + ": mean per-class accuracy " +
                   std::to_string(100.0 * sr.mean_per_class_accuracy).substr(0, 5) + "%");
@@ -321,12 +330,19 @@ ExperimentResult start_experiment(const core::Dataset& data, const std::vector<E
   return result;
 }
 
-// Runs the splits `splits` on images loaded at one working resolution.
-void run_splits(const LoadedImages& images, const std::vector<ExperimentConfig>& configs, const std::vector<int>& splits,
-                const detail::UnitOwners& owners, ExperimentResult& result, Progress& progress) {
+// The PACT block caches of `configs`, timed as the "pact blocks" stage.
+std::map<int, PactBlockCache> timed_pact_caches(const LoadedImages& images, const std::vector<ExperimentConfig>& configs,
+                                                ExperimentResult& result, Progress& progress) {
   const auto t_blocks = Clock::now();
-  const std::map<int, PactBlockCache> pact_caches = pact_block_caches(images, configs, progress);
+  std::map<int, PactBlockCache> pact_caches = pact_block_caches(images, configs, progress);
   if (!pact_caches.empty()) result.stage_seconds["pact blocks"] += core::seconds_since(t_blocks);
+  return pact_caches;
+}
+
+// Runs the splits `splits` on images loaded at one working resolution.
+void run_splits(const LoadedImages& images, const std::map<int, PactBlockCache>& pact_caches,
+                const std::vector<ExperimentConfig>& configs, const std::vector<int>& splits,
+                const detail::UnitOwners& owners, ExperimentResult& result, Progress& progress) {
   for (int s : splits) run_split(images, configs, pact_caches, result.params, s, owners, result, progress);
 }
 
@@ -337,7 +353,8 @@ ExperimentResult run_experiment(const LoadedImages& images, const std::vector<Ex
   ExperimentResult result = start_experiment(images.data, configs, params);
   std::vector<int> all(static_cast<std::size_t>(params.splits));
   std::iota(all.begin(), all.end(), 0);
-  run_splits(images, configs, all, detail::UnitOwners(configs, core::single_process()), result, progress);
+  run_splits(images, timed_pact_caches(images, configs, result, progress), configs, all,
+             detail::UnitOwners(configs, core::single_process()), result, progress);
   result.failures = images.failures;
   return result;
 }
@@ -382,12 +399,17 @@ ExperimentResult run_experiment(const core::Dataset& data, const std::vector<Exp
   const detail::UnitOwners owners(configs, world);
   core::run_stage(world, [&] {
     for (int side : order) {
-      const LoadedImages images =
-          load_images(data, experiment_load_options(configs, core::WorkingResolution{side}), core::DenseParams{}, progress);
+      LoadOptions load = experiment_load_options(configs, core::WorkingResolution{side});
+      if (params.memory_limit_bytes > 0) fit_load_options(load, params.memory_limit_bytes);
+      LoadedImages images = load_images(data, load, core::DenseParams{}, progress);
       for (const auto& f : images.failures) {
         if (failures.insert(f).second) result.failures.push_back(f);
       }
-      run_splits(images, configs, splits_at[side], owners, result, progress);
+      const std::map<int, PactBlockCache> pact_caches = timed_pact_caches(images, configs, result, progress);
+      // From here on PACT reads only the block caches: the gray images (0.3 GB
+      // on 15-scene) can go.
+      std::vector<cv::Mat1b>().swap(images.gray);
+      run_splits(images, pact_caches, configs, splits_at[side], owners, result, progress);
     }
   });
   detail::exchange_results(world, owners, result);

@@ -12,6 +12,13 @@
 
 namespace centrist::codebook::detail {
 
+namespace {
+// Dots per group of patches (64 KB of floats) and the largest group
+// (measured on 15-scene patches, K = 200: 16 to 64 alike; benchmarks/README.md).
+constexpr std::size_t kDotGroupFloats = 16384;
+constexpr std::size_t kMaxGroup = 32;
+}  // namespace
+
 void PatchBatch::clear() {
   bins.clear();
   values.clear();
@@ -72,20 +79,34 @@ void AssignEngine::nearest(const PatchBatch& batch, int* words) const {
 }
 
 void AssignEngine::nearest_euclidean(const PatchBatch& batch, int* words) const {
-  std::vector<float> dots(static_cast<std::size_t>(kpad));
-  for (std::size_t p = 0; p < batch.size(); ++p) {
-    const std::uint8_t* b = batch.bins_of(p);
-    const std::uint16_t* v = batch.values_of(p);
-    const int z = batch.nnz(p);
-    std::uint64_t sum = 0;
-    for (int t = 0; t < z; ++t) sum += v[t];
-    int& word = words[batch.index[p]];
-    if (static_cast<double>(sum) * q_max < 16777216.0) {  // every float partial sum exact
-      kernels::sparse_dot(b, v, z, qt.data(), kpad, dots.data());
-      double best = 0;
-      word = kernels::nearest_scaled(dots.data(), qq.data(), two_f, k, &best);
-    } else {
-      word = nearest_by_distances(b, v, z);
+  // Groups of patches whose dots (group x kpad floats) stay in L2 beside
+  // the table: sparse_dot_many reuses each L1-sized part of the table
+  // across the group; their values as floats once for all the passes.
+  const std::size_t group = std::clamp<std::size_t>(kDotGroupFloats / static_cast<std::size_t>(kpad), 1, kMaxGroup);
+  std::vector<float> dots(group * static_cast<std::size_t>(kpad));
+  std::vector<float> values;
+  std::vector<std::uint32_t> offsets;
+  for (std::size_t first = 0; first < batch.size(); first += group) {
+    const std::size_t n = std::min(group, batch.size() - first);
+    const std::uint32_t begin = batch.offsets[first];
+    values.assign(batch.values.begin() + begin, batch.values.begin() + batch.offsets[first + n]);
+    offsets.resize(n + 1);
+    for (std::size_t i = 0; i <= n; ++i) offsets[i] = batch.offsets[first + i] - begin;
+    const kernels::DotQueries queries{batch.bins.data() + begin, values.data(), offsets.data(), n};
+    kernels::sparse_dot_many(queries, qb.data(), kpad / kernels::kDotBlock, dots.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t p = first + i;
+      const std::uint16_t* v = batch.values_of(p);
+      const int z = batch.nnz(p);
+      std::uint64_t sum = 0;
+      for (int t = 0; t < z; ++t) sum += v[t];
+      int& word = words[batch.index[p]];
+      if (static_cast<double>(sum) * q_max < 16777216.0) {  // every float partial sum exact
+        double best = 0;
+        word = kernels::nearest_scaled(dots.data() + i * static_cast<std::size_t>(kpad), qq.data(), two_f, k, &best);
+      } else {
+        word = nearest_by_distances(batch.bins_of(p), v, z);
+      }
     }
   }
 }
@@ -183,12 +204,14 @@ std::shared_ptr<AssignEngine> euclidean_engine(const std::vector<std::int32_t>& 
   e->q = quantised;
   const auto kpad = static_cast<std::size_t>(e->kpad);
   e->qt.assign(kPatchDims * kpad, 0.0f);
+  e->qb.assign(kPatchDims * kpad, 0.0f);
   e->qq.assign(static_cast<std::size_t>(K), 0.0);
   for (std::size_t j = 0; j < static_cast<std::size_t>(K); ++j) {
     for (std::size_t d = 0; d < kPatchDims; ++d) {
       const std::int32_t v = quantised[j * kPatchDims + d];
       if (v < 0 || v > (1 << 24)) throw std::runtime_error("euclidean codebook value out of range");
       e->qt[d * kpad + j] = static_cast<float>(v);
+      e->qb[(j / kernels::kDotBlock * kPatchDims + d) * kernels::kDotBlock + j % kernels::kDotBlock] = static_cast<float>(v);
       e->qq[j] += static_cast<double>(v) * v;
       e->q_max = std::max(e->q_max, static_cast<double>(v));
     }

@@ -5,8 +5,9 @@
 // Exact search computes, for every codeword j, a score monotone in the
 // distance and finds the first j of the smallest score:
 //  - euclidean: ||q_j||^2 - 2^(F+1) x.q_j in units of 4^-F, exact integers
-//    (quantised centres q_j = 2^F c_j); x.q_j by kernels::sparse_dot over
-//    the centres stored transposed (256 x K_pad floats, exact below 2^24);
+//    (quantised centres q_j = 2^F c_j); x.q_j by kernels::sparse_dot_many,
+//    groups of patches against the centres stored block-major (16
+//    codewords x 256 bins per block, exact float sums below 2^24);
 //  - hik: (b_j / n_j - 2 a_j(x)) / n_j with a_j(x) = sum_d T_j[d][x_d] from
 //    kernels::HikCountTables, a batch at a time block by block (so that the
 //    tables a batch reads stay in cache).
@@ -51,6 +52,7 @@ struct AssignEngine {
   // euclidean: quantised centres transposed (256 x kpad, exact integers as
   // floats) and row-major (K x 256), their squared norms.
   std::vector<float> qt;
+  std::vector<float> qb;  // the same block-major: 16 codewords x 256 bins per block (kernels::sparse_dot_many)
   std::vector<std::int32_t> q;
   std::vector<double> qq;
   double two_f = 2.0;   // 2^(F+1)

@@ -72,6 +72,9 @@ struct IsaKernels {
   /// The same for the kBlock outputs of block `block` only.
   void (*sparse_dot_block)(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const float* table,
                            int mpad, int block, float* out) noexcept;
+  /// Queries against a block-major table (block b: 256 rows x kBlock floats at table + b * 256 * kBlock):
+  /// out[q * blocks * kBlock + m] for the blocks * kBlock outputs (integer sums below 2^24).
+  void (*sparse_dot_many)(const DotQueries& queries, const float* table, int blocks, float* out) noexcept;
   /// First m < n minimising norms[m] - scale * dots[m] (in double; dots exact integers), its score in *best.
   int (*nearest_scaled)(const float* dots, const double* norms, double scale, int n, double* best) noexcept;
 

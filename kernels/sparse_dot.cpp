@@ -5,6 +5,8 @@
 
 namespace centrist::kernels {
 
+static_assert(kDotBlock == detail::kBlock);
+
 void sparse_dot(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const float* table, int mpad,
                 float* out) noexcept {
   detail::isa_kernels().sparse_dot(bins, values, nnz, table, mpad, out);
@@ -13,6 +15,10 @@ void sparse_dot(const std::uint8_t* bins, const std::uint16_t* values, int nnz, 
 void sparse_dot_block(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const float* table, int mpad,
                       int block, float* out) noexcept {
   detail::isa_kernels().sparse_dot_block(bins, values, nnz, table, mpad, block, out);
+}
+
+void sparse_dot_many(const DotQueries& queries, const float* table, int blocks, float* out) noexcept {
+  detail::isa_kernels().sparse_dot_many(queries, table, blocks, out);
 }
 
 double min_value(const double* v, int n) noexcept { return detail::isa_kernels().min_value(v, n); }

@@ -17,7 +17,10 @@
 // K = 200, which stays in L2).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+
+#include "kernels/sparse_query.hpp"
 
 namespace centrist::kernels {
 
@@ -28,5 +31,17 @@ void sparse_dot(const std::uint8_t* bins, const std::uint16_t* values, int nnz, 
 /// The same for the 16 outputs [16 block, 16 block + 16) only (out: 16 floats).
 void sparse_dot_block(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const float* table, int mpad,
                       int block, float* out) noexcept;
+
+/// Floats per block of the block-major table of sparse_dot_many.
+inline constexpr int kDotBlock = 16;
+
+/// The dots of many queries at once against a block-major table (block
+/// b: 256 rows x kDotBlock floats at table + b * 256 * kDotBlock, the same
+/// numbers as the column table), out[q * blocks * kDotBlock + m], exact
+/// under the same bound as sparse_dot. Faster than sparse_dot per query for
+/// K of a few hundred: the table is swept a few blocks at a time (32 KB
+/// with AVX2), which stay in L1 while every query of the group reads
+/// them. Keep n x blocks x kDotBlock floats within L2.
+void sparse_dot_many(const DotQueries& queries, const float* table, int blocks, float* out) noexcept;
 
 }  // namespace centrist::kernels

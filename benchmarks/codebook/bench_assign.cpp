@@ -96,6 +96,7 @@ void BM_Exact(benchmark::State& state) {
     benchmark::DoNotOptimize(words.data());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * data.size()));
+  state.counters["nnz"] = static_cast<double>(data.total_nnz()) / static_cast<double>(data.size());
 }
 
 template <codebook::CodebookKernel Kernel>

@@ -94,32 +94,101 @@ void sparse_dot(const std::uint8_t* bins, const std::uint16_t* values, int nnz, 
   }
 }
 
-// One block: four independent partial sums (over the non-zeros t mod the
-// chain count) hide the latency of the multiply-adds; their sum is exact.
+// Outputs [col, col + V lanes) of one query, its non-zeros dealt round-robin
+// to C independent partial sums (enough chains of multiply-adds to hide
+// their latency); their sum is exact (integers below 2^24).
+template <int V, int C, class Value>
+[[gnu::always_inline]] inline void block_dots(const std::uint8_t* bins, const Value* values, int nnz,
+                                              const float* table, int mpad, int col, float* out) noexcept {
+  VF acc[C][V];
+  unrolled<C>([&](auto c) { unrolled<V>([&](auto v) { acc[c][v] = VF{}; }); });
+  const float* base = table + col;
+  const auto add = [&](int t, auto c) {
+    const VF x = splat<VF>(static_cast<float>(values[t]));
+    const float* row = base + static_cast<std::ptrdiff_t>(bins[t]) * mpad;
+    unrolled<V>([&](auto v) { acc[c][v] = mul_add(x, load<VF>(row + v * kFloatLanes), acc[c][v]); });
+  };
+  int t = 0;
+  for (; t + C <= nnz; t += C) unrolled<C>([&](auto c) { add(t + c, c); });
+  for (; t < nnz; ++t) add(t, std::integral_constant<int, 0>{});
+  unrolled<V>([&](auto v) {
+    VF s = acc[0][v];
+    unrolled<C - 1>([&](auto c) { s += acc[c + 1][v]; });
+    store(out + v * kFloatLanes, s);
+  });
+}
+
 void sparse_dot_block(const std::uint8_t* bins, const std::uint16_t* values, int nnz, const float* table, int mpad,
                       int block, float* out) noexcept {
   constexpr int kChains = kBlockVectors >= 4 ? 1 : 4 / kBlockVectors;
-  VF acc[kChains][kBlockVectors];
-  unrolled<kChains>([&](auto c) { unrolled<kBlockVectors>([&](auto v) { acc[c][v] = VF{}; }); });
-  const float* base = table + block * kBlock;
-  int t = 0;
-  for (; t + kChains <= nnz; t += kChains) {
-    unrolled<kChains>([&](auto c) {
-      const VF x = splat<VF>(static_cast<float>(values[t + c]));
-      const float* row = base + static_cast<std::ptrdiff_t>(bins[t + c]) * mpad;
-      unrolled<kBlockVectors>([&](auto v) { acc[c][v] = mul_add(x, load<VF>(row + v * kFloatLanes), acc[c][v]); });
-    });
-  }
-  for (; t < nnz; ++t) {
-    const VF x = splat<VF>(static_cast<float>(values[t]));
-    const float* row = base + static_cast<std::ptrdiff_t>(bins[t]) * mpad;
-    unrolled<kBlockVectors>([&](auto v) { acc[0][v] = mul_add(x, load<VF>(row + v * kFloatLanes), acc[0][v]); });
-  }
-  unrolled<kBlockVectors>([&](auto v) {
-    VF s = acc[0][v];
-    unrolled<kChains - 1>([&](auto c) { s += acc[c + 1][v]; });
-    store(out + v * kFloatLanes, s);
+  block_dots<kBlockVectors, kChains>(bins, values, nnz, table, mpad, block * kBlock, out);
+}
+
+// Many queries against the block-major table: passes of kManyBlocks
+// blocks (256 rows x kManyBlocks x kBlock floats, small enough for L1:
+// 32 KB with AVX2 and AVX-512, 16 KB with SSE), every query of the group
+// against one pass's blocks before the next, so that they are read from L1
+// by all the queries instead of the whole table from L2 by each. A query's
+// non-zeros go round-robin to kManyChains partial sums, enough independent
+// multiply-adds to hide their latency: kManyChains x kManyBlocks x
+// kBlockVectors accumulators (12 of the 16 registers without AVX-512).
+constexpr int kManyBlocks = kFloatLanes >= 8 ? 2 : 1;
+constexpr int kManyChains = kRegisters >= 32 ? 6 : 3;
+
+template <int B>
+[[gnu::always_inline]] inline void many_query(const std::uint8_t* bins, const float* values, int nnz,
+                                              const float* const* base, float* out) noexcept {
+  constexpr int C = kManyChains;
+  VF acc[C][B][kBlockVectors];
+  unrolled<C>([&](auto c) {
+    unrolled<B>([&](auto b) { unrolled<kBlockVectors>([&](auto v) { acc[c][b][v] = VF{}; }); });
   });
+  const auto add = [&](int t, auto c) {
+    const VF x = splat<VF>(values[t]);
+    const std::ptrdiff_t r = static_cast<std::ptrdiff_t>(bins[t]) * kBlock;
+    unrolled<B>([&](auto b) {
+      unrolled<kBlockVectors>(
+          [&](auto v) { acc[c][b][v] = mul_add(x, load<VF>(base[b] + r + v * kFloatLanes), acc[c][b][v]); });
+    });
+  };
+  int t = 0;
+  for (; t + C <= nnz; t += C) unrolled<C>([&](auto c) { add(t + c, c); });
+  for (; t < nnz; ++t) add(t, std::integral_constant<int, 0>{});
+  unrolled<B>([&](auto b) {
+    unrolled<kBlockVectors>([&](auto v) {
+      VF s = acc[0][b][v];
+      unrolled<C - 1>([&](auto c) { s += acc[c + 1][b][v]; });
+      store(out + b * kBlock + v * kFloatLanes, s);
+    });
+  });
+}
+
+template <int B>
+void many_pass(const DotQueries& q, const float* table, int block, int blocks, float* out) noexcept {
+  const float* base[B];
+  for (int b = 0; b < B; ++b) base[b] = table + static_cast<std::ptrdiff_t>(block + b) * 256 * kBlock;
+  const auto stride = static_cast<std::size_t>(blocks) * kBlock;
+  for (std::size_t i = 0; i < q.n; ++i) {
+    const std::uint32_t o = q.offsets[i];
+    many_query<B>(q.bins + o, q.values + o, static_cast<int>(q.offsets[i + 1] - o), base,
+                  out + i * stride + block * kBlock);
+  }
+}
+
+using ManyPass = void (*)(const DotQueries&, const float*, int, int, float*) noexcept;
+
+template <class Seq>
+struct ManyPasses;
+template <int... I>
+struct ManyPasses<std::integer_sequence<int, I...>> {
+  static constexpr ManyPass pass[] = {&many_pass<I + 1>...};
+};
+
+void sparse_dot_many(const DotQueries& queries, const float* table, int blocks, float* out) noexcept {
+  for (int block = 0; block < blocks; block += kManyBlocks) {
+    const int r = blocks - block < kManyBlocks ? blocks - block : kManyBlocks;
+    ManyPasses<std::make_integer_sequence<int, kManyBlocks>>::pass[r - 1](queries, table, block, blocks, out);
+  }
 }
 
 // ---- selection ------------------------------------------------------------
@@ -307,6 +376,7 @@ int count_at_most(const std::int32_t* d, int mpad, std::int32_t best, std::int32
 void add_query_kernels(IsaKernels& t) noexcept {
   t.sparse_dot = sparse_dot;
   t.sparse_dot_block = sparse_dot_block;
+  t.sparse_dot_many = sparse_dot_many;
   t.nearest_scaled = nearest_scaled;
   t.table_sums = table_sums;
   t.table_sums_block = table_sums_block;

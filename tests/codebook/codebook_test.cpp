@@ -1,5 +1,6 @@
 #include "codebook/codebook.hpp"
 
+#include <algorithm>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -208,6 +209,45 @@ TEST_P(CodebookBothKernels, AssignsDescriptorsAndLeavesOutFlatPatches) {
   cb.assign_packed(set, 0, again);
   EXPECT_EQ(again, first);
   EXPECT_THROW(cb.assign_packed(set, 2, again), std::out_of_range);
+}
+
+// Euclidean assignment (groups of patches against the centres block by
+// block) against the reported distances, first index on ties, for K = 1,
+// K not a multiple of the blocks and K > 1000, with repeated centres (ties
+// across blocks) and more patches than one group.
+TEST(EuclideanAssign, NearestByDistancesFirstOnTiesForAnyK) {
+  const PatchSet data = testdata::scene_patches(300, 47);
+  std::uint16_t x[kPatchDims];
+  for (int k : {1, 17, 200, 1003}) {
+    core::Rng rng(static_cast<std::uint64_t>(k));
+    std::vector<std::int32_t> q(static_cast<std::size_t>(k) * kPatchDims);
+    for (int j = 0; j < k; ++j) {
+      // Every third centre repeats an earlier one, often in another block.
+      const auto to = q.begin() + static_cast<std::ptrdiff_t>(j) * kPatchDims;
+      if (j % 3 == 2) {
+        std::copy_n(q.begin() + static_cast<std::ptrdiff_t>(rng.below(static_cast<std::uint64_t>(j))) * kPatchDims,
+                    kPatchDims, to);
+      } else {
+        data.dense_row(rng.below(data.size()), x);
+        for (int d = 0; d < kPatchDims; ++d) to[d] = x[d] << 2;
+      }
+    }
+    const Codebook cb = Codebook::euclidean(PatchParams{}, q, k, 2);
+    std::vector<int> words;
+    cb.assign(data, words);
+    ASSERT_EQ(words.size(), data.size());
+    std::vector<double> dist(static_cast<std::size_t>(k));
+    int ties = 0;
+    for (std::size_t i = 0; i < data.size(); ++i) {
+      cb.distances(data.bins(i), data.values(i), data.nnz(i), dist.data());
+      const auto best = std::min_element(dist.begin(), dist.end());
+      EXPECT_EQ(words[i], best - dist.begin()) << "K " << k << " patch " << i;
+      ties += std::count(dist.begin(), dist.end(), *best) > 1;
+    }
+    if (k >= 200) {
+      EXPECT_GT(ties, 0) << "K " << k;  // the repeated centres do tie
+    }
+  }
 }
 
 TEST_P(CodebookBothKernels, EuclideanDistancesMatchExplicitCentres) {

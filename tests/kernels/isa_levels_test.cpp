@@ -160,6 +160,36 @@ TEST_F(IsaLevels, SparseDotAndNearest) {
   }
 }
 
+// The block-major many-query kernel: the same dots as sparse_dot query by
+// query (exact integers), on every level, for K not a multiple of the
+// passes' blocks, K = 1 and K > 1000.
+TEST_F(IsaLevels, SparseDotManyEqualsSparseDot) {
+  for (int k : {1, 16, 17, 48, 200, 431, 1100}) {
+    const int mpad = (k + kBlock - 1) / kBlock * kBlock, blocks = mpad / kBlock;
+    std::vector<float> table(256 * static_cast<std::size_t>(mpad)), blocked(table.size());
+    for (int d = 0; d < 256; ++d)
+      for (int m = 0; m < mpad; ++m) {
+        const auto x = static_cast<float>(rng_() % 4096);
+        table[static_cast<std::size_t>(d * mpad + m)] = x;
+        blocked[static_cast<std::size_t>((m / kBlock * 256 + d) * kBlock + m % kBlock)] = x;
+      }
+    const Patches p = random_patches(37, 128, rng_);
+    const std::vector<float> values(p.values.begin(), p.values.end());
+    const std::size_t n = p.offsets.size() - 1;
+    std::vector<float> expected(n * static_cast<std::size_t>(mpad));
+    for (std::size_t q = 0; q < n; ++q)
+      base().sparse_dot(p.bins.data() + p.offsets[q], p.values.data() + p.offsets[q],
+                        static_cast<int>(p.offsets[q + 1] - p.offsets[q]), table.data(), mpad,
+                        expected.data() + q * static_cast<std::size_t>(mpad));
+    const DotQueries queries{p.bins.data(), values.data(), p.offsets.data(), n};
+    for (IsaLevel l : levels_) {
+      std::vector<float> got(expected.size(), -1.0f);
+      isa_kernels(l).sparse_dot_many(queries, blocked.data(), blocks, got.data());
+      EXPECT_TRUE(same_bits(got, expected)) << core::to_string(l) << " k " << k;
+    }
+  }
+}
+
 // Ties: the first index of the smallest score on every level.
 TEST_F(IsaLevels, NearestTakesTheFirstOfEqualScores) {
   const int k = 37;

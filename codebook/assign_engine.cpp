@@ -14,7 +14,7 @@ namespace centrist::codebook::detail {
 
 namespace {
 // Dots per group of patches (64 KB of floats) and the largest group
-// (measured on 15-scene patches, K = 200: 16 to 64 alike; benchmarks/README.md).
+// (bench_assign, 15-scene patches, K = 200: 16 to 64 within the noise).
 constexpr std::size_t kDotGroupFloats = 16384;
 constexpr std::size_t kMaxGroup = 32;
 }  // namespace

@@ -17,6 +17,7 @@ namespace {
 // (bench_assign, 15-scene patches, K = 200: 16 to 64 within the noise).
 constexpr std::size_t kDotGroupFloats = 16384;
 constexpr std::size_t kMaxGroup = 32;
+static_assert(kernels::HikCountTables::kBlock % kernels::kDotBlock == 0, "kpad is whole blocks of sparse_dot_many");
 }  // namespace
 
 void PatchBatch::clear() {

@@ -37,15 +37,20 @@ void archive_enum(Archive& ar, const char* name, Enum& value, ToString to_name, 
   }
 }
 
+/// The same with the enum's own to_string (found by argument-dependent
+/// lookup) and its `from_string` (std::string_view -> Enum).
+template <class Archive, class Enum, class FromString>
+void archive_enum(Archive& ar, const char* name, Enum& value, FromString from_string) {
+  archive_enum(ar, name, value, [](Enum e) { return to_string(e); }, from_string);
+}
+
 }  // namespace centrist::classifiers::detail
 
 namespace boost::serialization {
 
 template <class Archive>
 void serialize(Archive& ar, centrist::kernels::KernelParams& p, const unsigned int /*version*/) {
-  centrist::classifiers::detail::archive_enum(
-      ar, "kind", p.kind, [](centrist::kernels::KernelKind k) { return centrist::kernels::to_string(k); },
-      [](const std::string& s) { return centrist::kernels::kernel_kind_from_string(s); });
+  centrist::classifiers::detail::archive_enum(ar, "kind", p.kind, centrist::kernels::kernel_kind_from_string);
   ar& make_nvp("gamma", p.gamma);
 }
 
@@ -101,9 +106,7 @@ void serialize(Archive& ar, centrist::classifiers::SmoStats& s, const unsigned i
 
 template <class Archive>
 void serialize(Archive& ar, centrist::classifiers::MulticlassParams& p, const unsigned int /*version*/) {
-  centrist::classifiers::detail::archive_enum(
-      ar, "strategy", p.strategy, [](centrist::classifiers::MulticlassStrategy m) { return centrist::classifiers::to_string(m); },
-      [](const std::string& s) { return centrist::classifiers::multiclass_strategy_from_string(s); });
+  centrist::classifiers::detail::archive_enum(ar, "strategy", p.strategy, centrist::classifiers::multiclass_strategy_from_string);
   ar& make_nvp("class_weights", p.class_weights);
   ar& make_nvp("balanced", p.balanced);
 }

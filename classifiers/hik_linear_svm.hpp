@@ -123,15 +123,11 @@ namespace boost::serialization {
 template <class Archive>
 void serialize(Archive& ar, centrist::classifiers::HikMapParams& p, const unsigned int /*version*/) {
   namespace c = centrist::classifiers;
-  c::detail::archive_enum(
-      ar, "kind", p.kind, [](c::HikMapKind k) { return c::to_string(k); },
-      [](const std::string& s) { return c::hik_map_kind_from_string(s); });
+  c::detail::archive_enum(ar, "kind", p.kind, c::hik_map_kind_from_string);
   ar& make_nvp("order", p.order);
   ar& make_nvp("period", p.period);
   ar& make_nvp("gamma", p.gamma);
-  c::detail::archive_enum(
-      ar, "window", p.window, [](c::HikMapWindow w) { return c::to_string(w); },
-      [](const std::string& s) { return c::hik_map_window_from_string(s); });
+  c::detail::archive_enum(ar, "window", p.window, c::hik_map_window_from_string);
   ar& make_nvp("bins", p.bins);
 }
 
@@ -139,9 +135,7 @@ template <class Archive>
 void serialize(Archive& ar, centrist::classifiers::HikLinearSvmParams& p, const unsigned int /*version*/) {
   namespace c = centrist::classifiers;
   ar& make_nvp("C", p.C);
-  c::detail::archive_enum(
-      ar, "loss", p.loss, [](c::LinearLoss l) { return c::to_string(l); },
-      [](const std::string& s) { return c::linear_loss_from_string(s); });
+  c::detail::archive_enum(ar, "loss", p.loss, c::linear_loss_from_string);
   ar& make_nvp("tolerance", p.tolerance);
   ar& make_nvp("max_epochs", p.max_epochs);
   ar& make_nvp("bias", p.bias);

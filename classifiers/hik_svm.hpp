@@ -168,9 +168,7 @@ void serialize(Archive& ar, centrist::classifiers::HikSvmParams& p, const unsign
   ar& make_nvp("C", p.C);
   ar& make_nvp("solver", p.solver);
   ar& make_nvp("multiclass", p.multiclass);
-  centrist::classifiers::detail::archive_enum(
-      ar, "evaluation", p.evaluation, [](centrist::classifiers::HikEvaluation e) { return centrist::classifiers::to_string(e); },
-      [](const std::string& s) { return centrist::classifiers::hik_evaluation_from_string(s); });
+  centrist::classifiers::detail::archive_enum(ar, "evaluation", p.evaluation, centrist::classifiers::hik_evaluation_from_string);
   ar& make_nvp("table_knots", p.table_knots);
   ar& make_nvp("cache_mb", p.cache_mb);
 }

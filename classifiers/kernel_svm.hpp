@@ -134,9 +134,7 @@ template <class Archive>
 void serialize(Archive& ar, centrist::classifiers::KernelSvmParams& p, const unsigned int version) {
   ar& make_nvp("kernel", p.kernel);
   ar& make_nvp("C", p.C);
-  centrist::classifiers::detail::archive_enum(
-      ar, "scaling", p.scaling, [](centrist::classifiers::FeatureScaling s) { return centrist::classifiers::to_string(s); },
-      [](const std::string& s) { return centrist::classifiers::feature_scaling_from_string(s); });
+  centrist::classifiers::detail::archive_enum(ar, "scaling", p.scaling, centrist::classifiers::feature_scaling_from_string);
   ar& make_nvp("solver", p.solver);
   ar& make_nvp("multiclass", p.multiclass);
   ar& make_nvp("cache_mb", p.cache_mb);

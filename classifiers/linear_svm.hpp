@@ -114,15 +114,11 @@ namespace boost::serialization {
 template <class Archive>
 void serialize(Archive& ar, centrist::classifiers::LinearSvmParams& p, const unsigned int /*version*/) {
   ar& make_nvp("C", p.C);
-  centrist::classifiers::detail::archive_enum(
-      ar, "loss", p.loss, [](centrist::classifiers::LinearLoss l) { return centrist::classifiers::to_string(l); },
-      [](const std::string& s) { return centrist::classifiers::linear_loss_from_string(s); });
+  centrist::classifiers::detail::archive_enum(ar, "loss", p.loss, centrist::classifiers::linear_loss_from_string);
   ar& make_nvp("tolerance", p.tolerance);
   ar& make_nvp("max_epochs", p.max_epochs);
   ar& make_nvp("bias", p.bias);
-  centrist::classifiers::detail::archive_enum(
-      ar, "scaling", p.scaling, [](centrist::classifiers::FeatureScaling s) { return centrist::classifiers::to_string(s); },
-      [](const std::string& s) { return centrist::classifiers::feature_scaling_from_string(s); });
+  centrist::classifiers::detail::archive_enum(ar, "scaling", p.scaling, centrist::classifiers::feature_scaling_from_string);
   ar& make_nvp("multiclass", p.multiclass);
   ar& make_nvp("seed", p.seed);
 }

@@ -85,12 +85,8 @@ class NearestNeighbor final : public Classifier {
 namespace boost::serialization {
 template <class Archive>
 void serialize(Archive& ar, centrist::classifiers::NearestNeighborParams& p, const unsigned int /*version*/) {
-  centrist::classifiers::detail::archive_enum(
-      ar, "metric", p.metric, [](centrist::classifiers::NeighborMetric m) { return centrist::classifiers::to_string(m); },
-      [](const std::string& s) { return centrist::classifiers::neighbor_metric_from_string(s); });
-  centrist::classifiers::detail::archive_enum(
-      ar, "scaling", p.scaling, [](centrist::classifiers::FeatureScaling s) { return centrist::classifiers::to_string(s); },
-      [](const std::string& s) { return centrist::classifiers::feature_scaling_from_string(s); });
+  centrist::classifiers::detail::archive_enum(ar, "metric", p.metric, centrist::classifiers::neighbor_metric_from_string);
+  centrist::classifiers::detail::archive_enum(ar, "scaling", p.scaling, centrist::classifiers::feature_scaling_from_string);
 }
 }  // namespace boost::serialization
 

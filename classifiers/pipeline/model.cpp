@@ -17,22 +17,18 @@ namespace boost::serialization {
 
 // Enumerations are archived by name, so text/xml files stay readable and a
 // reordered enum cannot silently change a model's meaning.
-template <class Archive, typename Enum, typename FromString>
-void enum_by_name(Archive& ar, const char* tag, Enum& value, FromString from_string) {
-  centrist::classifiers::detail::archive_enum(
-      ar, tag, value, [](Enum e) { return to_string(e); }, from_string);
-}
+using centrist::classifiers::detail::archive_enum;
 
 template <class Archive>
 void serialize(Archive& ar, centrist::codebook::BowParams& p, const unsigned int /*version*/) {
   ar& make_nvp("levels", p.levels);
-  enum_by_name(ar, "normalization", p.normalization, centrist::codebook::bow_normalization_from_string);
-  enum_by_name(ar, "weighting", p.weighting, centrist::codebook::level_weighting_from_string);
+  archive_enum(ar, "normalization", p.normalization, centrist::codebook::bow_normalization_from_string);
+  archive_enum(ar, "weighting", p.weighting, centrist::codebook::level_weighting_from_string);
 }
 
 template <class Archive>
 void serialize(Archive& ar, centrist::codebook::AssignOptions& o, const unsigned int /*version*/) {
-  enum_by_name(ar, "method", o.method, centrist::codebook::assign_method_from_string);
+  archive_enum(ar, "method", o.method, centrist::codebook::assign_method_from_string);
   ar& make_nvp("checks", o.checks);
   ar& make_nvp("branching", o.branching);
   ar& make_nvp("candidates", o.candidates);

@@ -151,7 +151,10 @@ int run_describe(const DescribeOptions& o, core::Collective& world) {
     root = resolve_data_dir(o.data);
     data = core::scan_dataset(root);
   });
-  const auto [files, labels] = limited_files(data, o.limit);
+  // Named members, not a structured binding: clang before 16 cannot capture bindings in lambdas.
+  const LimitedFiles limited = limited_files(data, o.limit);
+  const std::vector<std::filesystem::path>& files = limited.files;
+  const std::vector<int>& labels = limited.labels;
   const auto start = std::chrono::steady_clock::now();
   DescribeCounts counts(data.class_names.size());
   core::run_stage(world, [&] {

@@ -203,7 +203,10 @@ int run_encode(EncodeOptions o, core::Collective& world) {
   batch = agreed_batch(world, batch);
   const codebook::BowEncoder encoder(*book, o.bow, assign);
   const core::Dataset& data = *scanned;
-  const auto [files, labels] = limited_files(data, o.limit);
+  // Named members, not a structured binding: clang before 16 cannot capture bindings in lambdas.
+  const LimitedFiles limited = limited_files(data, o.limit);
+  const std::vector<std::filesystem::path>& files = limited.files;
+  const std::vector<int>& labels = limited.labels;
 
   const auto start = std::chrono::steady_clock::now();
   std::optional<codebook::FeatureFileWriter> writer;

@@ -64,9 +64,14 @@ cv::Mat1b synthetic_scene(int kind, int rows, int cols, std::uint64_t seed) {
     case 2:  // blobs
       f = 40.0f;
       for (int i = 0; i < 12; ++i) {
-        cv::circle(f, cv::Point(static_cast<int>(rng.below(static_cast<std::uint64_t>(cols))),
-                                static_cast<int>(rng.below(static_cast<std::uint64_t>(rows)))),
-                   4 + static_cast<int>(rng.below(10)), cv::Scalar(200), cv::FILLED);
+        // Drawn one statement each: the order of a call's arguments is up to
+        // the compiler (GCC and clang differ), and the images must not be.
+        // Radius, then row, then column: the order GCC gave when the
+        // recorded test data (tests/data) was made.
+        const int radius = 4 + static_cast<int>(rng.below(10));
+        const int y = static_cast<int>(rng.below(static_cast<std::uint64_t>(rows)));
+        const int x = static_cast<int>(rng.below(static_cast<std::uint64_t>(cols)));
+        cv::circle(f, cv::Point(x, y), radius, cv::Scalar(200), cv::FILLED);
       }
       break;
     case 3:  // smooth diagonal gradient with mild texture

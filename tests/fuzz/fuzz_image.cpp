@@ -9,13 +9,19 @@
 #include "core/dense_grid.hpp"
 #include "core/errors.hpp"
 #include "core/image.hpp"
+#include "core/image_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::vector<unsigned char> bytes(data, data + size);
   try {
-    const cv::Mat1b gray = centrist::core::decode_gray(bytes, "fuzz-input");
+    const cv::Mat1b decoded = centrist::core::decode_gray(bytes, "fuzz-input");
     // Bound the work per input: decoders may legitimately produce huge images.
-    if (gray.total() > (1u << 22)) return 0;
+    if (decoded.total() > (1u << 22)) return 0;
+    // As every command reads an image: the size checks and a working
+    // resolution (images too small for one patch are an InputError there).
+    const centrist::core::ImageParams params{centrist::core::WorkingResolution{256},
+                                             centrist::core::min_image_side(centrist::core::DenseParams{})};
+    const cv::Mat1b gray = centrist::core::prepare_image(decoded, params, "fuzz-input");
     const auto d = centrist::core::dense_centrist(gray);
     const auto sobel = centrist::core::sobel_magnitude(gray);
     (void)centrist::core::dense_centrist(sobel);

@@ -207,6 +207,9 @@ int run_encode(EncodeOptions o, core::Collective& world) {
   const LimitedFiles limited = limited_files(data, o.limit);
   const std::vector<std::filesystem::path>& files = limited.files;
   const std::vector<int>& labels = limited.labels;
+  // Every rank gets a share of the images even when they would all fit in one batch.
+  const auto ranks = static_cast<std::size_t>(world.size());
+  batch = std::min(batch, std::max<std::size_t>(1, (files.size() + ranks - 1) / ranks));
 
   const auto start = std::chrono::steady_clock::now();
   std::optional<codebook::FeatureFileWriter> writer;

@@ -60,18 +60,16 @@ void save(Archive& ar, const centrist::kernels::SparseRows& s, const unsigned in
   std::vector<std::uint64_t> row_start(s.row_start().begin(), s.row_start().end());
   ar& make_nvp("cols", cols);
   ar& make_nvp("row_start", row_start);
-  std::vector<std::uint32_t> indices = s.indices();
-  std::vector<float> values = s.values();
-  ar& make_nvp("indices", indices);
-  ar& make_nvp("values", values);
+  ar& make_nvp("indices", s.indices());
+  ar& make_nvp("values", s.values());
 }
 
 template <class Archive>
 void load(Archive& ar, centrist::kernels::SparseRows& s, const unsigned int /*version*/) {
   std::uint64_t cols = 0;
   std::vector<std::uint64_t> row_start;
-  std::vector<std::uint32_t> indices;
-  std::vector<float> values;
+  centrist::core::LargeVector<std::uint32_t> indices;
+  centrist::core::LargeVector<float> values;
   ar& make_nvp("cols", cols);
   ar& make_nvp("row_start", row_start);
   ar& make_nvp("indices", indices);

@@ -9,6 +9,22 @@ HikPostings::HikPostings(const kernels::SparseRows& vectors) : vectors_(vectors.
   if (vectors.has_negative()) throw std::invalid_argument("HikPostings: the vectors have negative values");
 }
 
+void hik_kernel_row(const kernels::SparseRows& vectors, const float* q, float* k) noexcept {
+  for (std::size_t j = 0; j < vectors.rows(); ++j) {
+    const std::uint32_t* dims = vectors.row_indices(j);
+    const float* values = vectors.row_values(j);
+    const std::size_t n = vectors.row_nnz(j);
+    // Adding +0 where q_d is not positive leaves the sum's bits as the
+    // index's skip does, without a branch on the query's pattern.
+    float a = 0.0f;
+    for (std::size_t p = 0; p < n; ++p) {
+      const float s = q[dims[p]];
+      a += s > 0.0f ? std::min(s, values[p]) : 0.0f;
+    }
+    k[j] = a;
+  }
+}
+
 void HikPostings::kernel_row(const float* q, float* k) const {
   std::fill(k, k + vectors_, 0.0f);
   for (std::size_t d = 0; d < columns_.rows(); ++d) {

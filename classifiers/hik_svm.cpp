@@ -1,6 +1,7 @@
 #include "classifiers/hik_svm.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -32,6 +33,7 @@ HikEvaluation hik_evaluation_from_string(std::string_view name) {
 }
 
 struct HikSvm::Tables {
+  std::atomic<std::size_t> row_queries{0};
   std::once_flag direct_built;
   HikPostings postings;
   std::once_flag built;
@@ -140,6 +142,10 @@ const HikPostings& HikSvm::postings() const {
   return tables_->postings;
 }
 
+bool HikSvm::kernel_rows_from_support(std::size_t queries) const {
+  return tables_->row_queries.fetch_add(queries, std::memory_order_relaxed) + queries <= kRowQueries;
+}
+
 const HikSvm::Tables& HikSvm::tables() const {
   std::call_once(tables_->built, [this] {
     if (support_.rows() == 0) return;
@@ -175,7 +181,11 @@ void HikSvm::fast_decisions(const float* x, double* out) const {
   if (params_.evaluation == HikEvaluation::direct) {
     if (std::any_of(x, x + dimension_, [](float v) { return v < 0.0f; })) return naive_decisions(x, out);
     std::vector<float> k(support_.rows());
-    postings().kernel_row(x, k.data());
+    if (kernel_rows_from_support(1)) {
+      hik_kernel_row(support_, x, k.data());
+    } else {
+      postings().kernel_row(x, k.data());
+    }
     return decisions_from_kernel(k.data(), out);
   }
   if (params_.evaluation == HikEvaluation::table) {
@@ -216,9 +226,18 @@ void HikSvm::do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index 
     return Classifier::do_scores_block(X, begin, end, out);
   }
   const std::size_t n = support_.rows();
+  std::vector<double> decision(tasks_.size());
+  if (kernel_rows_from_support(static_cast<std::size_t>(end - begin))) {
+    std::vector<float> k(n);
+    for (Eigen::Index r = begin; r < end; ++r) {
+      hik_kernel_row(support_, X.row(r).data(), k.data());
+      decisions_from_kernel(k.data(), decision.data());
+      combine_decisions(tasks_, decision.data(), num_classes_, out + (r - begin) * num_classes_);
+    }
+    return;
+  }
   const HikPostings& index = postings();
   std::vector<float> k(n * HikPostings::kBlock);
-  std::vector<double> decision(tasks_.size());
   for (Eigen::Index b0 = begin; b0 < end; b0 += HikPostings::kBlock) {
     const Eigen::Index b1 = std::min(end, b0 + HikPostings::kBlock);
     index.kernel_block(X, b0, b1, k.data());

@@ -141,6 +141,13 @@ class HikSvm final : public Classifier {
   struct Tables;
   const HikPostings& postings() const;
   const Tables& tables() const;
+  /// Whether the next `queries` kernel rows come from the support vectors'
+  /// rows (hik_kernel_row) rather than the index: only for a model's first
+  /// query, so that a one-image prediction builds no index (15-scene model:
+  /// a query by rows 10 ms, building the index 15 ms and 10 MB, a query by
+  /// the index 1.4 ms). The same bits either way.
+  bool kernel_rows_from_support(std::size_t queries) const;
+  static constexpr std::size_t kRowQueries = 1;
 
   template <class Archive>
   static void archive_fields(Archive& ar, HikSvm& s);

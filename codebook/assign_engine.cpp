@@ -231,15 +231,10 @@ std::shared_ptr<AssignEngine> hik_engine(const std::vector<std::uint64_t>& offse
   e->centres = centres;
   int vmax = 0;
   for (const std::uint16_t v : values) vmax = std::max<int>(vmax, v);
-  e->tables = kernels::HikCountTables(vmax + 1, e->k);
+  e->tables = kernels::HikCountTables::from_sparse_counts(vmax + 1, e->k, offsets.data(), bins.data(), values.data(),
+                                                          counts.data());
   e->kpad = e->tables.padded_outputs();
-  for (std::size_t j = 0; j < cluster_sizes.size(); ++j) {
-    for (std::uint64_t t = offsets[j]; t < offsets[j + 1]; ++t)
-      e->tables.add(&bins[t], &values[t], 1, static_cast<int>(j), counts[t]);
-    e->n_max = std::max(e->n_max, static_cast<double>(cluster_sizes[j]));
-  }
-  e->tables.build();
-  e->tables.drop_counts();
+  for (const std::uint32_t n : cluster_sizes) e->n_max = std::max(e->n_max, static_cast<double>(n));
   const auto kpad = static_cast<std::size_t>(e->kpad);
   e->c.assign(kpad, std::numeric_limits<double>::infinity());  // padding never wins
   e->inv_n.assign(kpad, 1.0);

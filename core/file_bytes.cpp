@@ -39,6 +39,10 @@ std::vector<unsigned char> read_file_bytes(const std::filesystem::path& file, st
   return read_as<std::vector<unsigned char>>(file, kind, limit);
 }
 
+LargeVector<char> read_file_large(const std::filesystem::path& file, std::string_view kind) {
+  return read_as<LargeVector<char>>(file, kind, 0);
+}
+
 std::string read_file_text(const std::filesystem::path& file, std::string_view kind, std::size_t limit) {
   return read_as<std::string>(file, kind, limit);
 }

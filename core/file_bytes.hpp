@@ -16,6 +16,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/large_pages.hpp"
+
 namespace centrist::core {
 
 /// The bytes of `file`; `kind` names what the file should be ("an image"),
@@ -28,5 +30,8 @@ std::vector<unsigned char> read_file_bytes(const std::filesystem::path& file, st
 /// The same bytes as a string (for parsers of text and of binary formats
 /// that read from a std::string).
 std::string read_file_text(const std::filesystem::path& file, std::string_view kind, std::size_t limit = 0);
+/// The whole file into huge pages (large_pages.hpp): for model files, read
+/// once and parsed.
+LargeVector<char> read_file_large(const std::filesystem::path& file, std::string_view kind);
 
 }  // namespace centrist::core

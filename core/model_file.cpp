@@ -20,7 +20,7 @@ void put_le(std::string& out, std::size_t offset, U value) {
 }
 
 template <typename U>
-U get_le(const std::string& in, std::size_t offset) {
+U get_le(std::string_view in, std::size_t offset) {
   U value = 0;
   for (std::size_t i = 0; i < sizeof(U); ++i) {
     value |= static_cast<U>(static_cast<unsigned char>(in[offset + i])) << (8 * i);
@@ -32,7 +32,7 @@ void put_text(std::string& out, std::size_t offset, std::string_view text) {
   std::memcpy(out.data() + offset, text.data(), std::min<std::size_t>(text.size(), 15));
 }
 
-std::string get_text(const std::string& in, std::size_t offset) {
+std::string get_text(std::string_view in, std::size_t offset) {
   std::string s(in.data() + offset, 16);
   s.resize(std::strlen(s.c_str()));
   return s;
@@ -68,7 +68,7 @@ std::string pack_model_file(std::string_view kind, ArchiveFormat archive, std::s
   return out;
 }
 
-FileHeader unpack_model_file(const std::string& bytes, const std::filesystem::path& file,
+FileHeader unpack_model_file(std::string_view bytes, const std::filesystem::path& file,
                              std::string_view expected_kind, std::string_view& payload) {
   if (bytes.empty()) throw ModelFileError(file, "empty file (0 bytes)");
   if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
@@ -114,6 +114,14 @@ std::string read_whole_file(const std::filesystem::path& file) {
     return read_file_text(file, "a model file");
   } catch (const InputError& e) {
     throw ModelFileError(file, e.problem());  // the model files' error type, same problems
+  }
+}
+
+LargeVector<char> read_model_bytes(const std::filesystem::path& file) {
+  try {
+    return read_file_large(file, "a model file");
+  } catch (const InputError& e) {
+    throw ModelFileError(file, e.problem());
   }
 }
 

@@ -41,6 +41,7 @@
 #include <boost/serialization/nvp.hpp>
 
 #include "core/errors.hpp"
+#include "core/large_pages.hpp"
 
 namespace centrist::core {
 
@@ -70,11 +71,13 @@ std::string pack_model_file(std::string_view kind, ArchiveFormat archive, std::s
 /// Checks header and payload of a whole file's bytes; returns the header and
 /// sets `payload` to the archive bytes. `expected_kind` empty accepts any.
 /// @throws ModelFileError naming `file` on any mismatch.
-FileHeader unpack_model_file(const std::string& bytes, const std::filesystem::path& file,
+FileHeader unpack_model_file(std::string_view bytes, const std::filesystem::path& file,
                              std::string_view expected_kind, std::string_view& payload);
 
 /// Reads a file fully. @throws ModelFileError when it cannot be read.
 std::string read_whole_file(const std::filesystem::path& file);
+/// The same into huge pages (core/large_pages.hpp): how models are loaded.
+LargeVector<char> read_model_bytes(const std::filesystem::path& file);
 
 /// Header of a file, checked (including the payload CRC), without parsing
 /// the payload: what `centrist model info` shows first.

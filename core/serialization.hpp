@@ -1,5 +1,5 @@
 // Boost.Serialization support for the matrix types the trained objects hold
-// (Eigen dense matrices, cv::Mat), in one place. Include it in a type's
+// (Eigen dense matrices, cv::Mat, core::LargeVector), in one place. Include it in a type's
 // header where its serialize() archives such members.
 #pragma once
 
@@ -8,13 +8,27 @@
 
 #include <Eigen/Core>
 #include <boost/serialization/array_wrapper.hpp>
+#include <boost/serialization/level.hpp>
 #include <boost/serialization/nvp.hpp>
 #include <boost/serialization/split_free.hpp>
 #include <boost/serialization/string.hpp>
 #include <boost/serialization/vector.hpp>
 #include <opencv2/core.hpp>
 
+#include "core/large_pages.hpp"
+
 namespace boost::serialization {
+
+// A LargeVector of numbers is archived as a std::vector of them (Boost
+// gives that level to std::vector with the default allocator only): without
+// it the archive would carry class information, and files written with
+// std::vector members would no longer read back.
+template <class T>
+struct implementation_level<std::vector<T, centrist::core::LargePageAllocator<T>>> {
+  typedef mpl::integral_c_tag tag;
+  typedef mpl::int_<object_serializable> type;
+  BOOST_STATIC_CONSTANT(int, value = object_serializable);
+};
 
 template <class Archive, typename S, int R, int C, int O, int MR, int MC>
 void serialize(Archive& ar, Eigen::Matrix<S, R, C, O, MR, MC>& m, const unsigned int /*version*/) {

@@ -24,8 +24,60 @@ HikCountTables::HikCountTables(int values_per_bin, int outputs)
     throw std::invalid_argument("HikCountTables: need 1 <= values_per_bin <= 65536 and outputs >= 1, got " +
                                 std::to_string(values_per_bin) + " and " + std::to_string(outputs));
   counts_.assign(256 * static_cast<std::size_t>(values_) * static_cast<std::size_t>(padded_outputs()), 0);
-  table_.assign(counts_.size(), 0);
+  table_.assign(counts_.size(), 0u);
   self_.assign(static_cast<std::size_t>(padded_outputs()), 0);
+}
+
+HikCountTables HikCountTables::from_sparse_counts(int values_per_bin, int outputs, const std::uint64_t* offsets,
+                                                  const std::uint8_t* bins, const std::uint16_t* values,
+                                                  const std::uint32_t* counts) {
+  HikCountTables t;
+  if (values_per_bin < 1 || values_per_bin > 65536 || outputs < 1)
+    throw std::invalid_argument("HikCountTables: need 1 <= values_per_bin <= 65536 and outputs >= 1, got " +
+                                std::to_string(values_per_bin) + " and " + std::to_string(outputs));
+  t.values_ = values_per_bin;
+  t.outputs_ = outputs;
+  t.blocks_ = (outputs + kBlock - 1) / kBlock;
+  t.counts_dropped_ = true;
+  for (int m = 0; m < outputs; ++m) {
+    for (std::uint64_t e = offsets[m]; e < offsets[m + 1]; ++e) {
+      if (e > offsets[m] && bins[e] < bins[e - 1])
+        throw std::invalid_argument("HikCountTables: entries of output " + std::to_string(m) + " are not sorted by bin");
+      if (values[e] < 1 || values[e] >= values_per_bin)
+        throw std::invalid_argument("HikCountTables: value " + std::to_string(values[e]) + " of output " +
+                                    std::to_string(m) + " is outside 1.." + std::to_string(values_per_bin - 1));
+    }
+  }
+  const auto V = static_cast<std::size_t>(values_per_bin);
+  const auto mpad = static_cast<std::size_t>(t.padded_outputs());
+  t.table_.resize(kBins * V * mpad);
+  t.self_.assign(mpad, 0);
+  const detail::IsaKernels& k = detail::isa_kernels();
+  std::vector<std::uint64_t> partial(kBinChunks * mpad, 0);
+  tbb::parallel_for(0, kBinChunks, [&](int chunk) {
+    const int d0 = chunk * kBins / kBinChunks, d1 = (chunk + 1) * kBins / kBinChunks;
+    // One bin's dense counts at a time (V x mpad: stays in cache), each
+    // output's entries consumed in bin order from its first bin >= d0.
+    std::vector<std::uint64_t> next(static_cast<std::size_t>(outputs));
+    for (int m = 0; m < outputs; ++m)
+      next[static_cast<std::size_t>(m)] = static_cast<std::uint64_t>(
+          std::lower_bound(bins + offsets[m], bins + offsets[m + 1], static_cast<std::uint8_t>(d0)) - bins);
+    std::vector<std::uint32_t> bin_counts(V * mpad);
+    for (int d = d0; d < d1; ++d) {
+      std::fill(bin_counts.begin(), bin_counts.end(), 0u);
+      for (int m = 0; m < outputs; ++m) {
+        std::uint64_t& e = next[static_cast<std::size_t>(m)];
+        for (; e < offsets[m + 1] && bins[e] == d; ++e) bin_counts[values[e] * mpad + static_cast<std::size_t>(m)] += counts[e];
+      }
+      std::uint32_t* table = t.table_.data() + static_cast<std::size_t>(d) * V * mpad;
+      k.tables_from_counts(bin_counts.data(), values_per_bin, t.padded_outputs(), 0, 1, table);
+      k.self_sums(bin_counts.data(), table, values_per_bin, t.padded_outputs(), 0, 1,
+                  partial.data() + static_cast<std::size_t>(chunk) * mpad);
+    }
+  });
+  for (std::size_t chunk = 0; chunk < kBinChunks; ++chunk)
+    for (std::size_t m = 0; m < mpad; ++m) t.self_[m] += partial[chunk * mpad + m];
+  return t;
 }
 
 void HikCountTables::add(const std::uint8_t* bins, const std::uint16_t* values, int nnz, int output,
@@ -62,7 +114,7 @@ detail::HikTableView HikCountTables::view() const noexcept {
 }
 
 void HikCountTables::drop_counts() {
-  std::vector<std::uint32_t>().swap(counts_);
+  core::LargeVector<std::uint32_t>().swap(counts_);
   counts_dropped_ = true;
 }
 

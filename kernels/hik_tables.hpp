@@ -46,6 +46,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/large_pages.hpp"
 #include "kernels/sparse_query.hpp"
 
 namespace centrist::kernels {
@@ -71,6 +72,18 @@ class HikCountTables {
   HikCountTables() = default;
   /// @throws std::invalid_argument unless 1 <= values_per_bin <= 65536 and outputs >= 1.
   HikCountTables(int values_per_bin, int outputs);
+
+  /// Built tables straight from sparse value counts, as a stored codebook
+  /// holds them: output m has the entries [offsets[m], offsets[m+1]) of
+  /// (bin, value, count), sorted by bin, values in 1 .. values_per_bin - 1.
+  /// Equal to add() of every entry then build(), without the dense counts:
+  /// a codebook loads with one table-sized array instead of two zero-filled
+  /// ones (the load cost of a single-image prediction). Counts are absent
+  /// afterwards (build() throws, as after drop_counts()).
+  /// @throws std::invalid_argument for entries out of order or out of range.
+  static HikCountTables from_sparse_counts(int values_per_bin, int outputs, const std::uint64_t* offsets,
+                                           const std::uint8_t* bins, const std::uint16_t* values,
+                                           const std::uint32_t* counts);
 
   int values_per_bin() const noexcept { return values_; }
   int outputs() const noexcept { return outputs_; }
@@ -120,8 +133,8 @@ class HikCountTables {
   int outputs_ = 0;
   int blocks_ = 0;
   bool counts_dropped_ = false;
-  std::vector<std::uint32_t> counts_;  // [bin][value][padded output]
-  std::vector<std::uint32_t> table_;   // the tables, same layout
+  core::LargeVector<std::uint32_t> counts_;  // [bin][value][padded output]
+  core::LargeVector<std::uint32_t> table_;   // the tables, same layout
   std::vector<std::uint64_t> self_;    // padded_outputs()
 };
 

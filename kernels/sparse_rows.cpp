@@ -63,7 +63,7 @@ SparseRows SparseRows::from_dense(const RowsRef& X) {
 }
 
 SparseRows SparseRows::from_csr(std::size_t cols, std::vector<std::size_t> row_start,
-                                std::vector<std::uint32_t> indices, std::vector<float> values) {
+                                core::LargeVector<std::uint32_t> indices, core::LargeVector<float> values) {
   const auto fail = [](const std::string& what) { throw std::invalid_argument("SparseRows::from_csr: " + what); };
   if (row_start.empty() || row_start.front() != 0) fail("row_start must start with 0");
   if (row_start.back() != indices.size()) fail("row_start must end with the number of entries");

@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/large_pages.hpp"
 #include "kernels/matrix.hpp"
 
 namespace centrist::kernels {
@@ -43,8 +44,8 @@ class SparseRows {
   /// Builds from CSR arrays. @throws std::invalid_argument when row_start is
   /// not non-decreasing from 0 to indices.size(), sizes differ, an index is
   /// >= cols, indices of a row are not strictly ascending, or a value is 0.
-  static SparseRows from_csr(std::size_t cols, std::vector<std::size_t> row_start, std::vector<std::uint32_t> indices,
-                             std::vector<float> values);
+  static SparseRows from_csr(std::size_t cols, std::vector<std::size_t> row_start,
+                             core::LargeVector<std::uint32_t> indices, core::LargeVector<float> values);
 
   std::size_t rows() const noexcept { return row_start_.size() - 1; }
   std::size_t cols() const noexcept { return cols_; }
@@ -69,16 +70,18 @@ class SparseRows {
   void row_to_dense(std::size_t i, float* out) const noexcept;
 
   const std::vector<std::size_t>& row_start() const noexcept { return row_start_; }
-  const std::vector<std::uint32_t>& indices() const noexcept { return indices_; }
-  const std::vector<float>& values() const noexcept { return values_; }
+  const core::LargeVector<std::uint32_t>& indices() const noexcept { return indices_; }
+  const core::LargeVector<float>& values() const noexcept { return values_; }
 
   bool operator==(const SparseRows&) const = default;
 
  private:
   std::size_t cols_ = 0;
   std::vector<std::size_t> row_start_{0};
-  std::vector<std::uint32_t> indices_;
-  std::vector<float> values_;
+  // Huge pages from 2 MiB up: an SVM's support vectors are most of a model
+  // file, and loading them is page faults first (core/large_pages.hpp).
+  core::LargeVector<std::uint32_t> indices_;
+  core::LargeVector<float> values_;
 };
 
 }  // namespace centrist::kernels

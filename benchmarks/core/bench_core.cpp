@@ -21,6 +21,7 @@
 #include "core/census_transform.hpp"
 #include "core/dense_grid.hpp"
 #include "core/image.hpp"
+#include "core/large_pages.hpp"
 
 namespace {
 
@@ -116,6 +117,22 @@ void BM_DecodeJpeg(benchmark::State& state) {
 }
 
 #define CENTRIST_SIZES RangeMultiplier(2)->Range(kMinSide, kMaxSide)->Complexity(benchmark::oN)
+// First touch of fresh memory, as loading a model does (a 24 MB model
+// decodes into as much new memory): a std::vector against a LargeVector
+// (core/large_pages.hpp: huge pages requested), 64 MB allocated, filled and
+// freed per iteration. The ratio is the page-fault cost of the machine.
+template <class Vector>
+void BM_FirstTouch(benchmark::State& state) {
+  const std::size_t n = (std::size_t{64} << 20) / sizeof(std::uint32_t);
+  for (auto _ : state) {
+    Vector v(n);  // value-initialised: every page is written
+    benchmark::DoNotOptimize(v.data());
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(n * 4));
+}
+BENCHMARK(BM_FirstTouch<std::vector<std::uint32_t>>)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FirstTouch<core::LargeVector<std::uint32_t>>)->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_CensusTransform)->CENTRIST_SIZES;
 BENCHMARK(BM_DenseCentrist)->CENTRIST_SIZES;
 BENCHMARK(BM_DenseCentristNaive)->CENTRIST_SIZES;

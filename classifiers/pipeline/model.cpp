@@ -171,9 +171,12 @@ std::string Model::to_bytes(core::ArchiveFormat archive) const {
   return core::pack_model_file(kModelKind, archive, core::serialize_to_string(*this, archive));
 }
 
-Model Model::load(const std::filesystem::path& file) { return from_bytes(core::read_whole_file(file), file); }
+Model Model::load(const std::filesystem::path& file) {
+  const core::LargeVector<char> bytes = core::read_model_bytes(file);
+  return from_bytes(std::string_view(bytes.data(), bytes.size()), file);
+}
 
-Model Model::from_bytes(const std::string& bytes, const std::filesystem::path& file) {
+Model Model::from_bytes(std::string_view bytes, const std::filesystem::path& file) {
   std::string_view payload;
   const core::FileHeader header = core::unpack_model_file(bytes, file, kModelKind, payload);
   Model m;

@@ -95,7 +95,7 @@ class Model {
   ///         corrupt, of another kind, from a newer version, or inconsistent.
   static Model load(const std::filesystem::path& file);
   /// The same from the bytes of a model file; `name` is used in errors.
-  static Model from_bytes(const std::string& bytes, const std::filesystem::path& name);
+  static Model from_bytes(std::string_view bytes, const std::filesystem::path& name);
   /// Writes atomically (temporary file + rename).
   /// @throws std::logic_error for an empty model; InputError when the file cannot be written.
   void save(const std::filesystem::path& file, core::ArchiveFormat archive = core::ArchiveFormat::binary) const;

@@ -8,6 +8,7 @@
 
 #include "classifier_test_data.hpp"
 #include "classifiers/metrics.hpp"
+#include "core/model_file.hpp"
 
 namespace centrist::classifiers {
 namespace {
@@ -103,6 +104,33 @@ TEST(HikSvm, DirectScoresOfABlockAreThoseOfEachQueryAlone) {
   EXPECT_LE(direct_bytes, sv_bytes + 8 * (static_cast<std::size_t>(Xte.cols()) + 1));
   (void)svm.evaluator();  // built on demand
   EXPECT_GT(svm.prediction_memory_bytes(), direct_bytes);
+}
+
+TEST(HikSvm, AFreshModelsFirstQueriesReadTheSupportVectorsWithTheIndexBits) {
+  const NormalisedBow data;
+  HikSvmParams p;
+  p.C = 100.0;
+  const HikSvm trained = train_hik_svm(data.train_x, data.train.labels, 5, p);
+  // The two kernel-row paths on their own: the same bits for every query.
+  const HikPostings index(trained.support_vectors());
+  std::vector<float> by_rows(index.vectors()), by_index(index.vectors());
+  for (Eigen::Index i = 0; i < data.test_x.rows(); ++i) {
+    hik_kernel_row(trained.support_vectors(), data.test_x.row(i).data(), by_rows.data());
+    index.kernel_row(data.test_x.row(i).data(), by_index.data());
+    ASSERT_EQ(by_rows, by_index) << "query " << i;
+  }
+  // A loaded model answers its first queries without building the index
+  // (a one-image prediction), then builds it; the scores do not change.
+  const HikSvm loaded =
+      core::deserialize_from_string<HikSvm>(core::serialize_to_string(trained, core::ArchiveFormat::binary),
+                                            core::ArchiveFormat::binary);
+  const std::size_t nothing_built = loaded.prediction_memory_bytes();
+  const Eigen::VectorXf first = loaded.scores(data.test_x.row(0).data());
+  EXPECT_EQ(loaded.prediction_memory_bytes(), nothing_built) << "one query built the inverted index";
+  const kernels::RowMatrixXf all = loaded.score_all(data.test_x);
+  EXPECT_GT(loaded.prediction_memory_bytes(), nothing_built) << "a batch should use the index";
+  EXPECT_EQ(all, trained.score_all(data.test_x));
+  for (int c = 0; c < 5; ++c) EXPECT_EQ(first(c), all(0, c));
 }
 
 TEST(HikSvm, NegativeQueriesTakeTheNaivePath) {

@@ -143,6 +143,54 @@ TEST_F(HikCountTablesTest, RemoveUndoesAdd) {
   EXPECT_THROW(HikCountTables(0, 3), std::invalid_argument);
 }
 
+// The sparse value counts of each group, sorted by (bin, value), as a stored
+// codebook holds them.
+struct SparseCounts {
+  std::vector<std::uint64_t> offsets{0};
+  std::vector<std::uint8_t> bins;
+  std::vector<std::uint16_t> values;
+  std::vector<std::uint32_t> counts;
+};
+
+TEST_F(HikCountTablesTest, SparseCountsGiveTheSameTablesAsAddAndBuild) {
+  SparseCounts s;
+  for (int m = 0; m < kOutputs; ++m) {
+    std::vector<std::uint32_t> keys;
+    for (std::size_t i = 0; i < members_.size(); ++i)
+      if (group_[i] == m)
+        for (int t = 0; t < members_[i].nnz(); ++t)
+          keys.push_back(static_cast<std::uint32_t>(members_[i].bins[t]) << 16 | members_[i].values[t]);
+    std::sort(keys.begin(), keys.end());
+    for (std::size_t a = 0; a < keys.size();) {
+      std::size_t b = a;
+      while (b < keys.size() && keys[b] == keys[a]) ++b;
+      s.bins.push_back(static_cast<std::uint8_t>(keys[a] >> 16));
+      s.values.push_back(static_cast<std::uint16_t>(keys[a] & 0xFFFF));
+      s.counts.push_back(static_cast<std::uint32_t>(b - a));
+      a = b;
+    }
+    s.offsets.push_back(s.bins.size());
+  }
+  const HikCountTables sparse = HikCountTables::from_sparse_counts(kVmax + 1, kOutputs, s.offsets.data(), s.bins.data(),
+                                                                   s.values.data(), s.counts.data());
+  ASSERT_EQ(sparse.padded_outputs(), tables_.padded_outputs());
+  for (int d = 0; d < 256; ++d)
+    for (int v = 0; v <= kVmax; ++v)
+      for (int m = 0; m < sparse.padded_outputs(); ++m)
+        ASSERT_EQ(sparse.entry(d, v, m), tables_.entry(d, v, m)) << "bin " << d << " value " << v << " output " << m;
+  for (int m = 0; m < sparse.padded_outputs(); ++m) EXPECT_EQ(sparse.self_sum(m), tables_.self_sum(m)) << "output " << m;
+
+  // A corrupt codebook: entries out of bin order, or a value beyond the tables.
+  SparseCounts unsorted = s;
+  std::swap(unsorted.bins[0], unsorted.bins[s.offsets[1] - 1]);
+  EXPECT_THROW(HikCountTables::from_sparse_counts(kVmax + 1, kOutputs, unsorted.offsets.data(), unsorted.bins.data(),
+                                                  unsorted.values.data(), unsorted.counts.data()),
+               std::invalid_argument);
+  EXPECT_THROW(HikCountTables::from_sparse_counts(kVmax, kOutputs, s.offsets.data(), s.bins.data(), s.values.data(),
+                                                  s.counts.data()),
+               std::invalid_argument);
+}
+
 TEST(SparseDot, EqualsDenseProducts) {
   std::mt19937 rng(3);
   const int k = 37, mpad = 48;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -28,8 +29,17 @@ int usage_error(const CLI::App& app, const CLI::ParseError& e, bool speak = true
   if (dynamic_cast<const CLI::RuntimeError*>(&e) != nullptr) return e.get_exit_code();
   if (!speak) return 2;
   std::string command = "centrist";
-  for (const CLI::App* sub : app.get_subcommands()) command += " " + sub->get_name();
-  if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
+  std::vector<std::string> unknown;
+  for (const CLI::App* sub : app.get_subcommands()) {
+    command += " " + sub->get_name();
+    for (const std::string& arg : sub->remaining())
+      if (!arg.empty() && arg[0] == '-') unknown.push_back(arg);
+  }
+  // CLI11 checks the required options before the unknown ones, but a
+  // misspelt option is the likelier cause ("--mdoel x.cnt": --model missing).
+  if (dynamic_cast<const CLI::RequiredError*>(&e) != nullptr && !unknown.empty()) {
+    std::fprintf(stderr, "%s: unknown option %s\n", command.c_str(), unknown.front().c_str());
+  } else if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
     const std::string what = e.what();
     const std::string args = what.substr(what.find(": ") == std::string::npos ? 0 : what.find(": ") + 2);
     const bool option = !args.empty() && args[0] == '-';

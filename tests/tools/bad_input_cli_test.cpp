@@ -274,6 +274,8 @@ TEST_F(BadInputCli, OptionsOutOfRangeNameTheOption) {
   // Unknown options and missing required ones are usage errors too.
   EXPECT_RUN(centrist({"train", d, o, "--no-such-option"}), 2, "centrist train: unknown option --no-such-option");
   EXPECT_RUN(centrist({"train", d}), 2, "--out");
+  // A misspelt required option is named as unknown, not as missing.
+  EXPECT_RUN(centrist({"predict", "--mdoel", "x.cnt", d}), 2, "centrist predict: unknown option --mdoel");
   EXPECT_RUN(centrist({"train", d, o, "stray"}), 2, "unexpected argument stray");
   // No command, or an unknown one: the list of commands.
   EXPECT_RUN(centrist({"frobnicate"}), 2, "unknown command 'frobnicate'");

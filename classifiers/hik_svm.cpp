@@ -143,7 +143,11 @@ const HikPostings& HikSvm::postings() const {
 }
 
 bool HikSvm::kernel_rows_from_support(std::size_t queries) const {
-  return tables_->row_queries.fetch_add(queries, std::memory_order_relaxed) + queries <= kRowQueries;
+  // A plain load once the model has served its first queries: batch
+  // prediction on many threads then shares the counter's line read-only.
+  std::atomic<std::size_t>& served = tables_->row_queries;
+  if (served.load(std::memory_order_relaxed) >= kRowQueries) return false;
+  return served.fetch_add(queries, std::memory_order_relaxed) + queries <= kRowQueries;
 }
 
 const HikSvm::Tables& HikSvm::tables() const {

@@ -109,20 +109,27 @@ FileHeader unpack_model_file(std::string_view bytes, const std::filesystem::path
   return h;
 }
 
-std::string read_whole_file(const std::filesystem::path& file) {
-  try {
-    return read_file_text(file, "a model file");
-  } catch (const InputError& e) {
-    throw ModelFileError(file, e.problem());  // the model files' error type, same problems
-  }
-}
+namespace {
 
-LargeVector<char> read_model_bytes(const std::filesystem::path& file) {
+// A model file that cannot be read is a ModelFileError (the model files'
+// error type), with the problem InputError named.
+template <class Read>
+auto read_model_file_as(const std::filesystem::path& file, Read read) {
   try {
-    return read_file_large(file, "a model file");
+    return read(file, "a model file");
   } catch (const InputError& e) {
     throw ModelFileError(file, e.problem());
   }
+}
+
+}  // namespace
+
+std::string read_whole_file(const std::filesystem::path& file) {
+  return read_model_file_as(file, [](const auto& f, std::string_view kind) { return read_file_text(f, kind); });
+}
+
+LargeVector<char> read_model_bytes(const std::filesystem::path& file) {
+  return read_model_file_as(file, [](const auto& f, std::string_view kind) { return read_file_large(f, kind); });
 }
 
 FileHeader read_model_header(const std::filesystem::path& file) {

@@ -18,27 +18,30 @@ constexpr int kBinChunks = 16;
 
 }  // namespace
 
-HikCountTables::HikCountTables(int values_per_bin, int outputs)
-    : values_(values_per_bin), outputs_(outputs), blocks_((outputs + kBlock - 1) / kBlock) {
+HikCountTables::HikCountTables(int values_per_bin, int outputs, bool with_counts)
+    : values_(values_per_bin), outputs_(outputs), blocks_((outputs + kBlock - 1) / kBlock), counts_dropped_(!with_counts) {
   if (values_per_bin < 1 || values_per_bin > 65536 || outputs < 1)
     throw std::invalid_argument("HikCountTables: need 1 <= values_per_bin <= 65536 and outputs >= 1, got " +
                                 std::to_string(values_per_bin) + " and " + std::to_string(outputs));
-  counts_.assign(256 * static_cast<std::size_t>(values_) * static_cast<std::size_t>(padded_outputs()), 0);
-  table_.assign(counts_.size(), 0u);
+  const std::size_t entries = kBins * static_cast<std::size_t>(values_) * static_cast<std::size_t>(padded_outputs());
+  if (with_counts) counts_.assign(entries, 0u);
+  table_.assign(entries, 0u);
   self_.assign(static_cast<std::size_t>(padded_outputs()), 0);
+}
+
+HikCountTables::HikCountTables(int values_per_bin, int outputs) : HikCountTables(values_per_bin, outputs, true) {}
+
+void HikCountTables::sum_partial_self_sums(const std::vector<std::uint64_t>& partial) {
+  const auto mpad = static_cast<std::size_t>(padded_outputs());
+  std::fill(self_.begin(), self_.end(), 0u);
+  for (std::size_t chunk = 0; chunk < kBinChunks; ++chunk)
+    for (std::size_t m = 0; m < mpad; ++m) self_[m] += partial[chunk * mpad + m];
 }
 
 HikCountTables HikCountTables::from_sparse_counts(int values_per_bin, int outputs, const std::uint64_t* offsets,
                                                   const std::uint8_t* bins, const std::uint16_t* values,
                                                   const std::uint32_t* counts) {
-  HikCountTables t;
-  if (values_per_bin < 1 || values_per_bin > 65536 || outputs < 1)
-    throw std::invalid_argument("HikCountTables: need 1 <= values_per_bin <= 65536 and outputs >= 1, got " +
-                                std::to_string(values_per_bin) + " and " + std::to_string(outputs));
-  t.values_ = values_per_bin;
-  t.outputs_ = outputs;
-  t.blocks_ = (outputs + kBlock - 1) / kBlock;
-  t.counts_dropped_ = true;
+  HikCountTables t(values_per_bin, outputs, false);
   for (int m = 0; m < outputs; ++m) {
     for (std::uint64_t e = offsets[m]; e < offsets[m + 1]; ++e) {
       if (e > offsets[m] && bins[e] < bins[e - 1])
@@ -50,8 +53,6 @@ HikCountTables HikCountTables::from_sparse_counts(int values_per_bin, int output
   }
   const auto V = static_cast<std::size_t>(values_per_bin);
   const auto mpad = static_cast<std::size_t>(t.padded_outputs());
-  t.table_.resize(kBins * V * mpad);
-  t.self_.assign(mpad, 0);
   const detail::IsaKernels& k = detail::isa_kernels();
   std::vector<std::uint64_t> partial(kBinChunks * mpad, 0);
   tbb::parallel_for(0, kBinChunks, [&](int chunk) {
@@ -75,8 +76,7 @@ HikCountTables HikCountTables::from_sparse_counts(int values_per_bin, int output
                   partial.data() + static_cast<std::size_t>(chunk) * mpad);
     }
   });
-  for (std::size_t chunk = 0; chunk < kBinChunks; ++chunk)
-    for (std::size_t m = 0; m < mpad; ++m) t.self_[m] += partial[chunk * mpad + m];
+  t.sum_partial_self_sums(partial);
   return t;
 }
 
@@ -104,9 +104,7 @@ void HikCountTables::build() {
     k.self_sums(counts_.data(), table_.data(), values_, padded_outputs(), d0, d1,
                 partial.data() + static_cast<std::size_t>(chunk) * mpad);
   });
-  std::fill(self_.begin(), self_.end(), 0u);
-  for (std::size_t chunk = 0; chunk < kBinChunks; ++chunk)
-    for (std::size_t m = 0; m < mpad; ++m) self_[m] += partial[chunk * mpad + m];
+  sum_partial_self_sums(partial);
 }
 
 detail::HikTableView HikCountTables::view() const noexcept {

@@ -123,6 +123,10 @@ class HikCountTables {
   std::size_t memory_bytes() const noexcept;
 
  private:
+  /// Checked shape, self sums zero; the dense counts only `with_counts`.
+  HikCountTables(int values_per_bin, int outputs, bool with_counts);
+  /// self_ = the sum of kBinChunks blocks of padded_outputs() partial self sums.
+  void sum_partial_self_sums(const std::vector<std::uint64_t>& partial);
   std::size_t row(int bin, int value) const noexcept {
     return (static_cast<std::size_t>(bin) * static_cast<std::size_t>(values_) + static_cast<std::size_t>(value)) *
            static_cast<std::size_t>(padded_outputs());

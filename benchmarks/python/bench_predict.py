@@ -63,7 +63,9 @@ def cpu_name():
         elif line.startswith("flags"):
             flags = set(line.split(":", 1)[1].split())
     isa = "AVX-512" if {"avx512f", "avx512bw"} <= flags else "AVX2" if "avx2" in flags else "SSE4.2"
-    return f"{name} ({isa})"
+    # Both processes inherit CENTRIST_ISA: the level they run at when it is set.
+    forced = os.environ.get("CENTRIST_ISA")
+    return f"{name} ({isa}" + (f"; both run at CENTRIST_ISA={forced})" if forced else ")")
 
 
 def compare(model_file, files, program, rounds, threads):

@@ -84,13 +84,14 @@ class Lloyd {
   };
 
   std::uint64_t assign_step();
-  std::uint64_t share_labels(std::uint64_t evaluations);
+  std::uint64_t share(std::vector<int>& labels, std::uint64_t extra);
+  void combine(std::uint64_t& evaluations, std::size_t& changed);
   void assign_chunk(Chunk& c, typename Space::Scratch& scratch);
   void filter_point(Chunk& c, std::size_t r, typename Space::Scratch& scratch);
   void compute_groups(Chunk& c);
   void consider(Chunk& c, std::size_t r, int g, const double* d) const;
   void finish_point(Chunk& c, std::size_t r);
-  std::size_t apply_moves();
+  std::size_t apply_moves(std::size_t begin, std::size_t end);
   std::size_t repair_empty_clusters();
   void update_centres();
 
@@ -272,27 +273,41 @@ std::uint64_t Lloyd<Space>::assign_step() {
     }
     evaluations += c.evals;
   });
-  return share_labels(evaluations.load());
+  // Partial sums: the counts go with the sums (combine); else the new labels.
+  if constexpr (Space::kPartialSums) return evaluations.load();
+  else return share(next_, evaluations.load());
 }
 
-// Every rank's new labels (label + 1 in its block, 0 elsewhere, summed) and
-// the total of the distance evaluations.
+// Every rank's block of `labels` on every rank (label + 1 in its block, 0
+// elsewhere, summed), and the sum of `extra` over the ranks.
 template <class Space>
-std::uint64_t Lloyd<Space>::share_labels(std::uint64_t evaluations) {
-  if (!world_.distributed()) return evaluations;
+std::uint64_t Lloyd<Space>::share(std::vector<int>& labels, std::uint64_t extra) {
+  if (!world_.distributed()) return extra;
   std::vector<std::int64_t> all(n_ + 1, 0);
-  for (std::size_t i = mine_.begin; i < mine_.end; ++i) all[i] = next_[i] + 1;
-  all[n_] = static_cast<std::int64_t>(evaluations);
+  for (std::size_t i = mine_.begin; i < mine_.end; ++i) all[i] = labels[i] + 1;
+  all[n_] = static_cast<std::int64_t>(extra);
   world_.sum(all);
-  for (std::size_t i = 0; i < n_; ++i) next_[i] = static_cast<int>(all[i] - 1);
+  for (std::size_t i = 0; i < n_; ++i) labels[i] = static_cast<int>(all[i] - 1);
   return static_cast<std::uint64_t>(all[n_]);
 }
 
-// Applies the changes (integer statistics: the order does not matter).
+// Partial sums: every rank's member sums, distance evaluations and changes added up.
 template <class Space>
-std::size_t Lloyd<Space>::apply_moves() {
+void Lloyd<Space>::combine(std::uint64_t& evaluations, std::size_t& changed) {
+  if constexpr (Space::kPartialSums) {
+    std::int64_t counts[2] = {static_cast<std::int64_t>(evaluations), static_cast<std::int64_t>(changed)};
+    space_.combine(world_, counts);
+    evaluations = static_cast<std::uint64_t>(counts[0]);
+    changed = static_cast<std::size_t>(counts[1]);
+  }
+}
+
+// Applies the changes of points [begin, end) (integer statistics: the order
+// does not matter).
+template <class Space>
+std::size_t Lloyd<Space>::apply_moves(std::size_t begin, std::size_t end) {
   std::size_t changed = 0;
-  for (std::size_t i = 0; i < n_; ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     if (next_[i] == label_[i]) continue;
     space_.move({i, label_[i], next_[i]});
     label_[i] = next_[i];
@@ -307,6 +322,8 @@ std::size_t Lloyd<Space>::repair_empty_clusters() {
   bool any_empty = false;
   for (int j = 0; j < params_.k; ++j) any_empty |= space_.size(j) == 0;
   if (!any_empty) return 0;
+  // Partial sums: the other ranks' labels are needed here (rarely).
+  if constexpr (Space::kPartialSums) share(label_, 0);
   std::vector<double> far(n_);
   parallel_blocks(n_, kGrain, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) far[i] = space_.one(i, label_[i]);
@@ -323,7 +340,8 @@ std::size_t Lloyd<Space>::repair_empty_clusters() {
       }
     }
     if (pick == n_) throw std::invalid_argument("kmeans: fewer distinct patches than clusters");
-    space_.move({pick, label_[pick], j});
+    if constexpr (Space::kPartialSums) space_.move_everywhere({pick, label_[pick], j}, mine_.begin <= pick && pick < mine_.end);
+    else space_.move({pick, label_[pick], j});
     label_[pick] = j;
     far[pick] = -1.0;
     fresh_[pick] = 1;
@@ -353,8 +371,10 @@ KMeansResult Lloyd<Space>::run(Progress& progress) {
                     static_cast<std::size_t>(params_.max_iterations));
   for (int iteration = 1; iteration <= params_.max_iterations; ++iteration) {
     const auto start = std::chrono::steady_clock::now();
-    const std::uint64_t evaluations = assign_step();
-    std::size_t changed = apply_moves();
+    std::uint64_t evaluations = assign_step();
+    // Partial sums: each rank moves its own points; else every rank all of them.
+    std::size_t changed = Space::kPartialSums ? apply_moves(mine_.begin, mine_.end) : apply_moves(0, n_);
+    combine(evaluations, changed);
     changed += repair_empty_clusters();
     update_centres();
     KMeansIteration it;
@@ -376,6 +396,7 @@ KMeansResult Lloyd<Space>::run(Progress& progress) {
   std::snprintf(summary, sizeof summary, "%d iterations, objective %.6g%s", result.iterations(), result.objective(),
                 result.converged ? "" : " (iteration cap reached)");
   task.set_summary(summary);
+  if constexpr (Space::kPartialSums) share(label_, 0);  // each rank knows its own points' labels only
   result.labels = std::move(label_);
   return result;
 }

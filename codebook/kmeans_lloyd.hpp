@@ -19,8 +19,12 @@ namespace centrist::codebook::detail {
 
 /// Runs the iterations from the space's initial centres; the codebook is left to the caller.
 /// Over several ranks (every rank holds all of `data`), each rank assigns its
-/// block of points (core::shard_of) and the new labels are summed (8 N bytes
-/// per rank and iteration); everything else is the same on every rank.
+/// block of points (core::shard_of). Euclidean: each rank applies its own
+/// points' moves to its member sums and the sums are added up, one sum of
+/// (258 K + 2) int64 per iteration (8 (258 K + 2) bytes; the labels once at
+/// the end, and when a cluster empties). HIK: the new labels are summed
+/// (8 (N + 1) bytes per iteration) and every rank applies every move.
+/// Everything else is the same on every rank.
 KMeansResult lloyd(const PatchSet& data, const KMeansParams& params, EuclideanSpace& space, Progress& progress,
                    core::Collective& world);
 KMeansResult lloyd(const PatchSet& data, const KMeansParams& params, HikSpace& space, Progress& progress,

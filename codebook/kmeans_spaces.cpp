@@ -91,9 +91,9 @@ EuclideanSpace::EuclideanSpace(const PatchSet& data, int k, const std::vector<st
   qt_.assign(kPatchDims * static_cast<std::size_t>(kpad_), 0.0f);
   // Padding slots: an infinite norm makes their distances +inf.
   qq_.assign(static_cast<std::size_t>(kpad_), std::numeric_limits<double>::infinity());
-  sum_.assign(K * kPatchDims, 0);
-  sumxx_.assign(K, 0);
-  n_.assign(K, 0);
+  own_.sum.assign(K * kPatchDims, 0);
+  own_.sumxx.assign(K, 0);
+  own_.n.assign(K, 0);
   std::vector<std::int32_t> q(kPatchDims);
   std::vector<std::uint16_t> dense(kPatchDims);
   for (std::size_t j = 0; j < K; ++j) {
@@ -145,7 +145,7 @@ double EuclideanSpace::one(std::size_t i, int j) const {
                                  qq_[static_cast<std::size_t>(layout_.slot_of[static_cast<std::size_t>(j)])], two_f_);
 }
 
-void EuclideanSpace::move(const Move& m) {
+void EuclideanSpace::apply(Members& members, const Move& m) const {
   const std::uint8_t* b = data_.bins(m.point);
   const std::uint16_t* v = data_.values(m.point);
   const int z = data_.nnz(m.point);
@@ -153,28 +153,53 @@ void EuclideanSpace::move(const Move& m) {
   for (int t = 0; t < z; ++t) xx += static_cast<std::int64_t>(v[t]) * v[t];
   if (m.from >= 0) {
     const auto f = static_cast<std::size_t>(m.from);
-    for (int t = 0; t < z; ++t) sum_[f * kPatchDims + b[t]] -= v[t];
-    sumxx_[f] -= xx;
-    --n_[f];
+    for (int t = 0; t < z; ++t) members.sum[f * kPatchDims + b[t]] -= v[t];
+    members.sumxx[f] -= xx;
+    --members.n[f];
   }
   const auto to = static_cast<std::size_t>(m.to);
-  for (int t = 0; t < z; ++t) sum_[to * kPatchDims + b[t]] += v[t];
-  sumxx_[to] += xx;
-  ++n_[to];
+  for (int t = 0; t < z; ++t) members.sum[to * kPatchDims + b[t]] += v[t];
+  members.sumxx[to] += xx;
+  ++members.n[to];
+}
+
+void EuclideanSpace::move(const Move& m) { apply(own_, m); }
+
+void EuclideanSpace::move_everywhere(const Move& m, bool mine) {
+  if (mine) apply(own_, m);
+  if (combined_) apply(all_, m);
+}
+
+void EuclideanSpace::combine(core::Collective& world, std::span<std::int64_t> extra) {
+  if (!world.distributed()) return;
+  const std::size_t K = own_.n.size(), sums = K * kPatchDims;
+  message_.resize(sums + 2 * K + extra.size());
+  std::copy(own_.sum.begin(), own_.sum.end(), message_.begin());
+  std::copy(own_.sumxx.begin(), own_.sumxx.end(), message_.begin() + static_cast<std::ptrdiff_t>(sums));
+  std::copy(own_.n.begin(), own_.n.end(), message_.begin() + static_cast<std::ptrdiff_t>(sums + K));
+  std::copy(extra.begin(), extra.end(), message_.begin() + static_cast<std::ptrdiff_t>(sums + 2 * K));
+  world.sum(message_);
+  const auto at = [&](std::size_t i) { return message_.begin() + static_cast<std::ptrdiff_t>(i); };
+  all_.sum.assign(at(0), at(sums));
+  all_.sumxx.assign(at(sums), at(sums + K));
+  all_.n.assign(at(sums + K), at(sums + 2 * K));
+  std::copy(at(sums + 2 * K), message_.end(), extra.begin());
+  combined_ = true;
 }
 
 void EuclideanSpace::update(std::vector<double>& movement) {
   movement.assign(static_cast<std::size_t>(k_), 0.0);
+  const Members& members = totals();
   std::vector<std::int32_t> q(kPatchDims);
   for (int j = 0; j < k_; ++j) {
     const auto J = static_cast<std::size_t>(j);
-    const std::int64_t n = n_[J];
+    const std::int64_t n = members.n[J];
     if (n == 0) continue;  // repaired by the caller before; keep the old centre
     std::int64_t moved2 = 0;
     bool same = true;
     for (std::size_t d = 0; d < kPatchDims; ++d) {
       // round(2^F sum / n), halves up, exactly.
-      const std::int64_t num = (sum_[J * kPatchDims + d] << (frac_bits_ + 1)) + n;
+      const std::int64_t num = (members.sum[J * kPatchDims + d] << (frac_bits_ + 1)) + n;
       q[d] = static_cast<std::int32_t>(num / (2 * n));
       const std::int64_t diff = q[d] - q_[J * kPatchDims + d];
       moved2 += diff * diff;
@@ -188,16 +213,17 @@ void EuclideanSpace::update(std::vector<double>& movement) {
 
 double EuclideanSpace::objective() const {
   // sum_j [4^F sum ||x||^2 - 2^(F+1) q_j . S_j + n_j ||q_j||^2], exactly.
+  const Members& members = totals();
   int128 total = 0;
   for (std::size_t j = 0; j < static_cast<std::size_t>(k_); ++j) {
     int128 qs = 0, qq = 0;
     for (std::size_t d = 0; d < kPatchDims; ++d) {
       const int128 q = q_[j * kPatchDims + d];
-      qs += q * sum_[j * kPatchDims + d];
+      qs += q * members.sum[j * kPatchDims + d];
       qq += q * q;
     }
-    total += (static_cast<int128>(sumxx_[j]) << (2 * frac_bits_)) - (qs << (frac_bits_ + 1)) +
-             static_cast<int128>(n_[j]) * qq;
+    total += (static_cast<int128>(members.sumxx[j]) << (2 * frac_bits_)) - (qs << (frac_bits_ + 1)) +
+             static_cast<int128>(members.n[j]) * qq;
   }
   return std::ldexp(static_cast<double>(total), -2 * frac_bits_) / static_cast<double>(data_.size());  // once per iteration
 }

@@ -7,16 +7,25 @@
 // close to each other (chosen greedily from the seeds), each group one SIMD
 // block of the transposed tables, so that the distances to one group cost
 // z vector operations. The bounds of kmeans.cpp are kept per group.
+//
+// Over several ranks, the Euclidean space keeps the member sums of this
+// rank's points (move) and combines them with the other ranks' once per
+// iteration (combine: one sum of (258 K + 2) int64); the HIK space's
+// statistics are count tables of (max value + 1) x 256 x K entries, far
+// more than the labels, so every rank applies every move there (the
+// labels are exchanged instead).
 // Not thread-safe except the const distance functions.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <vector>
 
 #include "codebook/codebook.hpp"
 #include "codebook/patch_set.hpp"
+#include "core/collective.hpp"
 #include "kernels/hik_tables.hpp"
 
 namespace centrist::codebook::detail {
@@ -61,8 +70,18 @@ class EuclideanSpace {
   double one(std::size_t i, int j) const;
   /// Margin for the bounds (distances are exact: 0).
   double eps2() const noexcept { return 0.0; }
+  /// Over several ranks, each applies the moves of its own points and combine() adds them up.
+  static constexpr bool kPartialSums = true;
+  /// Applies a move of one of this rank's points to its member sums.
   void move(const Move& m);
-  std::uint32_t size(int j) const noexcept { return n_[static_cast<std::size_t>(j)]; }
+  /// The clusters' sums over every rank's points, with `extra` summed in the
+  /// same message; every later size / update / objective sees them. One
+  /// process: nothing to do.
+  void combine(core::Collective& world, std::span<std::int64_t> extra);
+  /// A move every rank makes (empty-cluster repair, after combine): to the
+  /// combined sums, and to this rank's own when the point is `mine`.
+  void move_everywhere(const Move& m, bool mine);
+  std::uint32_t size(int j) const noexcept { return totals().n[static_cast<std::size_t>(j)]; }
   /// New centres from the current members; movement[j] >= how far centre j moved.
   void update(std::vector<double>& movement);
   /// J, mean squared distance per patch in the patches' units.
@@ -71,7 +90,15 @@ class EuclideanSpace {
   Codebook make_codebook(const PatchParams& params) const;
 
  private:
+  // Per cluster: the sums of its members' patches (K x 256), of their
+  // squared norms, and their number.
+  struct Members {
+    std::vector<std::int64_t> sum, sumxx;
+    std::vector<std::uint32_t> n;
+  };
   void set_centre(int j, const std::int32_t* q);
+  void apply(Members& m, const Move& move) const;
+  const Members& totals() const noexcept { return combined_ ? all_ : own_; }
   const PatchSet& data_;
   SlotLayout layout_;
   int k_, kpad_, frac_bits_;
@@ -80,9 +107,10 @@ class EuclideanSpace {
   std::vector<std::int32_t> q_;      // K x 256, original order
   std::vector<float> qt_;            // 256 x kpad, slot order
   std::vector<double> qq_;           // ||q_j||^2, slot order
-  std::vector<std::int64_t> sum_;    // K x 256 member sums
-  std::vector<std::int64_t> sumxx_;  // per cluster: sum ||x||^2
-  std::vector<std::uint32_t> n_;
+  Members own_;                      // this rank's points (all points in one process)
+  Members all_;                      // every rank's, once combined
+  bool combined_ = false;
+  std::vector<std::int64_t> message_;  // combine()'s buffer
 };
 
 /// Implicit centres in the HIK feature space; squared distances
@@ -102,6 +130,8 @@ class HikSpace {
   double one(std::size_t i, int j) const;
   /// Margin on squared distances, far above their rounding error.
   double eps2() const noexcept { return eps2_; }
+  /// Every rank applies every move (the labels are exchanged).
+  static constexpr bool kPartialSums = false;
   void move(const Move& m);
   std::uint32_t size(int j) const noexcept { return n_[static_cast<std::size_t>(j)]; }
   void update(std::vector<double>& movement);

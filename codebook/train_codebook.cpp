@@ -94,7 +94,7 @@ std::vector<std::byte> pack_sample(const PatchSet& patches, const std::vector<co
 }
 
 // Appends a pack_sample message to `patches` and `failed`.
-void unpack_sample(const std::vector<std::byte>& in, PatchSet& patches, std::vector<core::ImageFailure>& failed) {
+void unpack_sample(std::span<const std::byte> in, PatchSet& patches, std::vector<core::ImageFailure>& failed) {
   core::ByteReader r(in);
   const auto rows = r.get<std::uint64_t>();
   std::uint8_t bins[kPatchDims];
@@ -117,14 +117,11 @@ PatchSet sample_over_ranks(const std::vector<std::filesystem::path>& files, cons
   core::run_stage(world, [&] {
     mine = sample_shard(files, core::shard_of(files.size(), world), params, resolution, progress, mine_failed);
   });
-  std::vector<std::vector<std::byte>> parts = core::all_gather(world, pack_sample(mine, mine_failed));
+  const core::GatheredBytes parts = world.all_gather(pack_sample(mine, mine_failed));
   mine = PatchSet();
   PatchSet all;
   failed.clear();
-  for (auto& part : parts) {
-    unpack_sample(part, all, failed);
-    std::vector<std::byte>().swap(part);
-  }
+  for (int r = 0; r < parts.parts(); ++r) unpack_sample(parts.part(r), all, failed);
   return all;
 }
 

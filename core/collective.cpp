@@ -1,7 +1,5 @@
 #include "core/collective.hpp"
 
-#include <cstring>
-
 #include "core/errors.hpp"
 
 namespace centrist::core {
@@ -17,6 +15,9 @@ class SingleProcess final : public Collective {
   void broadcast(std::span<std::byte>, int) override {}
   std::vector<std::vector<std::byte>> gather(std::span<const std::byte> bytes, int) override {
     return {std::vector<std::byte>(bytes.begin(), bytes.end())};
+  }
+  GatheredBytes all_gather(std::span<const std::byte> bytes) override {
+    return {std::vector<std::byte>(bytes.begin(), bytes.end()), {0, bytes.size()}};
   }
 };
 
@@ -34,34 +35,6 @@ Shard shard_of(std::size_t n, int rank, int size) noexcept {
   __extension__ using u128 = unsigned __int128;  // r n cannot overflow
   const auto r = static_cast<u128>(rank), s = static_cast<u128>(size);
   return {static_cast<std::size_t>(r * n / s), static_cast<std::size_t>((r + 1) * n / s)};
-}
-
-std::vector<std::vector<std::byte>> all_gather(Collective& world, std::span<const std::byte> bytes) {
-  std::vector<std::vector<std::byte>> parts = world.gather(bytes, 0);
-  if (!world.distributed()) return parts;
-  // Lengths first, then the concatenation, both from rank 0.
-  std::vector<std::uint64_t> lengths(static_cast<std::size_t>(world.size()), 0);
-  if (world.rank() == 0)
-    for (std::size_t r = 0; r < parts.size(); ++r) lengths[r] = parts[r].size();
-  world.broadcast(std::as_writable_bytes(std::span(lengths)), 0);
-  std::size_t total = 0;
-  for (std::uint64_t l : lengths) total += l;
-  std::vector<std::byte> all(total);
-  if (world.rank() == 0) {
-    std::size_t at = 0;
-    for (const auto& p : parts) {
-      if (!p.empty()) std::memcpy(all.data() + at, p.data(), p.size());
-      at += p.size();
-    }
-  }
-  world.broadcast(all, 0);
-  parts.assign(lengths.size(), {});
-  std::size_t at = 0;
-  for (std::size_t r = 0; r < lengths.size(); ++r) {
-    parts[r].assign(all.begin() + static_cast<std::ptrdiff_t>(at), all.begin() + static_cast<std::ptrdiff_t>(at + lengths[r]));
-    at += lengths[r];
-  }
-  return parts;
 }
 
 void agree_on_failure(Collective& world, std::exception_ptr error) {

@@ -11,8 +11,8 @@
 //   world.sum(counts);                                   // in place, every rank
 //
 // Every call is collective: all ranks make it, in the same order, with
-// buffers of the same length (gather: any length per rank). Not
-// thread-safe: call from one thread per rank.
+// buffers of the same length (gather, all_gather: any length per rank).
+// Not thread-safe: call from one thread per rank.
 #pragma once
 
 #include <cstddef>
@@ -24,6 +24,17 @@
 #include <vector>
 
 namespace centrist::core {
+
+/// Every rank's bytes in rank order, in one buffer (no copy per part).
+struct GatheredBytes {
+  std::vector<std::byte> bytes;
+  std::vector<std::size_t> offsets;  // parts() + 1 entries: rank r's part is [offsets[r], offsets[r + 1])
+  int parts() const noexcept { return offsets.empty() ? 0 : static_cast<int>(offsets.size() - 1); }
+  std::span<const std::byte> part(int r) const noexcept {
+    const auto i = static_cast<std::size_t>(r);
+    return std::span<const std::byte>(bytes).subspan(offsets[i], offsets[i + 1] - offsets[i]);
+  }
+};
 
 class Collective {
  public:
@@ -39,6 +50,9 @@ class Collective {
   virtual void broadcast(std::span<std::byte> bytes, int root) = 0;
   /// Every rank's bytes, in rank order, on `root` (empty on the others).
   virtual std::vector<std::vector<std::byte>> gather(std::span<const std::byte> bytes, int root) = 0;
+  /// Every rank's bytes, in rank order, on every rank (one exchange, not a
+  /// gather then a broadcast: each rank receives only the others' parts).
+  virtual GatheredBytes all_gather(std::span<const std::byte> bytes) = 0;
 
   bool distributed() const noexcept { return size() > 1; }
 };
@@ -54,9 +68,6 @@ struct Shard {
 };
 Shard shard_of(std::size_t n, int rank, int size) noexcept;
 inline Shard shard_of(std::size_t n, const Collective& world) noexcept { return shard_of(n, world.rank(), world.size()); }
-
-/// gather() followed by a broadcast of the result: every rank's bytes on every rank.
-std::vector<std::vector<std::byte>> all_gather(Collective& world, std::span<const std::byte> bytes);
 
 /// Raised on every rank when some rank failed a stage (agree_on_failure).
 class RankFailure : public std::runtime_error {

@@ -7,7 +7,7 @@ include(GoogleTest)
 set(CENTRIST_SCENE15_DIR "${PROJECT_SOURCE_DIR}/../shared/datasets/scene15" CACHE PATH
     "15-scene dataset used by the tests that need real images")
 
-add_library(centrist_test_support STATIC support/test_support.cpp)
+add_library(centrist_test_support STATIC support/test_support.cpp support/thread_ranks.cpp)
 target_include_directories(centrist_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(centrist_test_support PUBLIC centrist::core GTest::gtest)
 target_compile_definitions(centrist_test_support PRIVATE

@@ -84,11 +84,11 @@ void exchange_results(core::Collective& world, const UnitOwners& owners, Experim
     for (std::size_t s = 0; s < splits.size(); ++s)
       if (owners.mine(static_cast<int>(s), ci)) put_split(w, splits[s]);
   }
-  const auto parts = core::all_gather(world, w.bytes());
+  const core::GatheredBytes parts = world.all_gather(w.bytes());
   // Each rank's units, in the order it wrote them.
   for (int r = 0; r < world.size(); ++r) {
     if (r == world.rank()) continue;
-    core::ByteReader in(parts[static_cast<std::size_t>(r)]);
+    core::ByteReader in(parts.part(r));
     for (std::size_t ci = 0; ci < result.configs.size(); ++ci) {
       auto& splits = result.configs[ci].splits;
       for (std::size_t s = 0; s < splits.size(); ++s) {

@@ -10,6 +10,7 @@
 #include "core/model_file.hpp"
 #include "kernels/argmin.hpp"
 #include "kernels/hik_tables.hpp"
+#include "support/thread_ranks.hpp"
 
 namespace centrist::codebook {
 namespace {
@@ -121,6 +122,48 @@ TEST_P(KMeansBothKernels, EmptyClustersAreRepaired) {
   std::vector<int> sizes(4, 0);
   for (int l : r.labels) ++sizes[static_cast<std::size_t>(l)];
   for (int s : sizes) EXPECT_GT(s, 0);
+}
+
+// k-means over 1-3 ranks (threads standing for MPI processes): each rank
+// ends with the labels, history and codebook bytes of one process.
+void expect_ranks_agree(const PatchSet& data, const KMeansParams& p, const std::vector<std::size_t>& seeds) {
+  const KMeansResult one = kmeans(data, p, PatchParams{}, no_progress(), seeds);
+  const std::string one_bytes = core::serialize_to_string(one.codebook);
+  for (int ranks : {2, 3}) {
+    std::vector<KMeansResult> results(static_cast<std::size_t>(ranks));
+    testing::run_on_ranks(ranks, [&](core::Collective& world) {
+      results[static_cast<std::size_t>(world.rank())] = kmeans(data, p, PatchParams{}, no_progress(), seeds, world);
+    });
+    for (int r = 0; r < ranks; ++r) {
+      const KMeansResult& got = results[static_cast<std::size_t>(r)];
+      SCOPED_TRACE("rank " + std::to_string(r) + " of " + std::to_string(ranks));
+      EXPECT_EQ(got.labels, one.labels);
+      EXPECT_EQ(core::serialize_to_string(got.codebook), one_bytes);
+      ASSERT_EQ(got.history.size(), one.history.size());
+      for (std::size_t t = 0; t < one.history.size(); ++t) {
+        EXPECT_EQ(got.history[t].objective, one.history[t].objective) << "iteration " << t + 1;
+        EXPECT_EQ(got.history[t].changed, one.history[t].changed) << "iteration " << t + 1;
+        EXPECT_EQ(got.history[t].distance_fraction, one.history[t].distance_fraction) << "iteration " << t + 1;
+      }
+    }
+  }
+}
+
+TEST_P(KMeansBothKernels, RanksGiveTheResultOfOneProcess) {
+  KMeansParams p = params_for(GetParam(), 40, 3);
+  p.max_iterations = 12;
+  expect_ranks_agree(testdata::scene_patches(3000, 17), p, {});
+}
+
+TEST_P(KMeansBothKernels, RanksRepairEmptyClustersAsOneProcess) {
+  // As EmptyClustersAreRepaired: the duplicate seed's cluster empties in the
+  // first step, and the point that refills it lies in some rank's block.
+  std::vector<int> truth;
+  PatchSet data = testdata::separated_clusters(3, 30, 21, truth);
+  std::uint16_t row[kPatchDims];
+  data.dense_row(0, row);
+  data.push_back_dense(row);
+  expect_ranks_agree(data, params_for(GetParam(), 4, 1), {0, data.size() - 1, 1, 2});
 }
 
 INSTANTIATE_TEST_SUITE_P(Kernels, KMeansBothKernels,

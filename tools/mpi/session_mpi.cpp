@@ -75,6 +75,33 @@ class WorldCollective final : public core::Collective {
     }
     return parts;
   }
+  core::GatheredBytes all_gather(std::span<const std::byte> bytes) override {
+    const auto ranks = static_cast<std::size_t>(size_);
+    std::vector<std::uint64_t> lengths(ranks, 0);
+    const std::uint64_t mine = bytes.size();
+    check(MPI_Allgather(&mine, 1, MPI_UINT64_T, lengths.data(), 1, MPI_UINT64_T, MPI_COMM_WORLD), "MPI_Allgather");
+    core::GatheredBytes all;
+    all.offsets.assign(ranks + 1, 0);
+    for (std::size_t r = 0; r < ranks; ++r) all.offsets[r + 1] = all.offsets[r] + lengths[r];
+    all.bytes.resize(all.offsets[ranks]);
+    if (all.offsets[ranks] <= static_cast<std::size_t>(INT_MAX)) {
+      std::vector<int> counts(ranks), displacements(ranks);
+      for (std::size_t r = 0; r < ranks; ++r) {
+        counts[r] = static_cast<int>(lengths[r]);
+        displacements[r] = static_cast<int>(all.offsets[r]);
+      }
+      check(MPI_Allgatherv(bytes.data(), static_cast<int>(mine), MPI_BYTE, all.bytes.data(), counts.data(),
+                           displacements.data(), MPI_BYTE, MPI_COMM_WORLD), "MPI_Allgatherv");
+      return all;
+    }
+    // Beyond int displacements: each rank's part broadcast from it, in pieces.
+    std::copy(bytes.begin(), bytes.end(), all.bytes.begin() + static_cast<std::ptrdiff_t>(all.offsets[static_cast<std::size_t>(rank_)]));
+    for (int r = 0; r < size_; ++r) {
+      const auto i = static_cast<std::size_t>(r);
+      broadcast(std::span(all.bytes).subspan(all.offsets[i], lengths[i]), r);
+    }
+    return all;
+  }
 
  private:
   int rank_ = 0, size_ = 1;

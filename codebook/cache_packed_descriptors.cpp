@@ -186,7 +186,7 @@ void PackedDescriptors::shrink_to_fit() {
 
 PackedDescriptors PackedDescriptors::from_parts(std::vector<PackedImageInfo> images,
                                                 std::vector<std::uint8_t> nnz_minus_one,
-                                                std::vector<std::uint16_t> entries, std::vector<float> variances) {
+                                                core::LargeVector<std::uint16_t> entries, std::vector<float> variances) {
   if (nnz_minus_one.size() != variances.size()) {
     throw std::invalid_argument("PackedDescriptors::from_parts: patch arrays disagree in size");
   }

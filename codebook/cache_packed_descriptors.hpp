@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "core/dense_grid.hpp"
+#include "core/large_pages.hpp"
 
 namespace centrist::codebook {
 
@@ -91,19 +92,19 @@ class PackedDescriptors {
   /// Raw views, for serialisation (descriptor_cache.cpp) and tests.
   const std::vector<PackedImageInfo>& images() const noexcept { return images_; }
   const std::vector<std::uint8_t>& nnz_minus_one() const noexcept { return nnz_minus_one_; }
-  const std::vector<std::uint16_t>& entries() const noexcept { return entries_; }
+  const core::LargeVector<std::uint16_t>& entries() const noexcept { return entries_; }
   const std::vector<float>& variances() const noexcept { return variances_; }
   /// Rebuilds a set from raw views (as written by the cache).
   /// @throws std::invalid_argument when the pieces are inconsistent.
   static PackedDescriptors from_parts(std::vector<PackedImageInfo> images, std::vector<std::uint8_t> nnz_minus_one,
-                                      std::vector<std::uint16_t> entries, std::vector<float> variances);
+                                      core::LargeVector<std::uint16_t> entries, std::vector<float> variances);
 
   bool operator==(const PackedDescriptors&) const = default;
 
  private:
   std::vector<PackedImageInfo> images_;
   std::vector<std::uint8_t> nnz_minus_one_;  ///< per patch
-  std::vector<std::uint16_t> entries_;       ///< per non-zero bin
+  core::LargeVector<std::uint16_t> entries_;  ///< per non-zero bin (most of the bytes: huge pages, a fault per 2 MiB)
   std::vector<float> variances_;             ///< per patch
 };
 

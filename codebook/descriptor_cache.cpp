@@ -35,9 +35,9 @@ void put(std::string& out, T value) {
   out.append(bytes, sizeof(T));
 }
 
-template <typename T>
-void put_array(std::string& out, const std::vector<T>& v) {
-  out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+template <typename Vector>
+void put_array(std::string& out, const Vector& v) {
+  out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(typename Vector::value_type));
 }
 
 // Bounds-checked reader over a byte buffer: every read says whether it fit.
@@ -51,8 +51,8 @@ class Reader {
     pos_ += sizeof(T);
     return true;
   }
-  template <typename T>
-  bool get_array(std::vector<T>& v, std::uint64_t n) {
+  template <typename T, typename Allocator>
+  bool get_array(std::vector<T, Allocator>& v, std::uint64_t n) {
     if (n > (end_ - pos_) / sizeof(T)) return false;
     v.resize(static_cast<std::size_t>(n));
     if (n > 0) std::memcpy(v.data(), bytes_.data() + pos_, static_cast<std::size_t>(n) * sizeof(T));
@@ -170,7 +170,7 @@ std::shared_ptr<const PackedDescriptors> decode_cache_entry(const std::string& b
   info.patch_count = static_cast<std::size_t>(patches);
   info.entry_count = static_cast<std::size_t>(entries);
   std::vector<std::uint8_t> nnz;
-  std::vector<std::uint16_t> entry_data;
+  core::LargeVector<std::uint16_t> entry_data;
   std::vector<float> variances;
   if (!in.get_array(nnz, patches) || !in.get_array(entry_data, entries) || !in.get_array(variances, patches) ||
       !in.at_end()) {

@@ -97,7 +97,7 @@ PackedDescriptors DescriptorStore::read_batch(const std::vector<std::size_t>& ph
     entries += infos[k].entry_count;
   }
   std::vector<std::uint8_t> nnz(patches);
-  std::vector<std::uint16_t> bins(entries);
+  core::LargeVector<std::uint16_t> bins(entries);
   std::vector<float> variances(patches);
   tbb::parallel_for(std::size_t{0}, physical.size(), [&](std::size_t k) {
     const PackedImageInfo& info = infos[k];

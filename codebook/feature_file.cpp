@@ -577,7 +577,7 @@ void FeatureFileWriter::append(const RowMatrixXf& rows, const std::vector<std::s
   if (!rows_ && (memory_.size() + values) * sizeof(float) > memory_budget_) {
     rows_ = std::make_unique<core::SpillFile>(spill_directory_);
     rows_->append(memory_.data(), static_cast<std::uint64_t>(memory_.size()) * sizeof(float));
-    std::vector<float>().swap(memory_);
+    core::LargeVector<float>().swap(memory_);
   }
   if (rows_) {
     rows_->append(rows.data(), static_cast<std::uint64_t>(values) * sizeof(float));

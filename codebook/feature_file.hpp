@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "codebook/feature_matrix.hpp"
+#include "core/large_pages.hpp"
 #include "core/spill_file.hpp"
 
 namespace centrist::codebook {
@@ -107,7 +108,7 @@ class FeatureFileWriter {
   std::size_t dims_;
   std::filesystem::path spill_directory_;
   std::uint64_t memory_budget_;
-  std::vector<float> memory_;              ///< the rows while within the budget
+  core::LargeVector<float> memory_;        ///< the rows while within the budget (huge pages: they fill fresh memory)
   std::unique_ptr<core::SpillFile> rows_;  ///< every row, once over the budget
   bool finished_ = false;
 };

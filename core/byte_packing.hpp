@@ -64,9 +64,15 @@ class ByteReader {
     return s;
   }
   void raw(void* out, std::size_t n) {
+    const std::span<const std::byte> from = view(n);
+    if (n != 0) std::memcpy(out, from.data(), n);
+  }
+  /// The next n bytes where they are (no copy).
+  std::span<const std::byte> view(std::size_t n) {
     if (n > bytes_.size() - at_) throw std::logic_error("ByteReader: a rank's message is shorter than its contents");
-    if (n != 0) std::memcpy(out, bytes_.data() + at_, n);
+    const std::span<const std::byte> out = bytes_.subspan(at_, n);
     at_ += n;
+    return out;
   }
 
  private:

@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <optional>
 #include <span>
+#include <stdexcept>
 
 #include "centrist_version.hpp"
 #include "classifiers/pipeline/memory_plan.hpp"
@@ -97,42 +99,64 @@ EncodedPart encode_part(const std::vector<std::filesystem::path>& files, std::si
   return out;
 }
 
-// Every rank's part on rank 0, in rank order (empty on the others).
+// Every rank's part on rank 0, in rank order (empty on the others). Rank 0
+// keeps its own rows where they are and copies the others' from the
+// received messages straight into the result: one fresh buffer per round
+// besides the messages (each new page costs a fault).
 EncodedPart gather_parts(core::Collective& world, EncodedPart mine) {
   if (!world.distributed()) return mine;
   ByteWriter w;
-  w.put<std::uint64_t>(static_cast<std::uint64_t>(mine.features.cols()));
-  w.put_vector(mine.file_index);
-  w.raw(mine.features.data(), static_cast<std::size_t>(mine.features.size()) * sizeof(float));
-  put_failures(w, mine.failures, 0);
-  mine = EncodedPart();
+  if (world.rank() != 0) {
+    w.put<std::uint64_t>(static_cast<std::uint64_t>(mine.features.cols()));
+    w.put_vector(mine.file_index);
+    w.raw(mine.features.data(), static_cast<std::size_t>(mine.features.size()) * sizeof(float));
+    put_failures(w, mine.failures, 0);
+    mine = EncodedPart();
+  }
   const auto parts = world.gather(w.bytes(), 0);
+  if (world.rank() != 0) return {};
+  struct Received {
+    std::vector<std::size_t> index;
+    std::span<const std::byte> rows;
+  };
+  std::vector<Received> others;
+  std::vector<core::ImageFailure> failures;
+  Eigen::Index rows = mine.features.rows(), cols = rows > 0 ? mine.features.cols() : 0;
+  for (std::size_t r = 1; r < parts.size(); ++r) {
+    ByteReader in(parts[r]);
+    const auto part_cols = static_cast<Eigen::Index>(in.get<std::uint64_t>());
+    Received part;
+    part.index = in.get_vector<std::size_t>();
+    part.rows = in.view(part.index.size() * static_cast<std::size_t>(part_cols) * sizeof(float));
+    get_failures(in, failures);
+    if (!part.index.empty()) {
+      if (cols == 0) cols = part_cols;
+      if (part_cols != cols) throw std::logic_error("encode: ranks encoded vectors of different lengths");
+    }
+    rows += static_cast<Eigen::Index>(part.index.size());
+    others.push_back(std::move(part));
+  }
   EncodedPart all;
-  std::vector<codebook::RowMatrixXf> blocks;
-  std::size_t rows = 0, cols = 0;
-  for (const auto& part : parts) {
-    ByteReader r(part);
-    cols = r.get<std::uint64_t>();
-    const auto index = r.get_vector<std::size_t>();
-    all.file_index.insert(all.file_index.end(), index.begin(), index.end());
-    blocks.emplace_back(static_cast<Eigen::Index>(index.size()), static_cast<Eigen::Index>(cols));
-    r.raw(blocks.back().data(), index.size() * cols * sizeof(float));
-    rows += index.size();
-    get_failures(r, all.failures);
+  all.features.resize(rows, cols);
+  if (mine.features.rows() > 0) all.features.topRows(mine.features.rows()) = mine.features;
+  all.file_index = std::move(mine.file_index);
+  all.failures = std::move(mine.failures);
+  Eigen::Index at = mine.features.rows();
+  for (const Received& part : others) {
+    if (!part.rows.empty()) std::memcpy(all.features.row(at).data(), part.rows.data(), part.rows.size());
+    at += static_cast<Eigen::Index>(part.index.size());
+    all.file_index.insert(all.file_index.end(), part.index.begin(), part.index.end());
   }
-  all.features.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
-  Eigen::Index at = 0;
-  for (const auto& b : blocks) {
-    if (b.rows() > 0) all.features.middleRows(at, b.rows()) = b;
-    at += b.rows();
-  }
+  all.failures.insert(all.failures.end(), failures.begin(), failures.end());
   return all;
 }
 
-// The encoding in bounded memory over the ranks: batch b of the files goes
-// to rank b mod size, so round t's batches gathered in rank order are the
-// next files in order, and rank 0 appends them to `writer` (rank 0 only):
-// the bytes of one process, with each rank holding one batch at a time.
+// The encoding in bounded memory over the ranks: each round takes the next
+// `batch` x size files and gives each rank an equal block of them
+// (core::shard_of), so the blocks gathered in rank order are the next files
+// in order, and rank 0 appends them to `writer` (rank 0 only): the bytes of
+// one process, with each rank holding at most one batch at a time. Equal
+// blocks, not whole batches: the last round's files are shared too.
 // Returns the images that could not be used (rank 0; indices into files).
 std::vector<core::ImageFailure> encode_in_batches(const EncodeOptions& o, const codebook::Codebook& book,
                                                   const codebook::BowEncoder& encoder,
@@ -142,21 +166,22 @@ std::vector<core::ImageFailure> encode_in_batches(const EncodeOptions& o, const 
                                                   Progress& progress) {
   codebook::DescriptorCache cache =
       o.cache.empty() ? codebook::DescriptorCache() : codebook::DescriptorCache(o.cache, false);
-  const auto size = static_cast<std::size_t>(world.size()), rank = static_cast<std::size_t>(world.rank());
+  const auto size = static_cast<std::size_t>(world.size());
   const std::size_t per_round = batch * size;
   std::vector<core::ImageFailure> failures;
   std::optional<ProgressTask> task;  // begun in a stage: an interrupt there stops every rank
   core::run_stage(world, [&] { task.emplace(progress, "encoding images", files.size()); });
-  for (std::size_t round = 0; round * per_round < files.size(); ++round) {
-    const std::size_t first = std::min(files.size(), round * per_round + rank * batch);
-    const std::size_t end = std::min(files.size(), first + batch);
+  for (std::size_t begin = 0; begin < files.size(); begin += per_round) {
+    const std::size_t in_round = std::min(per_round, files.size() - begin);
+    const core::Shard block = core::shard_of(in_round, world);
+    const std::size_t first = begin + block.begin, end = begin + block.end;
     EncodedPart mine;
     core::run_stage(world, [&] { mine = encode_part(files, first, end, book, encoder, cache, progress); });
     EncodedPart part = gather_parts(world, std::move(mine));
     core::run_stage(world, [&] {
       if (writer == nullptr) return;  // not rank 0
       // The other ranks' images of the round, as steps of rank 0's bar.
-      task->advance(std::min(files.size(), (round + 1) * per_round) - round * per_round - (end - first));
+      task->advance(in_round - block.size());
       std::vector<std::string> paths;
       std::vector<int> row_labels;
       for (const std::size_t i : part.file_index) {

@@ -9,6 +9,8 @@
 #include <span>
 #include <stdexcept>
 
+#include <tbb/global_control.h>
+
 #include "centrist_version.hpp"
 #include "classifiers/pipeline/memory_plan.hpp"
 #include "codebook/bow_encoder.hpp"
@@ -63,7 +65,11 @@ codebook::FeatureTable feature_header(const EncodeOptions& o, const codebook::Co
 }
 
 // Images per batch: a batch's packed descriptors and its rows take at most
-// a quarter of the limit (beyond the program itself), at most 1024 images.
+// a quarter of the limit (beyond the program itself), and at most 8 images
+// per thread (at least 64): small batches keep reusing the memory of the
+// last one, where each fresh page costs a fault (15-scene on 1 thread,
+// 4485 images: 6.4 s with batches of 1024, 5.7 s with 64; 2 ranks x 1
+// thread: 1.6x -> 1.75x one process; benchmarks/README.md "MPI").
 // @throws ResourceError before any work when not even one image fits.
 std::size_t encode_batch_images(const codebook::Codebook& book, std::size_t dims, std::uint64_t limit) {
   const std::uint64_t per_image = pipeline::estimated_image_descriptor_bytes(book.resolution().side, book.dense_params()) +
@@ -71,7 +77,9 @@ std::size_t encode_batch_images(const codebook::Codebook& book, std::size_t dims
   pipeline::MemoryPlan plan;
   plan.items = {{"program", pipeline::kBaseMemory}, {"one image's descriptors and vector", 4 * per_image}};
   plan.require_within(limit, "encode", "encode at a smaller working resolution");
-  return static_cast<std::size_t>(std::clamp<std::uint64_t>((limit - pipeline::kBaseMemory) / 4 / per_image, 1, 1024));
+  const std::uint64_t threads = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  const std::uint64_t cap = std::clamp<std::uint64_t>(8 * threads, 64, 1024);
+  return static_cast<std::size_t>(std::clamp<std::uint64_t>((limit - pipeline::kBaseMemory) / 4 / per_image, 1, cap));
 }
 
 // Some of the files, described and encoded: rows in file order.
@@ -81,28 +89,29 @@ struct EncodedPart {
   std::vector<core::ImageFailure> failures;
 };
 
-// Files [first, end), described and encoded; steps go to `progress`.
-EncodedPart encode_part(const std::vector<std::filesystem::path>& files, std::size_t first, std::size_t end,
+// The files at `indices` (ascending), described and encoded; steps go to `progress`.
+EncodedPart encode_part(const std::vector<std::filesystem::path>& files, const std::vector<std::size_t>& indices,
                         const codebook::Codebook& book, const codebook::BowEncoder& encoder,
                         codebook::DescriptorCache& cache, Progress& progress) {
   const core::ImageParams image{book.resolution(), core::min_image_side(book.dense_params())};
-  const core::Shard part{first, end};
+  std::vector<std::filesystem::path> items;
+  for (const std::size_t i : indices) items.push_back(files[i]);
   NestedProgress cancel_only(progress, false);
-  codebook::DescribedSet described = cache.describe(shard_items(files, part), image, book.dense_params(), cancel_only);
+  codebook::DescribedSet described = cache.describe(items, image, book.dense_params(), cancel_only);
   cache.clear_memory();
   EncodedPart out;
   NestedProgress steps(progress);
   out.features = encoder.encode_all(described.descriptors, steps);
-  for (const std::size_t i : described.file_index) out.file_index.push_back(i + first);
+  for (const std::size_t k : described.file_index) out.file_index.push_back(indices[k]);
   out.failures = std::move(described.failures);
-  for (auto& f : out.failures) f.index += first;
+  for (auto& f : out.failures) f.index = indices[f.index];
   return out;
 }
 
-// Every rank's part on rank 0, in rank order (empty on the others). Rank 0
-// keeps its own rows where they are and copies the others' from the
-// received messages straight into the result: one fresh buffer per round
-// besides the messages (each new page costs a fault).
+// Every rank's part on rank 0 (empty on the others), rows in file order:
+// the parts interleave (encode_in_batches deals a round's images in turn),
+// so rank 0 merges them by file index, copying each row once, its own from
+// where they are and the others' straight from the received messages.
 EncodedPart gather_parts(core::Collective& world, EncodedPart mine) {
   if (!world.distributed()) return mine;
   ByteWriter w;
@@ -115,48 +124,51 @@ EncodedPart gather_parts(core::Collective& world, EncodedPart mine) {
   }
   const auto parts = world.gather(w.bytes(), 0);
   if (world.rank() != 0) return {};
-  struct Received {
-    std::vector<std::size_t> index;
-    std::span<const std::byte> rows;
+  struct Source {
+    std::vector<std::size_t> index;  // ascending
+    const std::byte* rows;
+    std::size_t next = 0;
   };
-  std::vector<Received> others;
-  std::vector<core::ImageFailure> failures;
+  std::vector<Source> sources;
+  sources.push_back({std::move(mine.file_index), reinterpret_cast<const std::byte*>(mine.features.data())});
+  EncodedPart all;
+  all.failures = std::move(mine.failures);
   Eigen::Index rows = mine.features.rows(), cols = rows > 0 ? mine.features.cols() : 0;
   for (std::size_t r = 1; r < parts.size(); ++r) {
     ByteReader in(parts[r]);
     const auto part_cols = static_cast<Eigen::Index>(in.get<std::uint64_t>());
-    Received part;
-    part.index = in.get_vector<std::size_t>();
-    part.rows = in.view(part.index.size() * static_cast<std::size_t>(part_cols) * sizeof(float));
-    get_failures(in, failures);
+    Source part{in.get_vector<std::size_t>(), nullptr};
+    part.rows = in.view(part.index.size() * static_cast<std::size_t>(part_cols) * sizeof(float)).data();
+    get_failures(in, all.failures);
     if (!part.index.empty()) {
       if (cols == 0) cols = part_cols;
       if (part_cols != cols) throw std::logic_error("encode: ranks encoded vectors of different lengths");
     }
     rows += static_cast<Eigen::Index>(part.index.size());
-    others.push_back(std::move(part));
+    sources.push_back(std::move(part));
   }
-  EncodedPart all;
   all.features.resize(rows, cols);
-  if (mine.features.rows() > 0) all.features.topRows(mine.features.rows()) = mine.features;
-  all.file_index = std::move(mine.file_index);
-  all.failures = std::move(mine.failures);
-  Eigen::Index at = mine.features.rows();
-  for (const Received& part : others) {
-    if (!part.rows.empty()) std::memcpy(all.features.row(at).data(), part.rows.data(), part.rows.size());
-    at += static_cast<Eigen::Index>(part.index.size());
-    all.file_index.insert(all.file_index.end(), part.index.begin(), part.index.end());
+  all.file_index.reserve(static_cast<std::size_t>(rows));
+  const std::size_t row_bytes = static_cast<std::size_t>(cols) * sizeof(float);
+  for (Eigen::Index out = 0; out < rows; ++out) {
+    Source* first = nullptr;
+    for (Source& s : sources)
+      if (s.next < s.index.size() && (first == nullptr || s.index[s.next] < first->index[first->next])) first = &s;
+    std::memcpy(all.features.row(out).data(), first->rows + first->next * row_bytes, row_bytes);
+    all.file_index.push_back(first->index[first->next++]);
   }
-  all.failures.insert(all.failures.end(), failures.begin(), failures.end());
+  std::stable_sort(all.failures.begin(), all.failures.end(),
+                   [](const core::ImageFailure& a, const core::ImageFailure& b) { return a.index < b.index; });
   return all;
 }
 
 // The encoding in bounded memory over the ranks: each round takes the next
-// `batch` x size files and gives each rank an equal block of them
-// (core::shard_of), so the blocks gathered in rank order are the next files
-// in order, and rank 0 appends them to `writer` (rank 0 only): the bytes of
-// one process, with each rank holding at most one batch at a time. Equal
-// blocks, not whole batches: the last round's files are shared too.
+// `batch` x size files and deals them in turn (rank r: the round's files
+// r, r + size, ...), so that every rank gets as many images of each class
+// (the classes' image sizes differ: contiguous blocks left one rank 10 %
+// more work), and rank 0 merges the round's rows in file order and appends
+// them to `writer` (rank 0 only): the bytes of one process, with each rank
+// holding at most one batch at a time. The last, shorter round is dealt too.
 // Returns the images that could not be used (rank 0; indices into files).
 std::vector<core::ImageFailure> encode_in_batches(const EncodeOptions& o, const codebook::Codebook& book,
                                                   const codebook::BowEncoder& encoder,
@@ -166,22 +178,22 @@ std::vector<core::ImageFailure> encode_in_batches(const EncodeOptions& o, const 
                                                   Progress& progress) {
   codebook::DescriptorCache cache =
       o.cache.empty() ? codebook::DescriptorCache() : codebook::DescriptorCache(o.cache, false);
-  const auto size = static_cast<std::size_t>(world.size());
+  const auto size = static_cast<std::size_t>(world.size()), rank = static_cast<std::size_t>(world.rank());
   const std::size_t per_round = batch * size;
   std::vector<core::ImageFailure> failures;
   std::optional<ProgressTask> task;  // begun in a stage: an interrupt there stops every rank
   core::run_stage(world, [&] { task.emplace(progress, "encoding images", files.size()); });
   for (std::size_t begin = 0; begin < files.size(); begin += per_round) {
-    const std::size_t in_round = std::min(per_round, files.size() - begin);
-    const core::Shard block = core::shard_of(in_round, world);
-    const std::size_t first = begin + block.begin, end = begin + block.end;
+    const std::size_t end = std::min(files.size(), begin + per_round);
+    std::vector<std::size_t> dealt;
+    for (std::size_t i = begin + rank; i < end; i += size) dealt.push_back(i);
     EncodedPart mine;
-    core::run_stage(world, [&] { mine = encode_part(files, first, end, book, encoder, cache, progress); });
+    core::run_stage(world, [&] { mine = encode_part(files, dealt, book, encoder, cache, progress); });
     EncodedPart part = gather_parts(world, std::move(mine));
     core::run_stage(world, [&] {
       if (writer == nullptr) return;  // not rank 0
       // The other ranks' images of the round, as steps of rank 0's bar.
-      task->advance(in_round - block.size());
+      task->advance(end - begin - dealt.size());
       std::vector<std::string> paths;
       std::vector<int> row_labels;
       for (const std::size_t i : part.file_index) {

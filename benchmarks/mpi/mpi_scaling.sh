@@ -8,7 +8,7 @@
 #   bash benchmarks/mpi/mpi_scaling.sh [build/tools/centrist] [DATA] [REPEATS]
 #
 # DATA defaults to ../shared/datasets/scene15. Encode takes 40 images per
-# class (--limit 40, 600 images); the codebook the training images of one
+# class (--limit 40, 600 images) and then every image; the codebook the training images of one
 # 100-per-class split (1500 images, the experiment's codebook stage). Runs
 # alternate 1 rank and 2 ranks REPEATS times (default 2); the fastest of
 # each is kept. Prints a Markdown table with the CPU, ISA level and load.
@@ -38,12 +38,14 @@ busiest() { sed -n 's/^cpu \([0-9.]*\) \([0-9.]*\)$/\1 \2/p' | awk '{c = $1 + $2
 
 "$centrist" codebook --data "$data" --train-per-class 100 --out "$tmp/words.cnt" -q
 min() { sort -g | head -1; }
-declare -A encode first mean encode_cpu codebook_cpu
+declare -A encode encode_all first mean encode_cpu codebook_cpu
 for r in $(seq "$repeats"); do
   for ranks in 1 2; do
     run "$ranks" encode --codebook "$tmp/words.cnt" --data "$data" --limit 40 --threads 1 -q --out "$tmp/f$ranks.cfeat" > "$tmp/enc$ranks"
     encode[$ranks]+="$(sed -n 's/.* in \([0-9.]*\) s (.*/\1/p' "$tmp/enc$ranks") "
     encode_cpu[$ranks]+="$(busiest < "$tmp/enc$ranks") "
+    run "$ranks" encode --codebook "$tmp/words.cnt" --data "$data" --threads 1 -q --out "$tmp/all$ranks.cfeat" > "$tmp/encall$ranks"
+    encode_all[$ranks]+="$(sed -n 's/.* in \([0-9.]*\) s (.*/\1/p' "$tmp/encall$ranks") "
     run "$ranks" codebook --data "$data" --train-per-class 100 --threads 1 --out "$tmp/w$ranks.cnt" > "$tmp/log$ranks"
     codebook_cpu[$ranks]+="$(busiest < "$tmp/log$ranks") "
     it=$(sed -n 's/.*iteration *\([0-9]*\): .*, \([0-9.]*\) s$/\1 \2/p' "$tmp/log$ranks")
@@ -51,6 +53,7 @@ for r in $(seq "$repeats"); do
     mean[$ranks]+="$(echo "$it" | awk '{s += $2; n++} END {printf "%.4f", s / n}') "
   done
   cmp -s "$tmp/f1.cfeat" "$tmp/f2.cfeat" || { echo "encode: 2 ranks wrote other bytes than 1"; exit 1; }
+  cmp -s "$tmp/all1.cfeat" "$tmp/all2.cfeat" || { echo "encode (every image): 2 ranks wrote other bytes than 1"; exit 1; }
   cmp -s "$tmp/w1.cnt" "$tmp/w2.cnt" || { echo "codebook: 2 ranks wrote other bytes than 1"; exit 1; }
 done
 
@@ -67,6 +70,7 @@ row() {
   echo "| $1 | $one | $two | $(awk -v a="$one" -v b="$two" 'BEGIN {printf "%.2fx", a / b}') |"
 }
 row "encode, 600 images (describe + encode + gather)" "${encode[1]}" "${encode[2]}"
+row "encode, every image ($(sed -n 's/^encoded \([0-9]*\) images.*/\1/p' "$tmp/encall1"); describe + encode + gather)" "${encode_all[1]}" "${encode_all[2]}"
 row "k-means iteration 1 (every distance), K = 200" "${first[1]}" "${first[2]}"
 row "k-means iteration, mean of all" "${mean[1]}" "${mean[2]}"
 row "encode: CPU s of the busiest process" "${encode_cpu[1]}" "${encode_cpu[2]}"

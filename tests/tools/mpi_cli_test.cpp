@@ -71,7 +71,7 @@ TEST_F(MpiCli, CodebookIsByteIdenticalOnOneTwoAndThreeRanks) {
 TEST_F(MpiCli, EncodeAndDescribeAreByteIdentical) {
   std::string features, stats;
   // The default limit (one batch) and limits of about one image per batch
-  // (docs/streaming.md: encode shares each round's images over the ranks, describe
+  // (docs/streaming.md: encode deals each round's images in turn, describe
   // batches each rank's shard), every result compared with one process's.
   for (const auto& [encode_limit, describe_limit] :
        std::vector<std::pair<std::string, std::string>>{{"", ""}, {"--memory-limit 65M", "--memory-limit 64.5M"}}) {

@@ -31,7 +31,7 @@ load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 run() {  # ranks, then the command's arguments; output (stdout + stderr) to stdout, "cpu S" lines per process
   local ranks=$1
   shift
-  local timed=(/usr/bin/time -f "cpu %U %S" "$centrist")
+  local timed=(/usr/bin/time -f "\ncpu %U %S" "$centrist")  # on a line of its own, whatever the other rank printed
   if [ "$ranks" = 1 ]; then "${timed[@]}" "$@" 2>&1; else mpirun --oversubscribe -np "$ranks" "${timed[@]}" "$@" 2>&1; fi
 }
 busiest() { sed -n 's/^cpu \([0-9.]*\) \([0-9.]*\)$/\1 \2/p' | awk '{c = $1 + $2; if (c > m) m = c} END {printf "%.2f", m}'; }

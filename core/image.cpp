@@ -1,6 +1,7 @@
 #include "core/image.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -36,6 +37,20 @@ cv::Mat1b mirror_image(const cv::Mat1b& gray) {
   cv::Mat1b mirror;
   cv::flip(gray, mirror, 1);
   return mirror;
+}
+
+cv::Mat1b scaled_copy(const cv::Mat1b& gray, double factor, int min_side) {
+  if (!(factor > 0.0 && factor <= 1.0))
+    throw std::invalid_argument("scaled_copy: factor " + std::to_string(factor) + " is not in (0, 1]");
+  const auto side = [&](int s) {
+    const int wanted = std::max(1, static_cast<int>(std::lround(s * factor)));
+    return std::min(s, std::max(wanted, min_side));
+  };
+  const cv::Size size(side(gray.cols), side(gray.rows));
+  if (size == gray.size()) return gray;
+  cv::Mat1b copy;
+  cv::resize(gray, copy, size, 0, 0, cv::INTER_AREA);
+  return copy;
 }
 
 namespace {

@@ -44,4 +44,11 @@ cv::Mat1b to_gray8(const cv::Mat& image);
 /// The left-right mirror image (what mirrored training adds to a training set).
 cv::Mat1b mirror_image(const cv::Mat1b& gray);
 
+/// `gray` shrunk by `factor` in (0, 1] with area interpolation (as a
+/// smaller photo of the scene would be), each side kept at least
+/// `min_side` pixels (never above its own): the training copies of
+/// multi-scale training (pipeline::TrainParams::augment_scales).
+/// @throws std::invalid_argument when factor is not in (0, 1].
+cv::Mat1b scaled_copy(const cv::Mat1b& gray, double factor, int min_side);
+
 }  // namespace centrist::core

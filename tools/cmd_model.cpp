@@ -76,6 +76,7 @@ nlohmann::json model_json(const Model& m) {
                      {"training_mean_per_class_accuracy", p.training_accuracy},
                      {"mirror_training", p.mirror_training},
                      {"image_size", p.image_size},
+                     {"augment_scales", p.augment_scales},
                      {"stage_seconds", p.stage_seconds}};
   return j;
 }

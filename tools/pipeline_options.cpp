@@ -166,7 +166,8 @@ void check_protocol_flags(const CLI::App& c, const std::string& protocol) {
   if (protocol == "default") return;
   static const char* const fixed[] = {"--mirror",        "--no-mirror", "--image-size", "--patch-norm",
                                       "--patch-scale",   "--min-variance", "--bow-norm", "--level-weights",
-                                      "--bow-C",         "--C",         "--gamma",      "--svm-probability"};
+                                      "--bow-C",         "--C",         "--gamma",      "--svm-probability",
+                                      "--augment-scales"};
   for (const char* flag : fixed) {
     const CLI::Option* option = c.get_option_no_throw(flag);
     if (option != nullptr && option->count() > 0) {

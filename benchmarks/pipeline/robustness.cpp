@@ -12,9 +12,9 @@
 //              [--sobel] [--image-size auto|native|N] [--scales 0.5,0.75,1,1.5,2,4]
 //              [--no-mirror] [--augment-scales S1,S2,...]
 //
-// --augment-scales trains on every training image and on its copies
-// resized by each factor (made as the test copies are), all in memory:
-// a trial of multi-scale training.
+// --augment-scales is `centrist train --augment-scales`: the classifier
+// also trains on copies of every training image shrunk by each factor
+// (pipeline::TrainParams::augment_scales, multi-scale training).
 // Cost (15-scene fixed split, 2 cores): training as `centrist train`
 // (~30 s for bag of words), then one prediction per test image and scale
 // (~0.6 s per 1000 images for bag of words).
@@ -45,7 +45,7 @@ struct Args {
   bool mirror = true;
   std::string image_size = "auto";
   std::vector<double> scales{0.5, 0.75, 1.0, 1.5, 2.0, 4.0};
-  std::vector<double> augment;  // training copies at these scales (trial of multi-scale training)
+  std::vector<double> augment;  // TrainParams::augment_scales
 };
 
 std::vector<double> parse_list(const std::string& text) {
@@ -86,6 +86,7 @@ pipeline::TrainParams train_params(const Args& a) {
   p.pact.sobel = a.sobel;
   p.mirror_training = a.mirror;
   p.resolution = core::ResolutionChoice::parse(a.image_size);
+  p.augment_scales = a.augment;
   p.validate();
   return p;
 }
@@ -105,30 +106,10 @@ int main(int argc, char** argv) try {
   const core::Split split = core::read_split_file(data, args.split);
   const pipeline::TrainParams params = train_params(args);
   const core::WorkingResolution resolution = pipeline::training_resolution(params, data, split.train);
-  pipeline::Model model;
-  if (args.augment.empty()) {
-    const pipeline::LoadedImages loaded = pipeline::load_images(
-        data, pipeline::load_options_for(params, resolution), params.codebook.sample.dense);
-    model = pipeline::train_model(loaded, split.train, params, {});
-  } else {
-    // The training images and their copies at each scale, in memory.
-    std::vector<cv::Mat> images;
-    std::vector<int> labels;
-    for (std::size_t i : split.train) {
-      const cv::Mat1b gray = core::load_gray(data.images[i].path);
-      images.push_back(gray);
-      labels.push_back(data.images[i].label);
-      for (double s : args.augment) {
-        images.push_back(rescaled(gray, s));
-        labels.push_back(data.images[i].label);
-      }
-    }
-    const pipeline::LoadedImages loaded = pipeline::load_images(
-        images, labels, data.class_names, pipeline::load_options_for(params, resolution), params.codebook.sample.dense);
-    std::vector<std::size_t> all(images.size());
-    for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
-    model = pipeline::train_model(loaded, all, params, {});
-  }
+  // Every image is loaded (the copies of the test images are not used), as `centrist train --train-per-class` does.
+  const pipeline::LoadedImages loaded =
+      pipeline::load_images(data, pipeline::load_options_for(params, resolution), params.codebook.sample.dense);
+  const pipeline::Model model = pipeline::train_model(loaded, split.train, params, {});
 
   std::vector<cv::Mat1b> test(split.test.size());
   tbb::parallel_for(std::size_t{0}, test.size(), [&](std::size_t k) { test[k] = core::load_gray(data.images[split.test[k]].path); });

@@ -47,18 +47,15 @@ RowMatrixXf bow_features(const codebook::BowEncoder& encoder, const LoadedImages
 }
 
 void bow_features_into(const codebook::BowEncoder& encoder, const LoadedImages& loaded,
-                       const std::vector<std::size_t>& images, bool mirrored, RowMatrixXf& out, std::size_t first_row,
-                       Progress& progress) {
-  if (mirrored && loaded.mirrored_descriptors.image_count() != loaded.descriptors.image_count()) {
-    throw std::invalid_argument("bow_features_into: images were loaded without mirror images (LoadOptions::mirrored)");
-  }
+                       const std::vector<std::size_t>& images, const ImageView& view, RowMatrixXf& out,
+                       std::size_t first_row, Progress& progress) {
+  const codebook::DescriptorStore& store = loaded.store(view);
   if (first_row + images.size() > static_cast<std::size_t>(out.rows()) ||
       static_cast<std::size_t>(out.cols()) != encoder.dimension()) {
     throw std::invalid_argument("bow_features_into: " + std::to_string(images.size()) + " rows from row " +
                                 std::to_string(first_row) + " do not fit a " + std::to_string(out.rows()) + " x " +
                                 std::to_string(out.cols()) + " matrix");
   }
-  const codebook::DescriptorStore& store = mirrored ? loaded.mirrored_descriptors : loaded.descriptors;
   encoder.encode_stored_batches(store, loaded.packed_rows(images), loaded.batch_bytes,
                                 [&](const RowMatrixXf& rows, std::size_t first) {
                                   out.middleRows(static_cast<Eigen::Index>(first_row + first), rows.rows()) = rows;
@@ -67,10 +64,7 @@ void bow_features_into(const codebook::BowEncoder& encoder, const LoadedImages& 
 
 RowMatrixXf mirrored_bow_features(const codebook::BowEncoder& encoder, const LoadedImages& loaded,
                                   const std::vector<std::size_t>& images, Progress& progress) {
-  if (loaded.mirrored_descriptors.image_count() != loaded.descriptors.image_count()) {
-    throw std::invalid_argument("mirrored_bow_features: images were loaded without mirror images (LoadOptions::mirrored)");
-  }
-  return encoder.encode_stored(loaded.mirrored_descriptors, loaded.packed_rows(images), loaded.batch_bytes, progress);
+  return encoder.encode_stored(loaded.store({0, true}), loaded.packed_rows(images), loaded.batch_bytes, progress);
 }
 
 }  // namespace centrist::pipeline

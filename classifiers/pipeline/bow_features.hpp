@@ -39,13 +39,13 @@ RowMatrixXf bow_features(const codebook::BowEncoder& encoder, const LoadedImages
 RowMatrixXf bow_features(const codebook::BowEncoder& encoder, const LoadedImages& loaded,
                          const std::vector<std::size_t>& images, Progress& progress = no_progress());
 
-/// bow_features (or mirrored_bow_features) of `images` written into rows
-/// first_row, first_row + 1, ... of `out` (sized by the caller), so that the
-/// originals and the mirror images can be encoded into one training matrix
-/// without a copy. Memory: one batch.
-/// @throws std::invalid_argument when `out` is too small or mirror images were not described.
+/// BoW features of `view` of `images` (the images, their mirror images or
+/// their shrunk copies) written into rows first_row, first_row + 1, ... of
+/// `out` (sized by the caller), so that every version of the training
+/// images is encoded into one training matrix without a copy. Memory: one batch.
+/// @throws std::invalid_argument when `out` is too small or `view` was not loaded.
 void bow_features_into(const codebook::BowEncoder& encoder, const LoadedImages& loaded,
-                       const std::vector<std::size_t>& images, bool mirrored, RowMatrixXf& out,
+                       const std::vector<std::size_t>& images, const ImageView& view, RowMatrixXf& out,
                        std::size_t first_row, Progress& progress = no_progress());
 
 /// BoW features of the mirror images of `images` (loaded with LoadOptions::mirrored).

@@ -13,6 +13,7 @@ LoadOptions load_options_for(const TrainParams& params, const core::WorkingResol
   LoadOptions load;
   load.descriptors = params.encoder == EncoderKind::bow;
   load.mirrored = load.descriptors && params.mirror_training;
+  if (load.descriptors) load.copy_scales = params.augment_scales;
   load.gray = params.encoder == EncoderKind::pact;
   load.image.resolution = resolution;
   load.image.min_side = load.gray ? core::pact_min_image_side(params.pact.levels)
@@ -39,6 +40,17 @@ std::vector<std::size_t> LoadedImages::packed_rows(const std::vector<std::size_t
   return rows;
 }
 
+const codebook::DescriptorStore& LoadedImages::store(const ImageView& view) const {
+  const bool with_mirrors = mirrored_descriptors.image_count() == descriptors.image_count();
+  if (view.mirrored && !with_mirrors)
+    throw std::invalid_argument("LoadedImages: images were loaded without mirror images (LoadOptions::mirrored)");
+  if (view.copy == 0) return view.mirrored ? mirrored_descriptors : descriptors;
+  if (view.copy > copy_descriptors.size())
+    throw std::invalid_argument("LoadedImages: no copy " + std::to_string(view.copy) + " of the images (" +
+                                std::to_string(copy_descriptors.size()) + " loaded: LoadOptions::copy_scales)");
+  return (view.mirrored ? mirrored_copy_descriptors : copy_descriptors)[view.copy - 1];
+}
+
 std::vector<std::size_t> LoadedImages::usable_only(const std::vector<std::size_t>& indices) const {
   std::vector<std::size_t> out;
   out.reserve(indices.size());
@@ -55,40 +67,61 @@ struct ImageSink {
   const LoadOptions& options;
   const core::DenseParams& dense;
   LoadedImages& loaded;
-  std::vector<std::size_t> slot, mirrored_slot;  // image -> its slot in the store
+  // Per version of the images (as read, then each copy; each with its
+  // mirror images): the store and image -> its slot in it.
+  struct Stores {
+    codebook::DescriptorStore* store;
+    codebook::DescriptorStore* mirrored;
+    std::vector<std::size_t> slot, mirrored_slot;
+  };
+  std::vector<Stores> versions;
 
   ImageSink(const LoadOptions& o, const core::DenseParams& d, LoadedImages& l, std::size_t n)
-      : options(o), dense(d), loaded(l), slot(n, 0), mirrored_slot(n, 0) {
+      : options(o), dense(d), loaded(l) {
     const std::filesystem::path dir =
         options.spill_directory.empty() ? std::filesystem::temp_directory_path() : options.spill_directory;
-    loaded.descriptors = codebook::DescriptorStore(options.descriptor_memory_bytes, dir);
-    loaded.mirrored_descriptors = codebook::DescriptorStore(options.descriptor_memory_bytes, dir);
+    const auto new_store = [&] { return codebook::DescriptorStore(options.descriptor_memory_bytes, dir); };
+    loaded.descriptors = new_store();
+    loaded.mirrored_descriptors = new_store();
+    loaded.copy_scales = options.descriptors ? options.copy_scales : std::vector<double>();
+    for (std::size_t k = 0; k < loaded.copy_scales.size(); ++k) {
+      loaded.copy_descriptors.push_back(new_store());
+      loaded.mirrored_copy_descriptors.push_back(new_store());
+    }
+    versions.push_back({&loaded.descriptors, &loaded.mirrored_descriptors, {}, {}});
+    for (std::size_t k = 0; k < loaded.copy_scales.size(); ++k)
+      versions.push_back({&loaded.copy_descriptors[k], &loaded.mirrored_copy_descriptors[k], {}, {}});
+    for (Stores& v : versions) v.slot.assign(n, 0), v.mirrored_slot.assign(n, 0);
     loaded.batch_bytes = options.batch_bytes;
     if (options.gray) loaded.gray.resize(n);
   }
   void operator()(std::size_t i, const cv::Mat1b& gray) {
-    codebook::PackedDescriptors one;
-    if (options.descriptors) {
-      one.append(core::dense_centrist(gray, dense));
-      slot[i] = loaded.descriptors.append(one);
-    }
-    if (options.descriptors && options.mirrored) {
-      one = codebook::PackedDescriptors();
-      one.append(core::dense_centrist(core::mirror_image(gray), dense));
-      mirrored_slot[i] = loaded.mirrored_descriptors.append(one);
-    }
     if (options.gray) loaded.gray[i] = gray;
+    if (!options.descriptors) return;
+    for (std::size_t v = 0; v < versions.size(); ++v) {
+      const cv::Mat1b image = v == 0 ? gray : core::scaled_copy(gray, loaded.copy_scales[v - 1], options.image.min_side);
+      codebook::PackedDescriptors one;
+      one.append(core::dense_centrist(image, dense));
+      versions[v].slot[i] = versions[v].store->append(one);
+      if (!options.mirrored) continue;
+      one = codebook::PackedDescriptors();
+      one.append(core::dense_centrist(core::mirror_image(image), dense));
+      versions[v].mirrored_slot[i] = versions[v].mirrored->append(one);
+    }
   }
   // The stores number the usable images in dataset order.
   void select(const std::vector<bool>& usable) {
-    std::vector<std::size_t> kept, kept_mirrored;
-    for (std::size_t i = 0; i < usable.size(); ++i) {
-      if (!usable[i]) continue;
-      kept.push_back(slot[i]);
-      kept_mirrored.push_back(mirrored_slot[i]);
+    if (!options.descriptors) return;
+    for (Stores& v : versions) {
+      std::vector<std::size_t> kept, kept_mirrored;
+      for (std::size_t i = 0; i < usable.size(); ++i) {
+        if (!usable[i]) continue;
+        kept.push_back(v.slot[i]);
+        kept_mirrored.push_back(v.mirrored_slot[i]);
+      }
+      v.store->select(kept);
+      if (options.mirrored) v.mirrored->select(kept_mirrored);
     }
-    if (options.descriptors) loaded.descriptors.select(kept);
-    if (options.descriptors && options.mirrored) loaded.mirrored_descriptors.select(kept_mirrored);
   }
 };
 

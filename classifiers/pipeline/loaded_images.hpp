@@ -27,6 +27,14 @@
 
 namespace centrist::pipeline {
 
+/// Which version of each image a feature describes: the image as read
+/// (copy 0) or its copy shrunk by LoadOptions::copy_scales[copy - 1], or
+/// the mirror image of either.
+struct ImageView {
+  std::size_t copy = 0;
+  bool mirrored = false;
+};
+
 struct LoadOptions {
   bool descriptors = true;  ///< dense CENTRIST (bag of words)
   bool gray = false;        ///< the gray images (spatial PACT)
@@ -36,6 +44,12 @@ struct LoadOptions {
   /// descriptors' memory and describe time. On by default, as
   /// mirror_training is.
   bool mirrored = true;
+  /// Also describe a copy of every image shrunk by each of these factors
+  /// (core::scaled_copy of the image as read, no smaller than
+  /// image.min_side; and its mirror image when `mirrored`), for
+  /// TrainParams::augment_scales with bag of words: one more store per
+  /// factor (two with `mirrored`). PACT makes its copies from the gray images.
+  std::vector<double> copy_scales;
   /// How every image is read: the working resolution (native unless set)
   /// and the smallest usable side (smaller images are reported, left out).
   core::ImageParams image;
@@ -78,6 +92,10 @@ struct LoadedImages {
   /// Descriptors of the mirror images (same packing as `descriptors`), when
   /// loaded with LoadOptions::mirrored; empty otherwise.
   codebook::DescriptorStore mirrored_descriptors;
+  /// LoadOptions::copy_scales, and (bag of words) the descriptors of each
+  /// copy and of its mirror image, numbered as `descriptors`.
+  std::vector<double> copy_scales;
+  std::vector<codebook::DescriptorStore> copy_descriptors, mirrored_copy_descriptors;
   /// Gray images (empty Mat for unusable ones), when asked for.
   std::vector<cv::Mat1b> gray;
   std::size_t usable_count() const;
@@ -85,6 +103,10 @@ struct LoadedImages {
   std::vector<std::size_t> usable_only(const std::vector<std::size_t>& indices) const;
   /// packed_index of each of `images` (usable images only): their indices in `descriptors`.
   std::vector<std::size_t> packed_rows(const std::vector<std::size_t>& images) const;
+  /// The descriptors of `view` (the images or their mirror images, as read
+  /// or as copy view.copy), numbered as `descriptors`.
+  /// @throws std::invalid_argument when they were not loaded.
+  const codebook::DescriptorStore& store(const ImageView& view) const;
 };
 
 /// Loads and describes every image of `data` in parallel (core::read_image

@@ -44,7 +44,8 @@ void add_bow_inputs(MemoryPlan& plan, const TrainParams& params, const LoadOptio
                     std::size_t n_encoded, int side) {
   const core::DenseParams& dense = params.codebook.sample.dense;
   const std::uint64_t all = mul(estimated_image_descriptor_bytes(side, dense), n_encoded);
-  const std::uint64_t stores = load.mirrored ? 2 : 1;
+  // One store per version of the images (as read, each shrunk copy), each with its mirror images.
+  const std::uint64_t stores = (1 + load.copy_scales.size()) * (load.mirrored ? 2 : 1);
   add(plan, "descriptors kept in memory", mul(std::min(all, load.descriptor_memory_bytes), stores));
   if (all > load.descriptor_memory_bytes) add(plan, "one batch of descriptors read back", load.batch_bytes);
   const std::size_t sampled = params.codebook_max_images > 0 ? std::min(n_train, params.codebook_max_images) : n_train;
@@ -104,7 +105,7 @@ MemoryPlan training_memory_plan(const TrainParams& params, const LoadOptions& lo
     add_pact_inputs(plan, params, n_encoded, side);
   }
   const std::uint64_t row = feature_dimension(params) * sizeof(float);
-  const std::uint64_t samples = params.mirror_training ? 2 * n_train : n_train;
+  const std::uint64_t samples = mul(n_train, params.samples_per_image());
   add(plan, "training matrix of " + std::to_string(samples) + " samples", mul(row, samples));
   add(plan, "other feature vectors", mul(row, extra_feature_rows));
   const classifiers::ClassifierParams classifier = params.classifier_params(feature_dimension(params));

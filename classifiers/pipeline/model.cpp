@@ -49,6 +49,7 @@ void serialize(Archive& ar, centrist::pipeline::ModelProvenance& p, const unsign
     ar& make_nvp("mirror_training", p.mirror_training);
     ar& make_nvp("image_size", p.image_size);
   }
+  if (version >= 2) ar& make_nvp("augment_scales", p.augment_scales);
 }
 
 }  // namespace boost::serialization

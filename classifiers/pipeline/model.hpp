@@ -65,6 +65,7 @@ struct ModelProvenance {
   double training_accuracy = 0.0;  ///< mean per-class accuracy on the training images
   bool mirror_training = false;    ///< the classifier also saw the training images' mirror images
   std::string image_size = "native";  ///< how the working resolution was chosen (TrainParams::resolution)
+  std::vector<double> augment_scales;  ///< the shrunk training copies (TrainParams::augment_scales; empty: none)
   std::map<std::string, double> stage_seconds;  ///< time per training stage
   bool operator==(const ModelProvenance&) const = default;
 };
@@ -158,7 +159,7 @@ using pipeline::ModelProvenance;
 using pipeline::Prediction;
 }  // namespace centrist
 
-// 1: mirror_training, image_size.
-BOOST_CLASS_VERSION(centrist::pipeline::ModelProvenance, 1)
+// 1: mirror_training, image_size. 2: augment_scales.
+BOOST_CLASS_VERSION(centrist::pipeline::ModelProvenance, 2)
 // 1: the working resolution.
 BOOST_CLASS_VERSION(centrist::pipeline::Model, 1)

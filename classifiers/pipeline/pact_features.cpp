@@ -35,6 +35,17 @@ RowMatrixXf mirrored_pact_features(const core::SpatialPact& pact, const LoadedIm
   return pact.describe_all(gray, progress);
 }
 
+RowMatrixXf scaled_pact_features(const core::SpatialPact& pact, const LoadedImages& loaded,
+                                 const std::vector<std::size_t>& images, double factor, bool mirrored,
+                                 Progress& progress) {
+  std::vector<cv::Mat1b> gray(images.size());
+  tbb::parallel_for(std::size_t{0}, images.size(), [&](std::size_t k) {
+    const cv::Mat1b copy = core::scaled_copy(loaded.gray.at(images[k]), factor, loaded.image.min_side);
+    gray[k] = mirrored ? core::mirror_image(copy) : copy;
+  });
+  return pact.describe_all(gray, progress);
+}
+
 PactBlockCache pact_block_cache(const LoadedImages& loaded, int levels, bool sobel, bool mirrored, Progress& progress) {
   if (loaded.gray.empty()) throw std::invalid_argument("pact_block_cache: images were loaded without gray images");
   PactBlockCache cache;

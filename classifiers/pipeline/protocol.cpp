@@ -47,6 +47,7 @@ void paper_classifier(EncoderKind encoder, classifiers::ClassifierParams& cp) {
 void apply_protocol(Protocol protocol, TrainParams& p) {
   if (protocol == Protocol::standard) return;
   p.mirror_training = false;
+  p.augment_scales.clear();
   p.resolution = core::ResolutionChoice::parse("native");
   p.auto_C = false;
   p.rbf_gamma_per_dimension = false;

@@ -27,12 +27,19 @@ Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& tr
   provenance.created = core::utc_timestamp();
   provenance.mirror_training = params.mirror_training;
   provenance.image_size = params.resolution.to_string();
+  provenance.augment_scales = params.augment_scales;
 
   auto t = std::chrono::steady_clock::now();
   // The training matrix: the originals' rows, then (mirror_training) the
-  // mirror images' rows in the same order, encoded in place so that the
+  // mirror images' rows in the same order, then the same for each shrunk
+  // copy (augment_scales); bag of words encodes them in place so that the
   // classifier's input is never copied (at 60,000 images a copy is 3 GB).
   const std::size_t n = train.size();
+  std::vector<ImageView> views;
+  for (std::size_t copy = 0; copy <= params.augment_scales.size(); ++copy) {
+    views.push_back({copy, false});
+    if (params.mirror_training) views.push_back({copy, true});
+  }
   RowMatrixXf X_all;
   std::optional<codebook::BowEncoder> bow;
   core::SpatialPact pact;
@@ -46,16 +53,20 @@ Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& tr
     provenance.stage_seconds["codebook"] = core::seconds_since(t);
     t = std::chrono::steady_clock::now();
     bow.emplace(words, params.bow, params.assign);
-    X_all.resize(static_cast<Eigen::Index>(params.mirror_training ? 2 * n : n),
-                 static_cast<Eigen::Index>(bow->dimension()));
-    bow_features_into(*bow, loaded, train, false, X_all, 0, progress);
-    if (params.mirror_training) bow_features_into(*bow, loaded, train, true, X_all, n, progress);
+    X_all.resize(static_cast<Eigen::Index>(views.size() * n), static_cast<Eigen::Index>(bow->dimension()));
+    for (std::size_t v = 0; v < views.size(); ++v) bow_features_into(*bow, loaded, train, views[v], X_all, v * n, progress);
   } else {
     pact = train_pact_on(loaded, train, params.pact, progress);
     provenance.stage_seconds["pca"] = core::seconds_since(t);
     t = std::chrono::steady_clock::now();
     X_all = pact_features(pact, loaded, train, progress);
-    if (params.mirror_training) X_all = stack_rows(X_all, mirrored_pact_features(pact, loaded, train, progress));
+    for (std::size_t v = 1; v < views.size(); ++v) {
+      const ImageView& view = views[v];
+      X_all = stack_rows(X_all, view.copy == 0 ? mirrored_pact_features(pact, loaded, train, progress)
+                                               : scaled_pact_features(pact, loaded, train,
+                                                                      params.augment_scales[view.copy - 1],
+                                                                      view.mirrored, progress));
+    }
   }
   const RowsRef X = X_all.topRows(static_cast<Eigen::Index>(n));
   provenance.stage_seconds["encode"] = core::seconds_since(t);
@@ -68,8 +79,10 @@ Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& tr
     provenance.stage_seconds["cross-validation"] = core::seconds_since(t);
     t = std::chrono::steady_clock::now();
   }
-  classifiers::AnyClassifier classifier = classifiers::AnyClassifier::train(
-      cp, X_all, params.mirror_training ? twice(labels) : labels, classes, progress);
+  std::vector<int> sample_labels;
+  sample_labels.reserve(views.size() * n);
+  for (std::size_t v = 0; v < views.size(); ++v) sample_labels.insert(sample_labels.end(), labels.begin(), labels.end());
+  classifiers::AnyClassifier classifier = classifiers::AnyClassifier::train(cp, X_all, sample_labels, classes, progress);
   provenance.stage_seconds["classifier"] = core::seconds_since(t);
   const std::vector<int> predicted = classifier.get().predict_all(X);
   provenance.training_accuracy = classifiers::ConfusionMatrix(labels, predicted, classes).mean_per_class_accuracy();

@@ -40,6 +40,15 @@ void TrainParams::validate() const {
   if (auto_C && classifiers::kind_of(classifier_params()) == classifiers::ClassifierKind::nearest_neighbor) {
     throw std::invalid_argument("TrainParams: automatic C with the nearest-neighbour classifier, which has no C");
   }
+  for (std::size_t k = 0; k < augment_scales.size(); ++k) {
+    const double s = augment_scales[k];
+    if (!(s >= 0.1 && s < 1.0))
+      throw std::invalid_argument("TrainParams: augment scale " + std::to_string(s) +
+                                  " is not in [0.1, 1) (training copies are shrunk copies; larger photos are "
+                                  "shrunk to the working resolution anyway)");
+    for (std::size_t j = 0; j < k; ++j)
+      if (augment_scales[j] == s) throw std::invalid_argument("TrainParams: augment scale " + std::to_string(s) + " given twice");
+  }
 }
 
 classifiers::ClassifierParams TrainParams::classifier_params(std::size_t dimension) const {
@@ -56,7 +65,7 @@ classifiers::ClassifierParams resolve_classifier_params(const TrainParams& param
                                                         std::uint64_t seed, classifiers::CvResult* cv,
                                                         Progress& progress) {
   classifiers::ClassifierParams p = params.classifier_params(static_cast<std::size_t>(X.cols()));
-  const auto n_fit = static_cast<std::size_t>(X.rows()) * (params.mirror_training ? 2 : 1);
+  const auto n_fit = static_cast<std::size_t>(X.rows()) * params.samples_per_image();
   p = classifiers::classifier_for_memory(p, params.auto_classifier, n_fit, static_cast<std::size_t>(X.cols()),
                                          params.memory_limit_bytes);
   if (!params.auto_C) return p;

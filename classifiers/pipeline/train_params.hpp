@@ -51,6 +51,20 @@ struct TrainParams {
   /// never on both sides of a fold. Not in the paper; the evidence is in
   /// docs/experiments.md. Bag of words needs LoadOptions::mirrored.
   bool mirror_training = true;
+  /// Multi-scale training: the classifier also trains on copies of every
+  /// training image shrunk by each factor (in (0, 1), area interpolation,
+  /// core::scaled_copy of the image at the working resolution), and on their
+  /// mirror images with mirror_training, so that it has seen smaller photos
+  /// of each scene: 0.5 and 0.75 lift 0.5x-size test images from 48 % to
+  /// 71 % on a validation split inside 15-scene's training images, at about
+  /// one point at 1x and 3x the classifier's training set (docs/robustness.md).
+  /// The encoder and cross-validation see the originals only. Empty (the
+  /// default): off.
+  std::vector<double> augment_scales;
+  /// Training samples per usable training image: 1 + augment_scales, twice with mirror_training.
+  std::size_t samples_per_image() const noexcept {
+    return (1 + augment_scales.size()) * (mirror_training ? 2 : 1);
+  }
   /// RBF only: scale gamma with the feature length, gamma = 2^-7 * 1302 / d.
   /// The paper's 2^-7 was chosen for the 1302-dimensional L = 2 PACT vector;
   /// on [-1, 1]-scaled features ||x - y||^2 grows with d, so the same gamma
@@ -93,7 +107,7 @@ classifiers::ClassifierParams default_classifier(EncoderKind encoder);
 
 /// The classifier parameters for the training features X (labels 0..num_classes-1):
 /// params.classifier_params(X.cols()), chosen or checked against the memory
-/// limit for the training set (X's rows, twice with mirror_training:
+/// limit for the training set (X's rows x params.samples_per_image():
 /// classifiers::classifier_for_memory), then, when params.auto_C, the
 /// cross-validated choice with folds from derive_seed(seed, 3) (`cv`, when
 /// not null, receives the table). `seed`: the run's seed (params.seed for

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/errors.hpp"
 #include "core/image_input.hpp"
@@ -67,6 +68,21 @@ TEST(Image, RealSceneImageLoads) {
   const cv::Mat1b m = load_gray(root / "MITcoast" / "image_0001.jpg");
   EXPECT_EQ(m.cols, 256);
   EXPECT_EQ(m.rows, 256);
+}
+
+// Training copies: area-shrunk, never below the smallest usable side nor above the image.
+TEST(Image, ScaledCopyShrinksByTheFactorDownToTheSmallestSide) {
+  cv::Mat1b gray(60, 100);
+  cv::randu(gray, 0, 256);
+  const cv::Mat1b half = scaled_copy(gray, 0.5, 18);
+  EXPECT_EQ(half.size(), cv::Size(50, 30));
+  cv::Mat1b area;
+  cv::resize(gray, area, cv::Size(50, 30), 0, 0, cv::INTER_AREA);
+  EXPECT_EQ(cv::norm(half, area, cv::NORM_INF), 0.0);
+  EXPECT_EQ(scaled_copy(gray, 0.1, 18).size(), cv::Size(18, 18));  // 10 x 6 raised to the smallest side
+  EXPECT_EQ(scaled_copy(gray, 0.1, 80).size(), cv::Size(80, 60));  // but never above the image
+  EXPECT_EQ(scaled_copy(gray, 1.0, 18).size(), gray.size());
+  for (double bad : {0.0, -0.5, 1.5}) EXPECT_THROW(scaled_copy(gray, bad, 18), std::invalid_argument) << bad;
 }
 
 }  // namespace

@@ -339,6 +339,35 @@ TEST(TrainCli, PactTrainsAndPredicts) {
   EXPECT_EQ(info["model"]["probability_output"], true);  // PACT's default RBF SVM: LIBSVM -b 1
 }
 
+TEST(TrainCli, AugmentScalesTrainOnShrunkCopiesAndAreRecorded) {
+  testing::ScratchDir dir("cli-train-augment");
+  testing::write_synthetic_dataset(dir / "data", 3, 6);
+  std::string output;
+  ASSERT_EQ(run_command(centrist_cmd({"train -q --words 16 --augment-scales 0.5,0.75 --data", quote(dir / "data"),
+                                      "--out", quote(dir / "multi.cnt")}),
+                        &output),
+            0)
+      << output;
+  EXPECT_EQ(Model::load(dir / "multi.cnt").provenance().augment_scales, (std::vector<double>{0.5, 0.75}));
+  ASSERT_EQ(run_command(stdout_only(centrist_cmd({"model info --format json", quote(dir / "multi.cnt")})), &output), 0);
+  EXPECT_EQ(nlohmann::json::parse(output)["model"]["provenance"]["augment_scales"], nlohmann::json::parse("[0.5, 0.75]"));
+  // Factors outside [0.1, 1), and copies under the paper's protocol, are usage errors.
+  for (const std::string bad : {"1", "1.5", "0", "0.05", "-0.5", "half"}) {
+    EXPECT_EQ(run_command(centrist_cmd({"train -q --words 16 --augment-scales", bad, "--data", quote(dir / "data"),
+                                        "--out", quote(dir / "bad.cnt")}),
+                          &output),
+              2)
+        << bad << ": " << output;
+    EXPECT_NE(output.find("--augment-scales"), std::string::npos) << bad << ": " << output;
+  }
+  EXPECT_EQ(run_command(centrist_cmd({"train -q --words 16 --protocol paper --augment-scales 0.5 --data",
+                                      quote(dir / "data"), "--out", quote(dir / "bad.cnt")}),
+                        &output),
+            2)
+      << output;
+  EXPECT_FALSE(fs::exists(dir / "bad.cnt"));
+}
+
 TEST(TrainCli, ModelInfoNamesOtherKinds) {
   testing::ScratchDir dir("cli-info-kinds");
   testing::write_synthetic_dataset(dir / "data", 2, 3);

@@ -265,6 +265,62 @@ TEST_F(TrainModel, MirrorImagesJoinTheTrainingSet) {
   }
 }
 
+// Multi-scale training: after the originals and their mirror images, the
+// shrunk copies and theirs, each row the features of that copy.
+TEST_F(TrainModel, ShrunkCopiesJoinTheTrainingSet) {
+  LoadOptions o = both();
+  o.copy_scales = {0.5, 0.75};
+  const LoadedImages loaded = load_images(*data_, o, core::DenseParams{});
+  ASSERT_EQ(loaded.copy_descriptors.size(), 2u);
+  EXPECT_EQ(loaded.copy_descriptors[1].image_count(), loaded.descriptors.image_count());
+  EXPECT_EQ(loaded.mirrored_copy_descriptors[0].image_count(), loaded.descriptors.image_count());
+  const auto train = core::random_split(*data_, 4, 3).train;
+  const auto n = static_cast<Eigen::Index>(train.size());
+  for (TrainParams params : {bow_params(3), pact_params(3)}) {
+    params.classifier = classifiers::NearestNeighborParams{};
+    params.augment_scales = o.copy_scales;
+    const Model m = train_model(loaded, train, params, {});
+    EXPECT_EQ(m.provenance().augment_scales, o.copy_scales);
+    const auto* nn = dynamic_cast<const classifiers::NearestNeighbor*>(&m.classifier().get());
+    ASSERT_NE(nn, nullptr);
+    ASSERT_EQ(nn->samples().rows(), 6 * n) << to_string(params.encoder);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const cv::Mat1b gray = core::load_gray(data_->images[train[static_cast<std::size_t>(k)]].path);
+      for (std::size_t c = 0; c < o.copy_scales.size(); ++c) {
+        const cv::Mat1b copy = core::scaled_copy(gray, o.copy_scales[c], loaded.image.min_side);
+        ASSERT_LT(copy.cols, gray.cols);
+        const auto row = [&](Eigen::Index r) { return Eigen::VectorXf(nn->samples().row(r).transpose()); };
+        const auto features = [&](const cv::Mat1b& image) {
+          const std::vector<float> f = m.features(image);
+          return Eigen::VectorXf(Eigen::Map<const Eigen::VectorXf>(f.data(), static_cast<Eigen::Index>(f.size())));
+        };
+        const auto first = static_cast<Eigen::Index>(2 * (c + 1)) * n;
+        ASSERT_EQ(row(first + k), features(copy)) << to_string(params.encoder) << ", copy " << c << " of image " << k;
+        ASSERT_EQ(row(first + n + k), features(core::mirror_image(copy)))
+            << to_string(params.encoder) << ", mirror image of copy " << c << " of image " << k;
+      }
+    }
+  }
+  // Bag of words needs the copies' descriptors; the fixture's images have none.
+  TrainParams p = bow_params(3);
+  p.augment_scales = {0.5};
+  EXPECT_THROW(train_model(*loaded_, train, p, {}), std::invalid_argument);
+  EXPECT_EQ(load_options_for(p).copy_scales, p.augment_scales);
+}
+
+TEST(TrainParams, AugmentScalesAreShrinkFactors) {
+  TrainParams p;
+  for (const std::vector<double>& bad : {std::vector<double>{1.0}, {0.05}, {0.0}, {-0.5}, {1.5}, {0.5, 0.5}}) {
+    p.augment_scales = bad;
+    EXPECT_THROW(p.validate(), std::invalid_argument) << bad.front();
+  }
+  p.augment_scales = {0.5, 0.75};
+  EXPECT_NO_THROW(p.validate());
+  EXPECT_EQ(p.samples_per_image(), 6u);
+  p.mirror_training = false;
+  EXPECT_EQ(p.samples_per_image(), 3u);
+}
+
 TEST_F(TrainModel, MirrorTrainingWithoutMirrorDescriptorsIsAnInvalidArgument) {
   LoadOptions o = both();
   o.mirrored = false;

@@ -124,9 +124,9 @@ void add_train_command(CLI::App& app) {
   add_pipeline_options(*cmd, o->pipeline);
   cmd->add_option("--augment-scales", o->augment_scales,
                   "multi-scale training: also train the classifier on copies of every training image shrunk by these "
-                  "factors, each in [0.1, 1), comma-separated (e.g. 0.5,0.75: models that hold up on smaller photos, "
-                  "about 1 point less at the training size, 3x the classifier's training set; docs/robustness.md). "
-                  "Default: none")
+                  "factors, each in [0.1, 1), comma-separated (e.g. 0.5,0.7,0.85: models that hold up on smaller "
+                  "photos, about 1 point less at the training size, 4x the classifier's training set; "
+                  "docs/robustness.md). Default: none")
       ->delimiter(',')
       ->check(CLI::Range(0.1, 0.999999));
   add_memory_limit_option(*cmd, o->memory_limit);

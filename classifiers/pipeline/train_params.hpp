@@ -55,9 +55,10 @@ struct TrainParams {
   /// training image shrunk by each factor (in (0, 1), area interpolation,
   /// core::scaled_copy of the image at the working resolution), and on their
   /// mirror images with mirror_training, so that it has seen smaller photos
-  /// of each scene: 0.5 and 0.75 lift 0.5x-size test images from 48 % to
-  /// 71 % on a validation split inside 15-scene's training images, at about
-  /// one point at 1x and 3x the classifier's training set (docs/robustness.md).
+  /// of each scene: 0.5, 0.7, 0.85 (chosen on a validation split inside
+  /// 15-scene's training images) lift half-size test images from 44 % to 73 %
+  /// (bag of words) and from 52 % to 82 % (PACT + Sobel), at about one point
+  /// at 1x and four times the classifier's training set (docs/robustness.md).
   /// The encoder and cross-validation see the originals only. Empty (the
   /// default): off.
   std::vector<double> augment_scales;

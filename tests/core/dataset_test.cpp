@@ -54,8 +54,17 @@ TEST(Dataset, ErrorsNameTheFolder) {
 Dataset fake_dataset(std::vector<int> counts) {
   Dataset d;
   for (std::size_t c = 0; c < counts.size(); ++c) {
-    d.class_names.push_back("c" + std::to_string(c));
-    for (int i = 0; i < counts[c]; ++i) d.images.push_back({"c" + std::to_string(c) + "/" + std::to_string(i), static_cast<int>(c)});
+    // Appended, not `"c" + std::to_string(c)`: GCC 12 warns (-Wrestrict, a
+    // false positive of its inlined string insert) on literal + temporary.
+    std::string name = "c";
+    name += std::to_string(c);
+    d.class_names.push_back(name);
+    for (int i = 0; i < counts[c]; ++i) {
+      std::string path = name;
+      path += '/';
+      path += std::to_string(i);
+      d.images.push_back({path, static_cast<int>(c)});
+    }
   }
   return d;
 }

@@ -26,7 +26,6 @@ struct TrainOptions {
   std::string archive = "binary";
   std::string memory_limit;  // empty: core::default_memory_limit()
   PipelineOptions pipeline;
-  std::vector<double> augment_scales;  // --augment-scales (TrainParams::augment_scales)
   std::string protocol = "default";
   CommonOptions common;
 };
@@ -36,8 +35,6 @@ int run_train(const TrainOptions& o) {
   ThreadLimit threads(o.common.threads);
   TerminalProgress progress(o.common.quiet);
   TrainParams params = to_train_params(o.pipeline);
-  params.augment_scales = o.augment_scales;
-  params.validate();
   const std::uint64_t limit = memory_limit_from(o.memory_limit);
   params.memory_limit_bytes = limit;
   apply_protocol(protocol_from_string(o.protocol), params);
@@ -122,13 +119,7 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--archive", o->archive, "model archive: binary, text or xml (for inspection)")
       ->check(CLI::IsMember({"binary", "text", "xml"}))->capture_default_str();
   add_pipeline_options(*cmd, o->pipeline);
-  cmd->add_option("--augment-scales", o->augment_scales,
-                  "multi-scale training: also train the classifier on copies of every training image shrunk by these "
-                  "factors, each in [0.1, 1), comma-separated (e.g. 0.5,0.7,0.85: models that hold up on smaller "
-                  "photos, about 1 point less at the training size, 4x the classifier's training set; "
-                  "docs/robustness.md). Default: none")
-      ->delimiter(',')
-      ->check(CLI::Range(0.1, 0.999999));
+  add_augment_scales_option(*cmd, o->pipeline);
   add_memory_limit_option(*cmd, o->memory_limit);
   add_protocol_option(*cmd, o->protocol, false);
   add_common_options(*cmd, o->common);

@@ -56,6 +56,16 @@ void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
   c.add_option("--seed", o.seed, "random seed (splits, patch sample, k-means)")->capture_default_str();
 }
 
+void add_augment_scales_option(CLI::App& c, PipelineOptions& o) {
+  c.add_option("--augment-scales", o.augment_scales,
+               "multi-scale training: also train the classifier on copies of every training image shrunk by these "
+               "factors, each in [0.1, 1), comma-separated (e.g. 0.5,0.7,0.85: models that hold up on smaller "
+               "photos, about 1 point less at the training size, 4x the classifier's training set; "
+               "docs/robustness.md). Default: none")
+      ->delimiter(',')
+      ->check(CLI::Range(0.1, 0.999999));
+}
+
 void add_svm_probability_option(CLI::App& c, std::string& value) {
   c.add_option("--svm-probability", value,
                "kernel (RBF) SVM probability output as LIBSVM -b 1: on or off (default on for pact's SVM). On: pairwise Platt "
@@ -113,6 +123,7 @@ TrainParams to_train_params(const PipelineOptions& o) {
   p.pact.sobel = o.sobel;
   p.pact.components = o.components;
   p.resolution = core::ResolutionChoice::parse(o.image_size);
+  p.augment_scales = o.augment_scales;
 
   const std::optional<double> c_value = o.C.empty() ? std::optional<double>(0.0) : parse_c_value(o.C);
   p.auto_C = !c_value.has_value();

@@ -39,11 +39,16 @@ struct PipelineOptions {
   std::string svm_probability;  // empty: the classifier's default; "on" or "off"
   std::string image_size = "auto";  // --image-size: auto, native or a side in pixels
   std::uint64_t seed = 0;
+  std::vector<double> augment_scales;  // --augment-scales (train only: add_augment_scales_option)
 };
 
 
 /// Adds the pipeline flags to `command`, bound to `options`.
 void add_pipeline_options(CLI::App& command, PipelineOptions& options);
+
+/// `--augment-scales` (multi-scale training; `train` only: the experiment's
+/// loading has no copies), bound to options.augment_scales.
+void add_augment_scales_option(CLI::App& command, PipelineOptions& options);
 
 /// pipeline::TrainParams from the flags. @throws std::invalid_argument for bad values.
 pipeline::TrainParams to_train_params(const PipelineOptions& options);

@@ -72,6 +72,20 @@ def model(dataset):
     return centrist.train_images(images, labels, ["checks", "horizontal", "vertical"], **FAST)
 
 
+def test_augment_scales_train_on_shrunk_copies(dataset):
+    _, _, images, labels = dataset
+    assert centrist.train_options()["augment_scales"] is None
+    plain = centrist.train_images(images, labels, **FAST)
+    multi = centrist.train_images(images, labels, augment_scales=[0.5, 0.75], **FAST)
+    assert multi.provenance["augment_scales"] == [0.5, 0.75] and plain.provenance["augment_scales"] == []
+    assert not np.array_equal(multi.decision_function(images), plain.decision_function(images))
+    assert centrist.train_images(images, labels, augment_scales=np.array([0.5]), **FAST).provenance["augment_scales"] == [0.5]
+    with pytest.raises(ValueError, match="augment scale"):
+        centrist.train_images(images, labels, augment_scales=[1.5], **FAST)
+    with pytest.raises(TypeError, match="augment_scales"):
+        centrist.train_images(images, labels, augment_scales="0.5", **FAST)
+
+
 def test_save_load_bytes_and_pickle_round_trips(model, dataset, tmp_path):
     images = dataset[2]
     scores = model.decision_function(images)

@@ -89,7 +89,9 @@ py::dict provenance_of(const Model& model) {
   return py::dict("data_path"_a = p.data_path, "training_images"_a = p.training_images,
                   "skipped_images"_a = p.skipped_images, "train_per_class"_a = p.train_per_class, "seed"_a = p.seed,
                   "library_version"_a = p.library_version, "created"_a = p.created,
-                  "training_accuracy"_a = p.training_accuracy, "stage_seconds"_a = p.stage_seconds);
+                  "training_accuracy"_a = p.training_accuracy, "mirror_training"_a = p.mirror_training,
+                  "image_size"_a = p.image_size, "augment_scales"_a = p.augment_scales,
+                  "stage_seconds"_a = p.stage_seconds);
 }
 
 std::string repr_of(const Model& model) {

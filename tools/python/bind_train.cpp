@@ -23,7 +23,8 @@ namespace {
 using tools::PipelineOptions;
 
 using Member = std::variant<std::string PipelineOptions::*, int PipelineOptions::*, double PipelineOptions::*,
-                            bool PipelineOptions::*, std::uint64_t PipelineOptions::*>;
+                            bool PipelineOptions::*, std::uint64_t PipelineOptions::*,
+                            std::vector<double> PipelineOptions::*>;
 
 struct OptionField {
   const char* name;
@@ -57,6 +58,7 @@ const OptionField kFields[] = {
     {"svm_probability", &PipelineOptions::svm_probability, true},
     {"image_size", &PipelineOptions::image_size, false},
     {"seed", &PipelineOptions::seed, false},
+    {"augment_scales", &PipelineOptions::augment_scales, true},  // train's --augment-scales
 };
 
 // Python and NumPy scalars (GridSearchCV grids are often NumPy arrays).
@@ -89,6 +91,21 @@ void set_field(PipelineOptions& o, const OptionField& f, py::handle value) {
         using T = std::remove_reference_t<decltype(o.*member)>;
         if constexpr (std::is_same_v<T, std::string>) {
           o.*member = flag_text(f, value);
+        } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+          // A sequence of numbers (list, tuple, NumPy array), as the flag's comma-separated list.
+          const bool sequence = py::isinstance<py::sequence>(value) && !py::isinstance<py::str>(value);
+          bool numbers = sequence || py::hasattr(value, "__array__");
+          std::vector<double> factors;
+          if (numbers) {
+            for (py::handle item : py::iter(value)) {
+              if (!is_number(item)) numbers = false;
+              else factors.push_back(item.cast<double>());
+            }
+          }
+          if (!numbers)
+            throw py::type_error("option " + std::string(f.name) + ": expected a sequence of numbers, got " +
+                                 py::repr(value).cast<std::string>());
+          o.*member = std::move(factors);
         } else {
           const bool ok = std::is_same_v<T, bool> ? is_boolean(value)
                           : std::is_floating_point_v<T> ? is_number(value)

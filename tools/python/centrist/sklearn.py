@@ -103,6 +103,7 @@ class CentristClassifier(ClassifierMixin, BaseEstimator):
         svm_probability=None,
         image_size="auto",
         seed=0,
+        augment_scales=None,
     ):
         self.encoder = encoder
         self.words = words
@@ -128,6 +129,7 @@ class CentristClassifier(ClassifierMixin, BaseEstimator):
         self.svm_probability = svm_probability
         self.image_size = image_size
         self.seed = seed
+        self.augment_scales = augment_scales
 
     def fit(self, X, y):
         """Trains the pipeline on the images X with labels y; returns self."""

@@ -67,9 +67,8 @@ codebook::FeatureTable feature_header(const EncodeOptions& o, const codebook::Co
 // Images per batch: a batch's packed descriptors and its rows take at most
 // a quarter of the limit (beyond the program itself), and at most 8 images
 // per thread (at least 64): small batches keep reusing the memory of the
-// last one, where each fresh page costs a fault (15-scene on 1 thread,
-// 4485 images: 6.4 s with batches of 1024, 5.7 s with 64; 2 ranks x 1
-// thread: 1.6x -> 1.75x one process; benchmarks/README.md "MPI").
+// last one, where each fresh page costs a fault (benchmarks/README.md, "MPI").
+// The batch size does not change the output.
 // @throws ResourceError before any work when not even one image fits.
 std::size_t encode_batch_images(const codebook::Codebook& book, std::size_t dims, std::uint64_t limit) {
   const std::uint64_t per_image = pipeline::estimated_image_descriptor_bytes(book.resolution().side, book.dense_params()) +
@@ -165,8 +164,8 @@ EncodedPart gather_parts(core::Collective& world, EncodedPart mine) {
 // The encoding in bounded memory over the ranks: each round takes the next
 // `batch` x size files and deals them in turn (rank r: the round's files
 // r, r + size, ...), so that every rank gets as many images of each class
-// (the classes' image sizes differ: contiguous blocks left one rank 10 %
-// more work), and rank 0 merges the round's rows in file order and appends
+// (image sizes differ by class, and so does the work), and rank 0 merges
+// the round's rows in file order and appends
 // them to `writer` (rank 0 only): the bytes of one process, with each rank
 // holding at most one batch at a time. The last, shorter round is dealt too.
 // Returns the images that could not be used (rank 0; indices into files).

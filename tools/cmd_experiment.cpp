@@ -276,7 +276,7 @@ void add_experiment_command(CLI::App& app, core::Collective& world) {
                   "SETTING=V1,V2,...: run every configuration once per value (repeat for a grid) and choose per "
                   "split by --cv-folds cross-validation on that split's training images, never the test images; "
                   "settings: patch-norm, patch-scale, min-variance, words, kmeans-tolerance, bow-norm, "
-                  "level-weights, mirror, svm-probability, gamma, C")
+                  "level-weights, mirror, svm-probability, gamma, C, nn-metric, nn-scaling")
       ->take_all();
   add_common_options(*cmd, o->common);
   cmd->callback([o, cmd, &world] {

@@ -37,6 +37,8 @@ void paper_classifier(EncoderKind encoder, classifiers::ClassifierParams& cp) {
           q.C = 0x1p-5;
           q.scaling = classifiers::FeatureScaling::unit_range;
           q.multiclass.strategy = MulticlassStrategy::one_vs_one;
+        } else if constexpr (std::is_same_v<T, classifiers::NearestNeighborParams>) {
+          q = classifiers::NearestNeighborParams{};  // Euclidean on the raw PACT vectors
         }
       },
       cp);

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "classifiers/feature_scaler.hpp"
+#include "classifiers/nearest_neighbor.hpp"
 #include "core/text_format.hpp"
 
 namespace centrist::pipeline {
@@ -40,6 +42,16 @@ void set_probability(TrainParams& p, bool on) {
   auto* svm = std::get_if<classifiers::KernelSvmParams>(&cp);
   if (!svm || svm->multiclass.strategy != classifiers::MulticlassStrategy::one_vs_one) return;
   svm->probability = on;
+  p.classifier = cp;
+}
+
+// Sets a nearest-neighbour classifier's parameter; other classifiers are left as they are.
+template <class F>
+void set_neighbor(TrainParams& p, F&& set) {
+  classifiers::ClassifierParams cp = p.classifier_params();
+  auto* nn = std::get_if<classifiers::NearestNeighborParams>(&cp);
+  if (!nn) return;
+  set(*nn);
   p.classifier = cp;
 }
 
@@ -77,6 +89,14 @@ const std::map<std::string, Setter>& setters() {
          p.rbf_gamma_per_dimension = v == "per-dimension";
        }},
       {"C", [](TrainParams& p, const std::string& s, const std::string& v) { set_C(p, number(s, v)); }},
+      {"nn-metric", [](TrainParams& p, const std::string&, const std::string& v) {
+         const classifiers::NeighborMetric metric = classifiers::neighbor_metric_from_string(v);
+         set_neighbor(p, [&](classifiers::NearestNeighborParams& nn) { nn.metric = metric; });
+       }},
+      {"nn-scaling", [](TrainParams& p, const std::string&, const std::string& v) {
+         const classifiers::FeatureScaling scaling = classifiers::feature_scaling_from_string(v);
+         set_neighbor(p, [&](classifiers::NearestNeighborParams& nn) { nn.scaling = scaling; });
+       }},
   };
   return table;
 }

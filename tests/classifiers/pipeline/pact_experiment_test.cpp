@@ -52,6 +52,9 @@ TEST(PactExperimentConfigs, EverySvmIsOneVsOne) {
     } else {
       EXPECT_EQ(c.name, "pact-1nn");
       EXPECT_FALSE(c.params.pact.block_stats);
+      const auto* nn = std::get_if<classifiers::NearestNeighborParams>(&cp);
+      ASSERT_NE(nn, nullptr);
+      EXPECT_EQ(nn->scaling, classifiers::FeatureScaling::unit_range);
     }
   }
 }

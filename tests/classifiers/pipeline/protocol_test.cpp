@@ -35,6 +35,10 @@ TEST(Protocol, PaperSetsWhatThePaperStates) {
     } else {
       EXPECT_EQ(c.name, "pact-1nn");
       EXPECT_FALSE(p.pact.block_stats);
+      const auto* nn = std::get_if<classifiers::NearestNeighborParams>(&cp);
+      ASSERT_NE(nn, nullptr);
+      EXPECT_EQ(nn->scaling, classifiers::FeatureScaling::none);  // raw vectors, where the default scales them
+      EXPECT_EQ(nn->metric, classifiers::NeighborMetric::euclidean);
     }
   }
 }
@@ -82,6 +86,23 @@ TEST(Selection, AxesParseAndCandidatesVary) {
   EXPECT_EQ(c[3].params.codebook.sample.patch.normalization, codebook::PatchNormalization::l1);
   EXPECT_EQ(c[3].params.codebook.kmeans.tolerance, 5e-4);
   EXPECT_EQ(c[1].params.codebook.kmeans.tolerance, 5e-4);
+}
+
+TEST(Selection, NearestNeighbourSettingsSetTheOneNnOnly) {
+  const ExperimentConfig nn = standard_configs("pact-1nn").front();
+  const auto c = selection_candidates(nn, {parse_selection_axis("nn-scaling=none,unit-range"),
+                                           parse_selection_axis("nn-metric=euclidean,hik")});
+  ASSERT_EQ(c.size(), 4u);
+  const auto params = [](const ExperimentConfig& e) { return std::get<classifiers::NearestNeighborParams>(e.params.classifier_params()); };
+  EXPECT_EQ(params(c[0]).scaling, classifiers::FeatureScaling::none);
+  EXPECT_EQ(params(c[1]).metric, classifiers::NeighborMetric::hik);
+  EXPECT_EQ(params(c[3]).scaling, classifiers::FeatureScaling::unit_range);
+  EXPECT_THROW(parse_selection_axis("nn-scaling=none,cubic"), std::invalid_argument);
+  // Another classifier is left as it is.
+  const ExperimentConfig rbf = standard_configs("pact-rbf").front();
+  TrainParams p = rbf.params;
+  apply_setting(p, "nn-scaling", "none");
+  EXPECT_EQ(p.classifier_params(), rbf.params.classifier_params());
 }
 
 // The choice per split is the best cross-validated candidate (ties: the

@@ -30,9 +30,7 @@ RowMatrixXf pact_features(const core::SpatialPact& pact, const LoadedImages& loa
 
 RowMatrixXf mirrored_pact_features(const core::SpatialPact& pact, const LoadedImages& loaded,
                                    const std::vector<std::size_t>& images, Progress& progress) {
-  std::vector<cv::Mat1b> gray(images.size());
-  tbb::parallel_for(std::size_t{0}, images.size(), [&](std::size_t k) { gray[k] = core::mirror_image(loaded.gray.at(images[k])); });
-  return pact.describe_all(gray, progress);
+  return scaled_pact_features(pact, loaded, images, 1.0, true, progress);  // factor 1: the images themselves
 }
 
 RowMatrixXf scaled_pact_features(const core::SpatialPact& pact, const LoadedImages& loaded,

@@ -24,9 +24,9 @@ core::SpatialPact train_pact_on(const LoadedImages& loaded, const std::vector<st
 RowMatrixXf pact_features(const core::SpatialPact& pact, const LoadedImages& loaded,
                           const std::vector<std::size_t>& images, Progress& progress = no_progress());
 
-/// PACT features of copies of `images` shrunk by `factor` (core::scaled_copy,
-/// no smaller than loaded.image.min_side), or of their mirror images with
-/// `mirrored`: multi-scale training (TrainParams::augment_scales), the copies
+/// PACT features of copies of `images` shrunk by `factor` in (0, 1]
+/// (core::scaled_copy, no smaller than loaded.image.min_side; 1: the images
+/// themselves), or of their mirror images with `mirrored`: multi-scale training (TrainParams::augment_scales), the copies
 /// made on the fly from the gray images.
 RowMatrixXf scaled_pact_features(const core::SpatialPact& pact, const LoadedImages& loaded,
                                  const std::vector<std::size_t>& images, double factor, bool mirrored,

@@ -5,7 +5,6 @@
 
 #include "classifiers/metrics.hpp"
 #include "classifiers/pipeline/bow_features.hpp"
-#include "classifiers/pipeline/feature_rows.hpp"
 #include "classifiers/pipeline/pact_features.hpp"
 #include "core/clock.hpp"
 #include "core/random.hpp"
@@ -59,13 +58,13 @@ Model train_model(const LoadedImages& loaded, const std::vector<std::size_t>& tr
     pact = train_pact_on(loaded, train, params.pact, progress);
     provenance.stage_seconds["pca"] = core::seconds_since(t);
     t = std::chrono::steady_clock::now();
-    X_all = pact_features(pact, loaded, train, progress);
+    const RowMatrixXf originals = pact_features(pact, loaded, train, progress);
+    X_all.resize(static_cast<Eigen::Index>(views.size() * n), originals.cols());
+    X_all.topRows(static_cast<Eigen::Index>(n)) = originals;
     for (std::size_t v = 1; v < views.size(); ++v) {
-      const ImageView& view = views[v];
-      X_all = stack_rows(X_all, view.copy == 0 ? mirrored_pact_features(pact, loaded, train, progress)
-                                               : scaled_pact_features(pact, loaded, train,
-                                                                      params.augment_scales[view.copy - 1],
-                                                                      view.mirrored, progress));
+      const double factor = views[v].copy == 0 ? 1.0 : params.augment_scales[views[v].copy - 1];
+      X_all.middleRows(static_cast<Eigen::Index>(v * n), static_cast<Eigen::Index>(n)) =
+          scaled_pact_features(pact, loaded, train, factor, views[v].mirrored, progress);
     }
   }
   const RowsRef X = X_all.topRows(static_cast<Eigen::Index>(n));

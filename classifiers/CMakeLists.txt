@@ -3,7 +3,7 @@
 # linear), 1-NN, feature scaling, metrics, the AnyClassifier holder.
 # The pipeline that joins encoders and classifiers (the deployable Model) is
 # in pipeline/.
-add_library(centrist_classifiers
+centrist_library(classifiers
   any_classifier.cpp
   classifier.cpp
   classifier_choice.cpp
@@ -24,15 +24,11 @@ add_library(centrist_classifiers
   probability.cpp
   nearest_neighbor.cpp
   smo_solver.cpp
+  task_classifier.cpp
 )
-add_library(centrist::classifiers ALIAS centrist_classifiers)
 # Its lane loops are compiled again for AVX2 / AVX-512 (core/simd.hpp); no
 # FMA contraction, so every version gives the same bits.
 set_source_files_properties(hik_linear_solver.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-target_include_directories(centrist_classifiers PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/centrist>)
 target_link_libraries(centrist_classifiers PUBLIC centrist::kernels centrist::core)
-centrist_target_defaults(centrist_classifiers)
 
 add_subdirectory(pipeline)

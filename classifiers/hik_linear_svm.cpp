@@ -108,7 +108,7 @@ void HikLinearSvm::rebuild() {
     if (!tops_.empty()) bad("grid tops for a homogeneous map");
     map_ = HikFeatureMap(params_.map, d);
   }
-  if (tasks_ != binary_tasks(params_.multiclass.strategy, num_classes_)) bad("binary tasks do not match the classes");
+  check_tasks(params_.multiclass.strategy, "HikLinearSvm");
   if (static_cast<std::size_t>(weights_.rows()) != map_.output_dimension() + 1 ||
       static_cast<std::size_t>(weights_.cols()) != tasks_.size()) {
     bad("weights of the wrong shape");
@@ -138,17 +138,6 @@ void HikLinearSvm::compute_decisions(const float* x, double* out) const {
   }
   const double* bias = weights_.row(static_cast<Eigen::Index>(map_.output_dimension())).data();
   for (std::size_t t = 0; t < T; ++t) out[t] += bias[t];
-}
-
-void HikLinearSvm::decisions(const float* x, double* out) const {
-  require_trained("HikLinearSvm::decisions");
-  compute_decisions(x, out);
-}
-
-void HikLinearSvm::do_scores(const float* x, float* out) const {
-  std::vector<double> decision(tasks_.size());
-  compute_decisions(x, decision.data());
-  combine_decisions(tasks_, decision.data(), num_classes_, out);
 }
 
 }  // namespace centrist::classifiers

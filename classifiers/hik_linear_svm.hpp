@@ -39,10 +39,10 @@
 #include <boost/serialization/version.hpp>
 
 #include "classifiers/archive.hpp"
-#include "classifiers/classifier.hpp"
 #include "classifiers/hik_feature_map.hpp"
 #include "classifiers/linear_svm.hpp"
 #include "classifiers/multiclass.hpp"
+#include "classifiers/task_classifier.hpp"
 
 namespace centrist::classifiers {
 
@@ -77,23 +77,19 @@ struct HikLinearSvmParams {
   bool operator==(const HikLinearSvmParams&) const = default;
 };
 
-class HikLinearSvm final : public Classifier {
+class HikLinearSvm final : public TaskClassifier {
  public:
   explicit HikLinearSvm(HikLinearSvmParams params = {});
 
   ClassifierKind kind() const noexcept override { return ClassifierKind::hik_linear; }
   const HikLinearSvmParams& params() const noexcept { return params_; }
   const HikFeatureMap& feature_map() const noexcept { return map_; }
-  const std::vector<BinaryTask>& tasks() const noexcept { return tasks_; }
   /// (feature_map().output_dimension() + 1) x tasks().size(): the weight of
   /// each mapped dimension per task (one row per mapped dimension, so that
   /// prediction reads the T weights of an output together), then the bias
   /// term (bias weight times params().bias).
   const RowMatrixXd& weights() const noexcept { return weights_; }
   const std::vector<int>& epochs() const noexcept { return epochs_; }
-
-  /// Decision values of the tasks. @throws std::logic_error when untrained.
-  void decisions(const float* x, double* out) const;
 
   template <class Archive>
   void serialize(Archive& ar, const unsigned int /*version*/) {
@@ -102,8 +98,7 @@ class HikLinearSvm final : public Classifier {
 
  private:
   void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
-  void do_scores(const float* x, float* out) const override;
-  void compute_decisions(const float* x, double* out) const;
+  void compute_decisions(const float* x, double* out) const override;
   /// The map from params_ and tops_, and the shape checks of a loaded model.
   void rebuild();
   template <class Archive>
@@ -112,7 +107,6 @@ class HikLinearSvm final : public Classifier {
   HikLinearSvmParams params_;
   HikFeatureMap map_;
   std::vector<float> tops_;  // the piecewise map's grid (archived); empty for homogeneous
-  std::vector<BinaryTask> tasks_;
   RowMatrixXd weights_;
   std::vector<int> epochs_;
 };

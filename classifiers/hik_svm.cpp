@@ -127,7 +127,7 @@ void HikSvm::do_train(const RowsRef& X, const std::vector<int>& labels, int num_
 
 void HikSvm::rebuild() {
   const auto bad = [](const std::string& what) { throw std::runtime_error("HikSvm archive: " + what); };
-  if (tasks_ != binary_tasks(params_.multiclass.strategy, num_classes_)) bad("binary tasks do not match the classes");
+  check_tasks(params_.multiclass.strategy, "HikSvm");
   if (support_.cols() != static_cast<std::size_t>(dimension_)) bad("support vectors of another dimension");
   if (static_cast<std::size_t>(coef_.rows()) != support_.rows() || static_cast<std::size_t>(coef_.cols()) != tasks_.size()) {
     bad("coefficient matrix of the wrong shape");
@@ -175,7 +175,7 @@ void HikSvm::decisions_from_kernel(const float* k, double* out) const noexcept {
   for (std::size_t t = 0; t < T; ++t) out[t] += bias_(static_cast<Eigen::Index>(t));
 }
 
-void HikSvm::fast_decisions(const float* x, double* out) const {
+void HikSvm::compute_decisions(const float* x, double* out) const {
   const std::size_t T = tasks_.size();
   if (support_.rows() == 0) {
     std::fill(out, out + T, 0.0);
@@ -200,11 +200,6 @@ void HikSvm::fast_decisions(const float* x, double* out) const {
   for (std::size_t t = 0; t < T; ++t) out[t] += bias_(static_cast<Eigen::Index>(t));
 }
 
-void HikSvm::decisions(const float* x, double* out) const {
-  require_trained("HikSvm::decisions");
-  fast_decisions(x, out);
-}
-
 void HikSvm::naive_decisions(const float* x, double* out) const {
   require_trained("HikSvm::naive_decisions");
   const std::size_t T = tasks_.size();
@@ -216,12 +211,6 @@ void HikSvm::naive_decisions(const float* x, double* out) const {
     const double k = kernels::hik(sv.data(), x, d);
     for (std::size_t t = 0; t < T; ++t) out[t] += coef_(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(t)) * k;
   }
-}
-
-void HikSvm::do_scores(const float* x, float* out) const {
-  std::vector<double> decision(tasks_.size());
-  fast_decisions(x, decision.data());
-  combine_decisions(tasks_, decision.data(), num_classes_, out);
 }
 
 void HikSvm::do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index end, float* out) const {

@@ -50,7 +50,7 @@
 #include <boost/serialization/version.hpp>
 
 #include "classifiers/archive.hpp"
-#include "classifiers/classifier.hpp"
+#include "classifiers/task_classifier.hpp"
 #include "classifiers/hik_postings.hpp"
 #include "classifiers/multiclass.hpp"
 #include "classifiers/smo_solver.hpp"
@@ -95,7 +95,7 @@ struct HikSvmParams {
   bool operator==(const HikSvmParams&) const = default;
 };
 
-class HikSvm final : public Classifier {
+class HikSvm final : public TaskClassifier {
  public:
   explicit HikSvm(HikSvmParams params = {});
 
@@ -104,14 +104,10 @@ class HikSvm final : public Classifier {
   /// Switches between exact and table prediction (builds the table if needed).
   void set_evaluation(HikEvaluation evaluation, int table_knots = 32);
 
-  /// Decision value of every binary task with the configured evaluation
-  /// (out: tasks().size() doubles). @throws std::logic_error when untrained.
-  void decisions(const float* x, double* out) const;
   /// The same by the naive sum over support vectors, O(n_sv d): the
   /// reference the fast evaluation is tested against.
   void naive_decisions(const float* x, double* out) const;
 
-  const std::vector<BinaryTask>& tasks() const noexcept { return tasks_; }
   const kernels::SparseRows& support_vectors() const noexcept { return support_; }
   /// support_vectors().rows() x tasks().size(): y_i alpha_i per task.
   const RowMatrixXd& coefficients() const noexcept { return coef_; }
@@ -129,9 +125,9 @@ class HikSvm final : public Classifier {
 
  private:
   void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
-  void do_scores(const float* x, float* out) const override;
   void do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index end, float* out) const override;
-  void fast_decisions(const float* x, double* out) const;
+  /// With the configured evaluation.
+  void compute_decisions(const float* x, double* out) const override;
   /// out[t] = sum_j coef_jt k[j] (+ bias), j ascending.
   void decisions_from_kernel(const float* k, double* out) const noexcept;
   /// Checks the loaded shape; drops the prediction structures of the previous state.
@@ -153,7 +149,6 @@ class HikSvm final : public Classifier {
   static void archive_fields(Archive& ar, HikSvm& s);
 
   HikSvmParams params_;
-  std::vector<BinaryTask> tasks_;
   kernels::SparseRows support_;
   RowMatrixXd coef_;
   Eigen::VectorXd bias_;

@@ -73,7 +73,7 @@ void KernelSvm::do_train(const RowsRef& X_in, const std::vector<int>& labels, in
 void KernelSvm::check_loaded() const {
   const auto bad = [](const std::string& what) { throw std::runtime_error("KernelSvm archive: " + what); };
   params_.validate();
-  if (tasks_ != binary_tasks(params_.multiclass.strategy, num_classes_)) bad("binary tasks do not match the classes");
+  check_tasks(params_.multiclass.strategy, "KernelSvm");
   if (support_.cols() != dimension_ && support_.rows() > 0) bad("support vectors of another dimension");
   if (coef_.rows() != support_.rows() || static_cast<std::size_t>(coef_.cols()) != tasks_.size()) bad("coefficients of the wrong shape");
   if (static_cast<std::size_t>(bias_.size()) != tasks_.size()) bad("bias of the wrong size");
@@ -111,11 +111,6 @@ void KernelSvm::decisions_from_kernel_row(const float* k, double* out) const {
   for (std::size_t t = 0; t < T; ++t) out[t] += bias_(static_cast<Eigen::Index>(t));
 }
 
-void KernelSvm::decisions(const float* x, double* out) const {
-  require_trained("KernelSvm::decisions");
-  compute_decisions(x, out);
-}
-
 void KernelSvm::compute_probabilities(const double* decision, double* out) const {
   const auto k = static_cast<std::size_t>(num_classes_);
   const auto pairwise = [&](std::size_t t) {
@@ -142,12 +137,6 @@ void KernelSvm::probabilities(const float* x, double* out) const {
   std::vector<double> decision(tasks_.size());
   compute_decisions(x, decision.data());
   compute_probabilities(decision.data(), out);
-}
-
-void KernelSvm::do_scores(const float* x, float* out) const {
-  std::vector<double> decision(tasks_.size());
-  compute_decisions(x, decision.data());
-  scores_from_decisions(decision.data(), out);
 }
 
 void KernelSvm::scores_from_decisions(const double* decision, float* out) const {

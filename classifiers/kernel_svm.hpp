@@ -42,7 +42,7 @@
 #include <boost/serialization/version.hpp>
 
 #include "classifiers/archive.hpp"
-#include "classifiers/classifier.hpp"
+#include "classifiers/task_classifier.hpp"
 #include "classifiers/feature_scaler.hpp"
 #include "classifiers/multiclass.hpp"
 #include "classifiers/probability.hpp"
@@ -72,23 +72,18 @@ struct KernelSvmParams {
   bool operator==(const KernelSvmParams&) const = default;
 };
 
-class KernelSvm final : public Classifier {
+class KernelSvm final : public TaskClassifier {
  public:
   explicit KernelSvm(KernelSvmParams params = {});
 
   ClassifierKind kind() const noexcept override { return ClassifierKind::kernel_svm; }
   const KernelSvmParams& params() const noexcept { return params_; }
 
-  /// Decision values of the binary tasks (tasks().size() doubles).
-  /// @throws std::logic_error when untrained.
-  void decisions(const float* x, double* out) const;
-
   /// Class probabilities (num_classes() doubles, sum 1) of a model trained
   /// with probability output. @throws std::logic_error when untrained or
   /// trained without probability output.
   void probabilities(const float* x, double* out) const;
 
-  const std::vector<BinaryTask>& tasks() const noexcept { return tasks_; }
   /// Per task, P(positive | f) = 1 / (1 + exp(A f + B)); empty without probability output.
   const std::vector<Sigmoid>& sigmoids() const noexcept { return sigmoids_; }
   /// Support vectors after scaling, n_sv x dimension().
@@ -105,13 +100,12 @@ class KernelSvm final : public Classifier {
 
  private:
   void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
-  void do_scores(const float* x, float* out) const override;
   void do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index end, float* out) const override;
-  void compute_decisions(const float* x, double* out) const;
+  void compute_decisions(const float* x, double* out) const override;
   /// The decision values from the kernel values k[s] = k(x, support vector s).
   void decisions_from_kernel_row(const float* k, double* out) const;
   /// Probabilities (with probability output) or votes / decisions.
-  void scores_from_decisions(const double* decision, float* out) const;
+  void scores_from_decisions(const double* decision, float* out) const override;
   void compute_probabilities(const double* decision, double* out) const;
   void check_loaded() const;
   template <class Archive>
@@ -119,7 +113,6 @@ class KernelSvm final : public Classifier {
 
   KernelSvmParams params_;
   FeatureScaler scaler_;  // fitted only with FeatureScaling::unit_range
-  std::vector<BinaryTask> tasks_;
   RowMatrixXf support_;
   RowMatrixXd coef_;
   Eigen::VectorXd bias_;

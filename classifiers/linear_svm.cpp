@@ -65,7 +65,7 @@ void LinearSvm::do_train(const RowsRef& X_in, const std::vector<int>& labels, in
 void LinearSvm::check_loaded() const {
   const auto bad = [](const std::string& what) { throw std::runtime_error("LinearSvm archive: " + what); };
   params_.validate();
-  if (tasks_ != binary_tasks(params_.multiclass.strategy, num_classes_)) bad("binary tasks do not match the classes");
+  check_tasks(params_.multiclass.strategy, "LinearSvm");
   if (static_cast<std::size_t>(weights_.rows()) != tasks_.size() || weights_.cols() != dimension_ + 1) bad("weights of the wrong shape");
   if (epochs_.size() != tasks_.size()) bad("epochs of the wrong size");
   if (params_.scaling == FeatureScaling::unit_range && scaler_.dimension() != static_cast<std::size_t>(dimension_)) {
@@ -83,17 +83,6 @@ void LinearSvm::compute_decisions(const float* x, double* out) const {
     for (std::size_t j = 0; j < d; ++j) f += w[j] * static_cast<double>(q[j]);
     out[t] = f;
   }
-}
-
-void LinearSvm::decisions(const float* x, double* out) const {
-  require_trained("LinearSvm::decisions");
-  compute_decisions(x, out);
-}
-
-void LinearSvm::do_scores(const float* x, float* out) const {
-  std::vector<double> decision(tasks_.size());
-  compute_decisions(x, decision.data());
-  combine_decisions(tasks_, decision.data(), num_classes_, out);
 }
 
 }  // namespace centrist::classifiers

@@ -29,7 +29,7 @@
 #include <boost/serialization/version.hpp>
 
 #include "classifiers/archive.hpp"
-#include "classifiers/classifier.hpp"
+#include "classifiers/task_classifier.hpp"
 #include "classifiers/dual_coordinate_descent.hpp"
 #include "classifiers/feature_scaler.hpp"
 #include "classifiers/multiclass.hpp"
@@ -72,21 +72,17 @@ DcdSettings dcd_settings(const LinearSvmParams& params) noexcept;
 LinearDcdResult solve_linear_dcd(const RowsRef& X, const std::vector<int>& subset, const std::vector<std::int8_t>& y,
                                  const std::vector<double>& C, const LinearSvmParams& params, std::uint64_t seed);
 
-class LinearSvm final : public Classifier {
+class LinearSvm final : public TaskClassifier {
  public:
   explicit LinearSvm(LinearSvmParams params = {});
 
   ClassifierKind kind() const noexcept override { return ClassifierKind::linear_svm; }
   const LinearSvmParams& params() const noexcept { return params_; }
-  const std::vector<BinaryTask>& tasks() const noexcept { return tasks_; }
   /// tasks().size() x (dimension() + 1): weights on the scaled features, then
   /// the bias term (bias weight times params().bias; 0 without bias).
   const RowMatrixXd& weights() const noexcept { return weights_; }
   const FeatureScaler& scaler() const noexcept { return scaler_; }
   const std::vector<int>& epochs() const noexcept { return epochs_; }
-
-  /// Decision values of the tasks. @throws std::logic_error when untrained.
-  void decisions(const float* x, double* out) const;
 
   template <class Archive>
   void serialize(Archive& ar, const unsigned int /*version*/) {
@@ -95,15 +91,13 @@ class LinearSvm final : public Classifier {
 
  private:
   void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
-  void do_scores(const float* x, float* out) const override;
-  void compute_decisions(const float* x, double* out) const;
+  void compute_decisions(const float* x, double* out) const override;
   void check_loaded() const;
   template <class Archive>
   static void archive_fields(Archive& ar, LinearSvm& s);
 
   LinearSvmParams params_;
   FeatureScaler scaler_;
-  std::vector<BinaryTask> tasks_;
   RowMatrixXd weights_;
   std::vector<int> epochs_;
 };

@@ -12,3 +12,16 @@ function(centrist_target_defaults target)
     endif()
   endif()
 endfunction()
+
+# centrist_library(<name> <source>...): the library centrist_<name> and its
+# alias centrist::<name>, with the include root every library shares (the
+# project folder in the build tree, include/centrist when installed) and
+# the target defaults above.
+function(centrist_library name)
+  add_library(centrist_${name} ${ARGN})
+  add_library(centrist::${name} ALIAS centrist_${name})
+  target_include_directories(centrist_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/centrist>)
+  centrist_target_defaults(centrist_${name})
+endfunction()

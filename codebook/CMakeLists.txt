@@ -1,6 +1,6 @@
 # centrist::codebook: patch preprocessing, k-means (Euclidean and HIK),
 # codebooks and nearest-codeword assignment, then the encoders.
-add_library(centrist_codebook
+centrist_library(codebook
   assign_engine.cpp
   codebook.cpp
   kmeans.cpp
@@ -9,9 +9,7 @@ add_library(centrist_codebook
   patch_set.cpp
   train_codebook.cpp
 )
-add_library(centrist::codebook ALIAS centrist_codebook)
 target_link_libraries(centrist_codebook PUBLIC centrist::core centrist::kernels PRIVATE Flann::Flann)
-centrist_target_defaults(centrist_codebook)
 
 # Bag-of-words encoding, descriptor cache, codeword maps, feature files.
 target_sources(centrist_codebook PRIVATE

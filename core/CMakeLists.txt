@@ -1,6 +1,6 @@
 configure_file(centrist_version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/centrist_version.hpp @ONLY)
 
-add_library(centrist_core
+centrist_library(core
   atomic_file.cpp
   census_transform.cpp
   centrist.cpp
@@ -23,16 +23,11 @@ add_library(centrist_core
   text_format.cpp
   working_resolution.cpp
 )
-add_library(centrist::core ALIAS centrist_core)
-target_include_directories(centrist_core PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/centrist>)
+target_include_directories(centrist_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 target_link_libraries(centrist_core PUBLIC
   opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen TBB::tbb Boost::serialization
   PRIVATE ZLIB::ZLIB)
 target_include_directories(centrist_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-centrist_target_defaults(centrist_core)
 
 # Spatial PACT: pyramid levels + block CENTRIST, zero-mean PCA, encoder.
 target_sources(centrist_core PRIVATE

@@ -4,7 +4,7 @@
 # and core/simd.hpp are header-only).
 include(CentristIsa)
 
-add_library(centrist_kernels
+centrist_library(kernels
   fast_hik.cpp
   hik_table.cpp
   hik_tables.cpp
@@ -15,12 +15,7 @@ add_library(centrist_kernels
   sparse_kernels.cpp
   sparse_rows.cpp
 )
-add_library(centrist::kernels ALIAS centrist_kernels)
-target_include_directories(centrist_kernels PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/centrist>)
 target_link_libraries(centrist_kernels PUBLIC Eigen3::Eigen TBB::tbb)
-centrist_target_defaults(centrist_kernels)
 # No fused multiply-add contraction: float loops give the same bits at
 # every instruction-set level (the per-level sources get the same flag).
 target_compile_options(centrist_kernels PRIVATE -ffp-contract=off)

@@ -2,7 +2,7 @@
 # deployable Model (encoder + classifier + class names), the training
 # pipeline, the experiment protocol and the per-stage benchmark behind
 # `centrist bench`. It joins codebook/ and core/ encoders with classifiers/.
-add_library(centrist_pipeline
+centrist_library(pipeline
   bow_features.cpp
   experiment.cpp
   experiment_configs.cpp
@@ -19,6 +19,4 @@ add_library(centrist_pipeline
   train_model.cpp
   train_params.cpp
 )
-add_library(centrist::pipeline ALIAS centrist_pipeline)
 target_link_libraries(centrist_pipeline PUBLIC centrist::classifiers centrist::codebook centrist::core PRIVATE TBB::tbb)
-centrist_target_defaults(centrist_pipeline)

@@ -60,6 +60,7 @@ int run_train(const TrainOptions& o) {
   }
   const core::WorkingResolution resolution = training_resolution(params, data, train);
   LoadOptions load = load_options_for(params, resolution);
+  if (!held_out.empty()) load.view_images = train;  // held-out images are only predicted
   fit_load_options(load, limit);
   training_memory_plan(params, load, train.size(), train.size() + held_out.size(), resolution.side)
       .require_within(limit, "train", "train on fewer images (--train-per-class) or, for the n x n Gram matrix, "

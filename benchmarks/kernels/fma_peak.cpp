@@ -33,54 +33,35 @@ namespace {
 constexpr int kAccumulators = 12;  // as the AVX2 assignment kernel: 3 chains x 4 ymm
 constexpr long kInner = 1 << 14;   // iterations between clock reads
 
+// The first lane of the sum of the accumulators (keeps them alive).
+__attribute__((target("avx2,fma"), always_inline)) inline double first_lane_of_sum(const __m256* acc) {
+  __m256 s = acc[0];
+  for (int i = 1; i < kAccumulators; ++i) s = _mm256_add_ps(s, acc[i]);
+  return _mm256_cvtss_f32(s);
+}
+
+enum class Op { multiply_add, add, alternating };
+
 // One operand from a 32 KB table in L1, a row per step as the assignment
-// kernel reads it (4 ymm of one row into 4 accumulators, 3 chains).
-__attribute__((target("avx2,fma"), noinline)) double fma_l1(long loops, const float* table) {
+// kernel reads it (4 ymm of one row into 4 accumulators, 3 chains), with
+// multiply-adds, additions (a value of 1 needs no multiplication), or both
+// alternating on the same accumulators (if additions had pipes of their
+// own, that would issue more operations per second than either alone).
+template <Op K>
+__attribute__((target("avx2,fma"), noinline)) double l1_loop(long loops, const float* table) {
   __m256 acc[kAccumulators];
   for (int i = 0; i < kAccumulators; ++i) acc[i] = _mm256_setzero_ps();
   const __m256 x = _mm256_set1_ps(3.0f);
   for (long l = 0; l < loops; ++l) {
     const float* row = table + (l & 63) * 128;  // 64 rows x 3 chains x 32 floats = 24 KB
     for (int c = 0; c < 3; ++c)
-      for (int v = 0; v < 4; ++v) acc[c * 4 + v] = _mm256_fmadd_ps(x, _mm256_loadu_ps(row + c * 32 + v * 8), acc[c * 4 + v]);
-  }
-  __m256 s = acc[0];
-  for (int i = 1; i < kAccumulators; ++i) s = _mm256_add_ps(s, acc[i]);
-  return _mm256_cvtss_f32(s);
-}
-
-// The same with additions (a value of 1 needs no multiplication).
-__attribute__((target("avx2,fma"), noinline)) double add_l1(long loops, const float* table) {
-  __m256 acc[kAccumulators];
-  for (int i = 0; i < kAccumulators; ++i) acc[i] = _mm256_setzero_ps();
-  for (long l = 0; l < loops; ++l) {
-    const float* row = table + (l & 63) * 128;
-    for (int c = 0; c < 3; ++c)
-      for (int v = 0; v < 4; ++v) acc[c * 4 + v] = _mm256_add_ps(_mm256_loadu_ps(row + c * 32 + v * 8), acc[c * 4 + v]);
-  }
-  __m256 s = acc[0];
-  for (int i = 1; i < kAccumulators; ++i) s = _mm256_add_ps(s, acc[i]);
-  return _mm256_cvtss_f32(s);
-}
-
-// Multiply-adds and additions alternating on the same 12 accumulators:
-// if additions have pipes of their own, this issues more operations per
-// second than either kind alone.
-__attribute__((target("avx2,fma"), noinline)) double mixed_l1(long loops, const float* table) {
-  __m256 acc[kAccumulators];
-  for (int i = 0; i < kAccumulators; ++i) acc[i] = _mm256_setzero_ps();
-  const __m256 x = _mm256_set1_ps(3.0f);
-  for (long l = 0; l < loops; ++l) {
-    const float* row = table + (l & 63) * 128;
-    for (int c = 0; c < 3; ++c)
       for (int v = 0; v < 4; ++v) {
         const __m256 t = _mm256_loadu_ps(row + c * 32 + v * 8);
-        acc[c * 4 + v] = (c + v) % 2 == 0 ? _mm256_fmadd_ps(x, t, acc[c * 4 + v]) : _mm256_add_ps(t, acc[c * 4 + v]);
+        const bool multiply = K == Op::multiply_add || (K == Op::alternating && (c + v) % 2 == 0);
+        acc[c * 4 + v] = multiply ? _mm256_fmadd_ps(x, t, acc[c * 4 + v]) : _mm256_add_ps(t, acc[c * 4 + v]);
       }
   }
-  __m256 s = acc[0];
-  for (int i = 1; i < kAccumulators; ++i) s = _mm256_add_ps(s, acc[i]);
-  return _mm256_cvtss_f32(s);
+  return first_lane_of_sum(acc);
 }
 
 // The assignment kernel's step (kernels/isa/query_kernels.cpp, AVX2): per
@@ -102,9 +83,7 @@ __attribute__((target("avx2,fma"), noinline)) double kernel_step(long loops, con
       }
     }
   }
-  __m256 s = acc[0];
-  for (int i = 1; i < kAccumulators; ++i) s = _mm256_add_ps(s, acc[i]);
-  return _mm256_cvtss_f32(s);
+  return first_lane_of_sum(acc);
 }
 
 // zmm multiply-adds, one operand from L1 (AVX-512 machines).
@@ -179,11 +158,11 @@ int main(int argc, char** argv) {
   const auto row = [](const char* what, double ops, int lanes) {
     std::printf("| %s | %.2f | %.1f |\n", what, ops / 1e9, ops * lanes * 2 / 1e9);
   };
-  const double fma = rate([&](long n) { return fma_l1(n, table); }, seconds);
+  const double fma = rate([&](long n) { return l1_loop<Op::multiply_add>(n, table); }, seconds);
   row("ymm multiply-add, one operand from L1", fma, 8);
-  const double add = rate([&](long n) { return add_l1(n, table); }, seconds);
+  const double add = rate([&](long n) { return l1_loop<Op::add>(n, table); }, seconds);
   std::printf("| ymm add, one operand from L1 | %.2f | %.1f |\n", add / 1e9, add * 8 / 1e9);
-  const double mixed = rate([&](long n) { return mixed_l1(n, table); }, seconds);
+  const double mixed = rate([&](long n) { return l1_loop<Op::alternating>(n, table); }, seconds);
   std::printf("| ymm multiply-add and add alternating, one operand from L1 | %.2f | - |\n", mixed / 1e9);
   const double step = rate([&](long n) { return kernel_step(n, blocks, bins, values); }, seconds);
   row("ymm multiply-add as the assignment kernel (bin and value loaded per 4)", step, 8);

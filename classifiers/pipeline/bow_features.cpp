@@ -56,7 +56,7 @@ void bow_features_into(const codebook::BowEncoder& encoder, const LoadedImages& 
                                 std::to_string(first_row) + " do not fit a " + std::to_string(out.rows()) + " x " +
                                 std::to_string(out.cols()) + " matrix");
   }
-  encoder.encode_stored_batches(store, loaded.packed_rows(images), loaded.batch_bytes,
+  encoder.encode_stored_batches(store, loaded.rows(view, images), loaded.batch_bytes,
                                 [&](const RowMatrixXf& rows, std::size_t first) {
                                   out.middleRows(static_cast<Eigen::Index>(first_row + first), rows.rows()) = rows;
                                 }, progress);
@@ -64,7 +64,7 @@ void bow_features_into(const codebook::BowEncoder& encoder, const LoadedImages& 
 
 RowMatrixXf mirrored_bow_features(const codebook::BowEncoder& encoder, const LoadedImages& loaded,
                                   const std::vector<std::size_t>& images, Progress& progress) {
-  return encoder.encode_stored(loaded.store({0, true}), loaded.packed_rows(images), loaded.batch_bytes, progress);
+  return encoder.encode_stored(loaded.store({0, true}), loaded.rows({0, true}, images), loaded.batch_bytes, progress);
 }
 
 }  // namespace centrist::pipeline

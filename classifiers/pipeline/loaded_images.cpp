@@ -40,9 +40,22 @@ std::vector<std::size_t> LoadedImages::packed_rows(const std::vector<std::size_t
   return rows;
 }
 
+std::vector<std::size_t> LoadedImages::rows(const ImageView& view, const std::vector<std::size_t>& images) const {
+  if (view.copy == 0 && !view.mirrored) return packed_rows(images);
+  std::vector<std::size_t> out;
+  out.reserve(images.size());
+  for (std::size_t i : images) {
+    if (!with_views.at(i)) {
+      throw std::invalid_argument("LoadedImages: image " + std::to_string(i) + " (" + data.images[i].path.string() +
+                                  ") was loaded without its mirror image and copies (LoadOptions::view_images)");
+    }
+    out.push_back(view_index[i]);
+  }
+  return out;
+}
+
 const codebook::DescriptorStore& LoadedImages::store(const ImageView& view) const {
-  const bool with_mirrors = mirrored_descriptors.image_count() == descriptors.image_count();
-  if (view.mirrored && !with_mirrors)
+  if (view.mirrored && !mirrored)
     throw std::invalid_argument("LoadedImages: images were loaded without mirror images (LoadOptions::mirrored)");
   if (view.copy == 0) return view.mirrored ? mirrored_descriptors : descriptors;
   if (view.copy > copy_descriptors.size())
@@ -92,31 +105,48 @@ struct ImageSink {
     for (std::size_t k = 0; k < loaded.copy_scales.size(); ++k)
       versions.push_back({&loaded.copy_descriptors[k], &loaded.mirrored_copy_descriptors[k], {}, {}});
     for (Stores& v : versions) v.slot.assign(n, 0), v.mirrored_slot.assign(n, 0);
+    loaded.mirrored = options.descriptors && options.mirrored;
+    loaded.with_views.assign(n, options.view_images.empty());
+    for (std::size_t i : options.view_images) {
+      if (i >= n) {
+        throw std::invalid_argument("load_images: view image " + std::to_string(i) + " of a dataset of " +
+                                    std::to_string(n) + " images");
+      }
+      loaded.with_views[i] = true;
+    }
     loaded.batch_bytes = options.batch_bytes;
     if (options.gray) loaded.gray.resize(n);
   }
   void operator()(std::size_t i, const cv::Mat1b& gray) {
     if (options.gray) loaded.gray[i] = gray;
     if (!options.descriptors) return;
-    for (std::size_t v = 0; v < versions.size(); ++v) {
+    const std::size_t described = loaded.with_views[i] ? versions.size() : 1;
+    for (std::size_t v = 0; v < described; ++v) {
       const cv::Mat1b image = v == 0 ? gray : core::scaled_copy(gray, loaded.copy_scales[v - 1], options.image.min_side);
       codebook::PackedDescriptors one;
       one.append(core::dense_centrist(image, dense));
       versions[v].slot[i] = versions[v].store->append(one);
-      if (!options.mirrored) continue;
+      if (!options.mirrored || !loaded.with_views[i]) continue;
       one = codebook::PackedDescriptors();
       one.append(core::dense_centrist(core::mirror_image(image), dense));
       versions[v].mirrored_slot[i] = versions[v].mirrored->append(one);
     }
   }
-  // The stores number the usable images in dataset order.
+  // The stores number the usable images in dataset order (the mirror and
+  // copy stores those with views only).
   void select(const std::vector<bool>& usable) {
+    loaded.view_index.assign(usable.size(), 0);
+    for (std::size_t i = 0, next = 0; i < usable.size(); ++i)
+      if (usable[i] && loaded.with_views[i]) loaded.view_index[i] = next++;
     if (!options.descriptors) return;
-    for (Stores& v : versions) {
+    for (std::size_t k = 0; k < versions.size(); ++k) {
+      Stores& v = versions[k];
       std::vector<std::size_t> kept, kept_mirrored;
       for (std::size_t i = 0; i < usable.size(); ++i) {
         if (!usable[i]) continue;
-        kept.push_back(v.slot[i]);
+        if (k == 0) kept.push_back(v.slot[i]);
+        if (!loaded.with_views[i]) continue;
+        if (k > 0) kept.push_back(v.slot[i]);
         kept_mirrored.push_back(v.mirrored_slot[i]);
       }
       v.store->select(kept);

@@ -50,6 +50,12 @@ struct LoadOptions {
   /// TrainParams::augment_scales with bag of words: one more store per
   /// factor (two with `mirrored`). PACT makes its copies from the gray images.
   std::vector<double> copy_scales;
+  /// The images (indices into the dataset) whose mirror image and shrunk
+  /// copies are described; empty: every image. `train --train-per-class`
+  /// passes its training images, so that the held-out ones, which are only
+  /// predicted, are described once, as read (with 3 copies and mirror
+  /// images, 8 descriptions of each image are otherwise made).
+  std::vector<std::size_t> view_images;
   /// How every image is read: the working resolution (native unless set)
   /// and the smallest usable side (smaller images are reported, left out).
   core::ImageParams image;
@@ -96,6 +102,12 @@ struct LoadedImages {
   /// copy and of its mirror image, numbered as `descriptors`.
   std::vector<double> copy_scales;
   std::vector<codebook::DescriptorStore> copy_descriptors, mirrored_copy_descriptors;
+  /// with_views[i]: image i's mirror image and copies were described
+  /// (LoadOptions::view_images); view_index[i] is then its index in those
+  /// stores (when usable[i]), which number these images in dataset order.
+  std::vector<bool> with_views;
+  std::vector<std::size_t> view_index;
+  bool mirrored = false;  ///< LoadOptions::mirrored, as loaded
   /// Gray images (empty Mat for unusable ones), when asked for.
   std::vector<cv::Mat1b> gray;
   std::size_t usable_count() const;
@@ -103,6 +115,10 @@ struct LoadedImages {
   std::vector<std::size_t> usable_only(const std::vector<std::size_t>& indices) const;
   /// packed_index of each of `images` (usable images only): their indices in `descriptors`.
   std::vector<std::size_t> packed_rows(const std::vector<std::size_t>& images) const;
+  /// The indices of `images` (usable images only) in store(view).
+  /// @throws std::invalid_argument for an image whose mirror image and
+  ///         copies were not described (LoadOptions::view_images).
+  std::vector<std::size_t> rows(const ImageView& view, const std::vector<std::size_t>& images) const;
   /// The descriptors of `view` (the images or their mirror images, as read
   /// or as copy view.copy), numbered as `descriptors`.
   /// @throws std::invalid_argument when they were not loaded.

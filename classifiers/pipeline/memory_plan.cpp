@@ -43,10 +43,15 @@ void add(MemoryPlan& plan, std::string what, std::uint64_t bytes) {
 void add_bow_inputs(MemoryPlan& plan, const TrainParams& params, const LoadOptions& load, std::size_t n_train,
                     std::size_t n_encoded, int side) {
   const core::DenseParams& dense = params.codebook.sample.dense;
-  const std::uint64_t all = mul(estimated_image_descriptor_bytes(side, dense), n_encoded);
-  // One store per version of the images (as read, each shrunk copy), each with its mirror images.
-  const std::uint64_t stores = (1 + load.copy_scales.size()) * (load.mirrored ? 2 : 1);
-  add(plan, "descriptors kept in memory", mul(std::min(all, load.descriptor_memory_bytes), stores));
+  const std::uint64_t per_image = estimated_image_descriptor_bytes(side, dense);
+  const std::uint64_t all = mul(per_image, n_encoded);
+  // One store of the images as read, and one per other version (each shrunk
+  // copy, the mirror images of each) of the images with views only.
+  const std::size_t n_views = load.view_images.empty() ? n_encoded : load.view_images.size();
+  const std::uint64_t views = mul(per_image, n_views);
+  const std::uint64_t other_stores = (1 + load.copy_scales.size()) * (load.mirrored ? 2 : 1) - 1;
+  add(plan, "descriptors kept in memory",
+      std::min(all, load.descriptor_memory_bytes) + mul(std::min(views, load.descriptor_memory_bytes), other_stores));
   if (all > load.descriptor_memory_bytes) add(plan, "one batch of descriptors read back", load.batch_bytes);
   const std::size_t sampled = params.codebook_max_images > 0 ? std::min(n_train, params.codebook_max_images) : n_train;
   const auto patches = static_cast<std::uint64_t>(static_cast<double>(mul(patches_per_image(side, dense), sampled)) *

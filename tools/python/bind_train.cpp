@@ -163,8 +163,9 @@ pipeline::Model train_dir(const std::filesystem::path& root, std::size_t train_p
       for (std::size_t i = 0; i < data.images.size(); ++i) train.push_back(i);
     }
     const core::WorkingResolution resolution = pipeline::training_resolution(params, data, train);
-    const pipeline::LoadedImages images = pipeline::load_images(data, pipeline::load_options_for(params, resolution),
-                                                                params.codebook.sample.dense, progress);
+    pipeline::LoadOptions load = pipeline::load_options_for(params, resolution);
+    if (train_per_class > 0) load.view_images = train;  // the others are not used
+    const pipeline::LoadedImages images = pipeline::load_images(data, load, params.codebook.sample.dense, progress);
     failures = images.failures;
     pipeline::ModelProvenance provenance;
     provenance.data_path = std::filesystem::absolute(root).string();

@@ -308,6 +308,40 @@ TEST_F(TrainModel, ShrunkCopiesJoinTheTrainingSet) {
   EXPECT_EQ(load_options_for(p).copy_scales, p.augment_scales);
 }
 
+// `train --train-per-class`: only the training images get their mirror
+// images and copies described, and the model is the one of a full load.
+TEST_F(TrainModel, ViewsOfTheTrainingImagesOnlyGiveTheSameModel) {
+  const auto train = core::random_split(*data_, 4, 3).train;
+  LoadOptions full = both();
+  full.copy_scales = {0.5, 0.75};
+  LoadOptions some = full;
+  some.view_images = train;
+  const LoadedImages all_views = load_images(*data_, full, core::DenseParams{});
+  const LoadedImages train_views = load_images(*data_, some, core::DenseParams{});
+  EXPECT_EQ(train_views.descriptors.image_count(), all_views.descriptors.image_count());
+  EXPECT_EQ(train_views.mirrored_descriptors.image_count(), train.size());
+  EXPECT_EQ(train_views.copy_descriptors[1].image_count(), train.size());
+  EXPECT_EQ(train_views.mirrored_copy_descriptors[0].image_count(), train.size());
+  TrainParams params = bow_params(3);
+  params.augment_scales = full.copy_scales;
+  const Model a = train_model(all_views, train, params, {});
+  const Model b = train_model(train_views, train, params, {});
+  const fs::path dir = fs::temp_directory_path() / ("centrist_views_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  EXPECT_EQ(timeless_bytes(a, dir / "a.cnt"), timeless_bytes(b, dir / "b.cnt"));
+  fs::remove_all(dir);
+  // A held-out image has no mirror image to encode.
+  std::vector<std::size_t> held_out;
+  for (std::size_t i = 0; i < data_->images.size(); ++i)
+    if (std::find(train.begin(), train.end(), i) == train.end()) held_out.push_back(i);
+  ASSERT_FALSE(held_out.empty());
+  EXPECT_NO_THROW(train_views.rows({0, false}, held_out));
+  EXPECT_THROW(train_views.rows({0, true}, held_out), std::invalid_argument);
+  EXPECT_THROW(train_views.rows({1, false}, held_out), std::invalid_argument);
+  some.view_images = {data_->images.size()};
+  EXPECT_THROW(load_images(*data_, some, core::DenseParams{}), std::invalid_argument);
+}
+
 TEST(TrainParams, AugmentScalesAreShrinkFactors) {
   TrainParams p;
   for (const std::vector<double>& bad : {std::vector<double>{1.0}, {0.05}, {0.0}, {-0.5}, {1.5}, {0.5, 0.5}}) {

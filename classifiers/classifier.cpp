@@ -5,27 +5,14 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/enum_names.hpp"
+
 namespace centrist::classifiers {
 
-std::string to_string(ClassifierKind kind) {
-  switch (kind) {
-    case ClassifierKind::hik_svm: return "hik-svm";
-    case ClassifierKind::kernel_svm: return "kernel-svm";
-    case ClassifierKind::linear_svm: return "linear-svm";
-    case ClassifierKind::nearest_neighbor: return "1nn";
-    case ClassifierKind::hik_linear: return "hik-linear";
-  }
-  return "unknown";
-}
-
-ClassifierKind classifier_kind_from_string(std::string_view name) {
-  for (ClassifierKind k : {ClassifierKind::hik_svm, ClassifierKind::kernel_svm, ClassifierKind::linear_svm,
-                           ClassifierKind::nearest_neighbor, ClassifierKind::hik_linear}) {
-    if (name == to_string(k)) return k;
-  }
-  throw std::invalid_argument("classifier_kind_from_string: unknown classifier '" + std::string(name) +
-                              "' (expected hik-svm, kernel-svm, linear-svm, 1nn or hik-linear)");
-}
+CENTRIST_ENUM_NAMES(ClassifierKind, classifier_kind_from_string, "classifier",
+                    {ClassifierKind::hik_svm, "hik-svm"}, {ClassifierKind::kernel_svm, "kernel-svm"},
+                    {ClassifierKind::linear_svm, "linear-svm"}, {ClassifierKind::nearest_neighbor, "1nn"},
+                    {ClassifierKind::hik_linear, "hik-linear"})
 
 int arg_max(const float* scores, int n) noexcept {
   int best = 0;

@@ -3,16 +3,12 @@
 #include <cmath>
 #include <string>
 
+#include "core/enum_names.hpp"
+
 namespace centrist::classifiers {
 
-std::string to_string(FeatureScaling scaling) { return scaling == FeatureScaling::none ? "none" : "unit-range"; }
-
-FeatureScaling feature_scaling_from_string(std::string_view name) {
-  if (name == "none") return FeatureScaling::none;
-  if (name == "unit-range") return FeatureScaling::unit_range;
-  throw std::invalid_argument("feature_scaling_from_string: unknown scaling '" + std::string(name) +
-                              "' (expected none or unit-range)");
-}
+CENTRIST_ENUM_NAMES(FeatureScaling, feature_scaling_from_string, "feature scaling",
+                    {FeatureScaling::none, "none"}, {FeatureScaling::unit_range, "unit-range"})
 
 FeatureScaler FeatureScaler::fit(const kernels::RowsRef& X, float lower, float upper) {
   if (X.rows() < 1 || X.cols() < 1) throw std::invalid_argument("FeatureScaler::fit: empty matrix");

@@ -7,6 +7,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "core/enum_names.hpp"
+
 namespace centrist::classifiers {
 namespace {
 
@@ -28,23 +30,11 @@ double window_kappa(const HikMapParams& p, int j) {
 
 }  // namespace
 
-std::string to_string(HikMapKind kind) { return kind == HikMapKind::homogeneous ? "homogeneous" : "piecewise"; }
+CENTRIST_ENUM_NAMES(HikMapKind, hik_map_kind_from_string, "HIK feature map",
+                    {HikMapKind::homogeneous, "homogeneous"}, {HikMapKind::piecewise, "piecewise"})
 
-HikMapKind hik_map_kind_from_string(std::string_view name) {
-  if (name == "homogeneous") return HikMapKind::homogeneous;
-  if (name == "piecewise") return HikMapKind::piecewise;
-  throw std::invalid_argument("hik_map_kind_from_string: unknown map '" + std::string(name) +
-                              "' (expected homogeneous or piecewise)");
-}
-
-std::string to_string(HikMapWindow window) { return window == HikMapWindow::uniform ? "uniform" : "rectangular"; }
-
-HikMapWindow hik_map_window_from_string(std::string_view name) {
-  if (name == "uniform") return HikMapWindow::uniform;
-  if (name == "rectangular") return HikMapWindow::rectangular;
-  throw std::invalid_argument("hik_map_window_from_string: unknown window '" + std::string(name) +
-                              "' (expected uniform or rectangular)");
-}
+CENTRIST_ENUM_NAMES(HikMapWindow, hik_map_window_from_string, "HIK map window",
+                    {HikMapWindow::uniform, "uniform"}, {HikMapWindow::rectangular, "rectangular"})
 
 void HikMapParams::validate() const {
   if (order < 1 || order > 16) throw std::invalid_argument("HikMapParams: order must be in [1, 16], got " + std::to_string(order));

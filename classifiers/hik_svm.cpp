@@ -8,6 +8,7 @@
 
 #include <tbb/info.h>
 
+#include "core/enum_names.hpp"
 #include "core/memory.hpp"
 #include "kernels/kernel_functions.hpp"
 #include "kernels/kernel_matrix.hpp"
@@ -15,22 +16,9 @@
 
 namespace centrist::classifiers {
 
-std::string to_string(HikEvaluation evaluation) {
-  switch (evaluation) {
-    case HikEvaluation::exact: return "exact";
-    case HikEvaluation::table: return "table";
-    case HikEvaluation::direct: return "direct";
-  }
-  return "?";
-}
-
-HikEvaluation hik_evaluation_from_string(std::string_view name) {
-  if (name == "exact") return HikEvaluation::exact;
-  if (name == "table") return HikEvaluation::table;
-  if (name == "direct") return HikEvaluation::direct;
-  throw std::invalid_argument("hik_evaluation_from_string: unknown evaluation '" + std::string(name) +
-                              "' (expected exact, table or direct)");
-}
+CENTRIST_ENUM_NAMES(HikEvaluation, hik_evaluation_from_string, "HIK evaluation",
+                    {HikEvaluation::exact, "exact"}, {HikEvaluation::table, "table"},
+                    {HikEvaluation::direct, "direct"})
 
 struct HikSvm::Tables {
   std::atomic<std::size_t> row_queries{0};

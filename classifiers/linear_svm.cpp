@@ -2,18 +2,13 @@
 
 #include <cmath>
 
+#include "core/enum_names.hpp"
 #include "core/random.hpp"
 
 namespace centrist::classifiers {
 
-std::string to_string(LinearLoss loss) { return loss == LinearLoss::hinge ? "hinge" : "squared-hinge"; }
-
-LinearLoss linear_loss_from_string(std::string_view name) {
-  if (name == "hinge") return LinearLoss::hinge;
-  if (name == "squared-hinge") return LinearLoss::squared_hinge;
-  throw std::invalid_argument("linear_loss_from_string: unknown loss '" + std::string(name) +
-                              "' (expected hinge or squared-hinge)");
-}
+CENTRIST_ENUM_NAMES(LinearLoss, linear_loss_from_string, "linear SVM loss",
+                    {LinearLoss::hinge, "hinge"}, {LinearLoss::squared_hinge, "squared-hinge"})
 
 void LinearSvmParams::validate() const {
   if (!(std::isfinite(C) && C > 0.0)) throw std::invalid_argument("LinearSvmParams: C must be finite and > 0, got " + std::to_string(C));

@@ -7,20 +7,13 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/enum_names.hpp"
 #include "core/random.hpp"
 
 namespace centrist::classifiers {
 
-std::string to_string(MulticlassStrategy strategy) {
-  return strategy == MulticlassStrategy::one_vs_rest ? "one-vs-rest" : "one-vs-one";
-}
-
-MulticlassStrategy multiclass_strategy_from_string(std::string_view name) {
-  if (name == "one-vs-rest") return MulticlassStrategy::one_vs_rest;
-  if (name == "one-vs-one") return MulticlassStrategy::one_vs_one;
-  throw std::invalid_argument("multiclass_strategy_from_string: unknown strategy '" + std::string(name) +
-                              "' (expected one-vs-rest or one-vs-one)");
-}
+CENTRIST_ENUM_NAMES(MulticlassStrategy, multiclass_strategy_from_string, "multi-class strategy",
+                    {MulticlassStrategy::one_vs_rest, "one-vs-rest"}, {MulticlassStrategy::one_vs_one, "one-vs-one"})
 
 void MulticlassParams::validate() const {
   for (double w : class_weights) {

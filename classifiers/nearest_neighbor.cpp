@@ -5,18 +5,13 @@
 #include <limits>
 
 #include "classifiers/block_scoring.hpp"
+#include "core/enum_names.hpp"
 #include "kernels/kernel_functions.hpp"
 
 namespace centrist::classifiers {
 
-std::string to_string(NeighborMetric metric) { return metric == NeighborMetric::euclidean ? "euclidean" : "hik"; }
-
-NeighborMetric neighbor_metric_from_string(std::string_view name) {
-  if (name == "euclidean") return NeighborMetric::euclidean;
-  if (name == "hik") return NeighborMetric::hik;
-  throw std::invalid_argument("neighbor_metric_from_string: unknown metric '" + std::string(name) +
-                              "' (expected euclidean or hik)");
-}
+CENTRIST_ENUM_NAMES(NeighborMetric, neighbor_metric_from_string, "nearest-neighbour metric",
+                    {NeighborMetric::euclidean, "euclidean"}, {NeighborMetric::hik, "hik"})
 
 void NearestNeighbor::do_train(const RowsRef& X, const std::vector<int>& labels, int /*num_classes*/,
                                Progress& /*progress*/) {

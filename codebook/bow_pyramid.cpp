@@ -10,26 +10,13 @@
 
 namespace centrist::codebook {
 
-namespace {
-constexpr core::EnumName<BowNormalization> kNormalizationNames[] = {{BowNormalization::none, "none"},
-                                                                    {BowNormalization::block, "block"},
-                                                                    {BowNormalization::level, "level"},
-                                                                    {BowNormalization::global, "global"}};
-constexpr core::EnumName<LevelWeighting> kWeightingNames[] = {
-    {LevelWeighting::uniform, "uniform"}, {LevelWeighting::spm, "spm"}, {LevelWeighting::power2, "power2"}};
-}  // namespace
+CENTRIST_ENUM_NAMES(BowNormalization, bow_normalization_from_string, "BoW normalisation",
+                    {BowNormalization::none, "none"}, {BowNormalization::block, "block"},
+                    {BowNormalization::level, "level"}, {BowNormalization::global, "global"})
 
-std::string to_string(BowNormalization normalization) { return core::name_of(kNormalizationNames, normalization); }
-
-BowNormalization bow_normalization_from_string(std::string_view name) {
-  return core::value_of(kNormalizationNames, name, "BoW normalisation");
-}
-
-std::string to_string(LevelWeighting weighting) { return core::name_of(kWeightingNames, weighting); }
-
-LevelWeighting level_weighting_from_string(std::string_view name) {
-  return core::value_of(kWeightingNames, name, "level weighting");
-}
+CENTRIST_ENUM_NAMES(LevelWeighting, level_weighting_from_string, "level weighting",
+                    {LevelWeighting::uniform, "uniform"}, {LevelWeighting::spm, "spm"},
+                    {LevelWeighting::power2, "power2"})
 
 void BowParams::validate() const {
   if (levels < 0 || levels > 4) {

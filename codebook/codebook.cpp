@@ -15,23 +15,11 @@
 
 namespace centrist::codebook {
 
-namespace {
-constexpr core::EnumName<CodebookKernel> kKernelNames[] = {{CodebookKernel::euclidean, "euclidean"},
-                                                           {CodebookKernel::hik, "hik"}};
-constexpr core::EnumName<AssignMethod> kMethodNames[] = {{AssignMethod::exact, "exact"}, {AssignMethod::flann, "flann"}};
-}  // namespace
+CENTRIST_ENUM_NAMES(CodebookKernel, codebook_kernel_from_string, "codebook kernel",
+                    {CodebookKernel::euclidean, "euclidean"}, {CodebookKernel::hik, "hik"})
 
-std::string to_string(CodebookKernel kernel) { return core::name_of(kKernelNames, kernel); }
-
-CodebookKernel codebook_kernel_from_string(std::string_view name) {
-  return core::value_of(kKernelNames, name, "codebook kernel");
-}
-
-std::string to_string(AssignMethod method) { return core::name_of(kMethodNames, method); }
-
-AssignMethod assign_method_from_string(std::string_view name) {
-  return core::value_of(kMethodNames, name, "assignment method");
-}
+CENTRIST_ENUM_NAMES(AssignMethod, assign_method_from_string, "assignment method",
+                    {AssignMethod::exact, "exact"}, {AssignMethod::flann, "flann"})
 
 void AssignOptions::validate() const {
   if (checks < 1 || branching < 2 || candidates < 1)

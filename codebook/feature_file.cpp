@@ -11,7 +11,6 @@
 #include <sstream>
 #include <stdexcept>
 
-
 #include "core/atomic_file.hpp"
 #include "core/checksum.hpp"
 #include "core/enum_names.hpp"
@@ -474,16 +473,8 @@ FeatureTable read_npy(const std::string& bytes, const fs::path& file) {
 
 }  // namespace
 
-namespace {
-constexpr core::EnumName<FeatureFormat> kFormatNames[] = {
-    {FeatureFormat::binary, "binary"}, {FeatureFormat::csv, "csv"}, {FeatureFormat::npy, "npy"}};
-}  // namespace
-
-std::string to_string(FeatureFormat format) { return core::name_of(kFormatNames, format); }
-
-FeatureFormat feature_format_from_string(std::string_view name) {
-  return core::value_of(kFormatNames, name, "feature format");
-}
+CENTRIST_ENUM_NAMES(FeatureFormat, feature_format_from_string, "feature format",
+                    {FeatureFormat::binary, "binary"}, {FeatureFormat::csv, "csv"}, {FeatureFormat::npy, "npy"})
 
 std::optional<FeatureFormat> feature_format_from_extension(const fs::path& file) {
   const std::string ext = file.extension().string();

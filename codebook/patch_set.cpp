@@ -7,16 +7,9 @@
 
 namespace centrist::codebook {
 
-namespace {
-constexpr core::EnumName<PatchNormalization> kNormalizationNames[] = {
-    {PatchNormalization::none, "none"}, {PatchNormalization::l1, "l1"}, {PatchNormalization::sqrt, "sqrt"}};
-}  // namespace
-
-std::string to_string(PatchNormalization n) { return core::name_of(kNormalizationNames, n); }
-
-PatchNormalization patch_normalization_from_string(std::string_view name) {
-  return core::value_of(kNormalizationNames, name, "patch normalization");
-}
+CENTRIST_ENUM_NAMES(PatchNormalization, patch_normalization_from_string, "patch normalization",
+                    {PatchNormalization::none, "none"}, {PatchNormalization::l1, "l1"},
+                    {PatchNormalization::sqrt, "sqrt"})
 
 void PatchParams::validate() const {
   if (scale < 1 || scale > 4096)

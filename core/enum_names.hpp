@@ -1,13 +1,16 @@
 // The names of an enum's values, for flags, model-file summaries and JSON
 // reports: one table per enum and the two lookups every enum shares, so
 // that printing and parsing cannot disagree and every bad name gets the
-// same message.
+// same message. CENTRIST_ENUM_NAMES defines an enum's two public functions
+// from its table in one place (in the enum's namespace, a .cpp file):
 //
-//   constexpr EnumName<Format> kFormatNames[] = {{Format::binary, "binary"}, {Format::csv, "csv"}};
-//   name_of(kFormatNames, Format::csv);              // "csv"
-//   value_of(kFormatNames, "xml", "feature format");
+//   CENTRIST_ENUM_NAMES(Format, format_from_string, "feature format",
+//                       {Format::binary, "binary"}, {Format::csv, "csv"})
+//   to_string(Format::csv);                          // "csv"
+//   format_from_string("xml");
 //   // throws std::invalid_argument("feature format must be binary or csv, not 'xml'")
 //
+// name_of / value_of do the same for a table of one's own.
 // Cost: a linear scan of the table (a handful of entries).
 #pragma once
 
@@ -47,3 +50,17 @@ E value_of(const EnumName<E> (&names)[N], std::string_view name, std::string_vie
 }
 
 }  // namespace centrist::core
+
+/// Defines `std::string to_string(Enum)` and `Enum from_string(std::string_view)`
+/// (under the name given) from the entries {Enum::value, "name"}, ...; `what`
+/// names the setting in the error message of value_of. A macro because the
+/// two functions must be ordinary functions of the enum's namespace (found
+/// by argument-dependent lookup, declared in its header) around one table.
+#define CENTRIST_ENUM_NAMES(Enum, from_string, what, ...)                              \
+  namespace {                                                                         \
+  constexpr ::centrist::core::EnumName<Enum> kNamesOf##from_string[] = {__VA_ARGS__}; \
+  }                                                                                   \
+  std::string to_string(Enum value) { return ::centrist::core::name_of(kNamesOf##from_string, value); } \
+  Enum from_string(std::string_view name) {                                           \
+    return ::centrist::core::value_of(kNamesOf##from_string, name, what);             \
+  }

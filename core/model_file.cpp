@@ -42,16 +42,8 @@ std::string get_text(std::string_view in, std::size_t offset) {
 
 std::string library_version() { return CENTRIST_VERSION_STRING; }
 
-namespace {
-constexpr EnumName<ArchiveFormat> kFormatNames[] = {
-    {ArchiveFormat::binary, "binary"}, {ArchiveFormat::text, "text"}, {ArchiveFormat::xml, "xml"}};
-}  // namespace
-
-std::string to_string(ArchiveFormat format) { return name_of(kFormatNames, format); }
-
-ArchiveFormat archive_format_from_string(std::string_view name) {
-  return value_of(kFormatNames, name, "archive format");
-}
+CENTRIST_ENUM_NAMES(ArchiveFormat, archive_format_from_string, "archive format",
+                    {ArchiveFormat::binary, "binary"}, {ArchiveFormat::text, "text"}, {ArchiveFormat::xml, "xml"})
 
 std::string pack_model_file(std::string_view kind, ArchiveFormat archive, std::string_view payload) {
   if (kind.empty() || kind.size() > 15) throw std::invalid_argument("pack_model_file: kind must be 1..15 characters");

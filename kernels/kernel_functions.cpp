@@ -14,14 +14,9 @@ namespace centrist::kernels {
 
 using detail::isa_kernels;
 
-namespace {
-constexpr core::EnumName<KernelKind> kKindNames[] = {
-    {KernelKind::linear, "linear"}, {KernelKind::hik, "hik"}, {KernelKind::rbf, "rbf"}, {KernelKind::chi2, "chi2"}};
-}  // namespace
-
-std::string to_string(KernelKind kind) { return core::name_of(kKindNames, kind); }
-
-KernelKind kernel_kind_from_string(std::string_view name) { return core::value_of(kKindNames, name, "kernel"); }
+CENTRIST_ENUM_NAMES(KernelKind, kernel_kind_from_string, "kernel",
+                    {KernelKind::linear, "linear"}, {KernelKind::hik, "hik"}, {KernelKind::rbf, "rbf"},
+                    {KernelKind::chi2, "chi2"})
 
 void KernelParams::validate() const {
   if (kind == KernelKind::rbf && !(std::isfinite(gamma) && gamma > 0.0)) {

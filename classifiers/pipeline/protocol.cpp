@@ -8,13 +8,8 @@
 
 namespace centrist::pipeline {
 
-namespace {
-constexpr core::EnumName<Protocol> kProtocolNames[] = {{Protocol::paper, "paper"}, {Protocol::standard, "default"}};
-}  // namespace
-
-std::string to_string(Protocol protocol) { return core::name_of(kProtocolNames, protocol); }
-
-Protocol protocol_from_string(std::string_view name) { return core::value_of(kProtocolNames, name, "protocol"); }
+CENTRIST_ENUM_NAMES(Protocol, protocol_from_string, "protocol",
+                    {Protocol::paper, "paper"}, {Protocol::standard, "default"})
 
 namespace {
 

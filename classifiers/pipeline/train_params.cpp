@@ -8,13 +8,8 @@
 
 namespace centrist::pipeline {
 
-namespace {
-constexpr core::EnumName<EncoderKind> kEncoderNames[] = {{EncoderKind::bow, "bow"}, {EncoderKind::pact, "pact"}};
-}  // namespace
-
-std::string to_string(EncoderKind kind) { return core::name_of(kEncoderNames, kind); }
-
-EncoderKind encoder_kind_from_string(std::string_view name) { return core::value_of(kEncoderNames, name, "encoder"); }
+CENTRIST_ENUM_NAMES(EncoderKind, encoder_kind_from_string, "encoder",
+                    {EncoderKind::bow, "bow"}, {EncoderKind::pact, "pact"})
 
 classifiers::ClassifierParams default_classifier(EncoderKind encoder) {
   if (encoder == EncoderKind::bow) return classifiers::default_params(classifiers::ClassifierKind::hik_svm);

@@ -31,6 +31,21 @@ TEST(EnumNames, BadNameListsTheAcceptedOnes) {
   }
 }
 
+enum class Shape { circle, square };
+CENTRIST_ENUM_NAMES(Shape, shape_from_string, "shape", {Shape::circle, "circle"}, {Shape::square, "square"})
+
+TEST(EnumNames, TheMacroDefinesBothFunctionsFromOneTable) {
+  EXPECT_EQ(to_string(Shape::square), "square");
+  EXPECT_EQ(to_string(static_cast<Shape>(5)), "unknown");
+  EXPECT_EQ(shape_from_string("circle"), Shape::circle);
+  try {
+    shape_from_string("cube");
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "shape must be circle or square, not 'cube'");
+  }
+}
+
 TEST(EnumNames, ArchiveFormatUsesTheTable) {
   EXPECT_EQ(to_string(ArchiveFormat::xml), "xml");
   EXPECT_EQ(archive_format_from_string("text"), ArchiveFormat::text);

@@ -72,6 +72,12 @@ void add_common_options(CLI::App& command, CommonOptions& options) {
   command.add_flag("--quiet,-q", options.quiet, "no progress output");
 }
 
+void set_command_run(CLI::App& command, std::function<int()> run) {
+  command.callback([run = std::move(run)] {
+    if (const int code = run(); code != 0) throw CLI::RuntimeError(code);
+  });
+}
+
 ThreadLimit::ThreadLimit(int threads) {
   if (threads > 0) {
     control_ = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -23,6 +24,10 @@ struct CommonOptions {
 
 /// Adds --threads and --quiet to a subcommand.
 void add_common_options(CLI::App& command, CommonOptions& options);
+
+/// Makes `run` the subcommand's action; a status other than 0 ends the
+/// program with it (CLI11's RuntimeError, which main() turns into the status).
+void set_command_run(CLI::App& command, std::function<int()> run);
 
 /// Adds `--mirror` (the default) and `--no-mirror`, bound to `mirror`:
 /// whether classifiers also train on the training images' mirror images.

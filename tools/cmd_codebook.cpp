@@ -106,10 +106,7 @@ void add_codebook_command(CLI::App& app, core::Collective& world) {
       ->capture_default_str()->check(CLI::IsMember({"binary", "text", "xml"}));
   add_image_size_option(*cmd, o->image_size);
   add_common_options(*cmd, o->common);
-  cmd->callback([o, &world] {
-    const int code = run_codebook(*o, world);
-    if (code != 0) throw CLI::RuntimeError(code);
-  });
+  set_command_run(*cmd, [o, &world] { return run_codebook(*o, world); });
 }
 
 }  // namespace centrist::tools

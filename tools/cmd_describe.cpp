@@ -183,10 +183,7 @@ void add_describe_command(CLI::App& app, core::Collective& world) {
   add_image_size_option(*cmd, options->image_size);
   add_memory_limit_option(*cmd, options->memory_limit);
   add_common_options(*cmd, options->common);
-  cmd->callback([options, &world] {
-    const int code = run_describe(*options, world);
-    if (code != 0) throw CLI::RuntimeError(code);
-  });
+  set_command_run(*cmd, [options, &world] { return run_describe(*options, world); });
 }
 
 }  // namespace centrist::tools

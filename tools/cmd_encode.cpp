@@ -300,10 +300,7 @@ void add_encode_command(CLI::App& app, core::Collective& world) {
   cmd->add_option("--limit", o->limit, "at most this many images per class (0: all)")->capture_default_str();
   add_memory_limit_option(*cmd, o->memory_limit);
   add_common_options(*cmd, o->common);
-  cmd->callback([o, &world] {
-    const int code = run_encode(*o, world);
-    if (code != 0) throw CLI::RuntimeError(code);
-  });
+  set_command_run(*cmd, [o, &world] { return run_encode(*o, world); });
 }
 
 }  // namespace centrist::tools

@@ -279,10 +279,9 @@ void add_experiment_command(CLI::App& app, core::Collective& world) {
                   "level-weights, mirror, svm-probability, gamma, C, nn-metric, nn-scaling")
       ->take_all();
   add_common_options(*cmd, o->common);
-  cmd->callback([o, cmd, &world] {
+  set_command_run(*cmd, [o, cmd, &world] {
     check_protocol_flags(*cmd, o->protocol);
-    const int code = run_experiment_command(*o, world);
-    if (code != 0) throw CLI::RuntimeError(code);
+    return run_experiment_command(*o, world);
   });
 }
 

@@ -172,10 +172,7 @@ void add_predict_command(CLI::App& app, core::Collective& world) {
   cmd->add_option("--format", o->format, "table, json (one object per line) or csv")->check(format_validator())->capture_default_str();
   add_common_options(*cmd, o->common);
   cmd->footer("Exit status: 0 all images predicted, 3 some images could not be read (the others are predicted), 1 error.");
-  cmd->callback([o, &world] {
-    const int code = run_predict(*o, world);
-    if (code != 0) throw CLI::RuntimeError(code);
-  });
+  set_command_run(*cmd, [o, &world] { return run_predict(*o, world); });
 }
 
 }  // namespace centrist::tools

@@ -124,10 +124,9 @@ void add_train_command(CLI::App& app) {
   add_memory_limit_option(*cmd, o->memory_limit);
   add_protocol_option(*cmd, o->protocol, false);
   add_common_options(*cmd, o->common);
-  cmd->callback([o, cmd] {
+  set_command_run(*cmd, [o, cmd] {
     check_protocol_flags(*cmd, o->protocol);
-    const int code = run_train(*o);
-    if (code != 0) throw CLI::RuntimeError(code);
+    return run_train(*o);
   });
 }
 

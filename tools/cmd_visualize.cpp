@@ -135,10 +135,7 @@ void add_visualize_command(CLI::App& app) {
   cmd->add_flag("--ct", o->ct, "also write the census-transform image, <name>-ct.png");
   cmd->add_option("--legend", o->legend, "codewords listed in the sheet's legend")->capture_default_str()->check(CLI::Range(0, 256));
   add_common_options(*cmd, o->common);
-  cmd->callback([o] {
-    const int code = run_visualize(*o);
-    if (code != 0) throw CLI::RuntimeError(code);
-  });
+  set_command_run(*cmd, [o] { return run_visualize(*o); });
 }
 
 }  // namespace centrist::tools

@@ -288,11 +288,6 @@ void Codebook::serialize(Archive& ar, unsigned int version) {
   }
 }
 
-template void Codebook::serialize(boost::archive::binary_oarchive&, unsigned int);
-template void Codebook::serialize(boost::archive::binary_iarchive&, unsigned int);
-template void Codebook::serialize(boost::archive::text_oarchive&, unsigned int);
-template void Codebook::serialize(boost::archive::text_iarchive&, unsigned int);
-template void Codebook::serialize(boost::archive::xml_oarchive&, unsigned int);
-template void Codebook::serialize(boost::archive::xml_iarchive&, unsigned int);
+CENTRIST_INSTANTIATE_SERIALIZE(Codebook)
 
 }  // namespace centrist::codebook

@@ -191,22 +191,25 @@ std::size_t parse_metadata(const std::string& text, const fs::path& file, Featur
   return std::min(pos, text.size());
 }
 
-float parse_float(std::string_view s, const fs::path& file, std::size_t line_no) {
-  float v = 0.0f;
+// The whole of `s` as a T; `what` ends the error message ("'x' is not a number").
+template <class T>
+T parse_field(std::string_view s, const fs::path& file, std::size_t line_no, std::string_view field,
+              std::string_view what) {
+  T v{};
   const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
   if (r.ec != std::errc() || r.ptr != s.data() + s.size()) {
-    throw InputError(file, "line " + std::to_string(line_no) + ": '" + std::string(s) + "' is not a number");
+    throw InputError(file, "line " + std::to_string(line_no) + ": " + std::string(field) + "'" + std::string(s) +
+                               "' is not " + std::string(what));
   }
   return v;
 }
 
+float parse_float(std::string_view s, const fs::path& file, std::size_t line_no) {
+  return parse_field<float>(s, file, line_no, "", "a number");
+}
+
 int parse_label(std::string_view s, const fs::path& file, std::size_t line_no) {
-  int v = 0;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) {
-    throw InputError(file, "line " + std::to_string(line_no) + ": label '" + std::string(s) + "' is not an integer");
-  }
-  return v;
+  return parse_field<int>(s, file, line_no, "label ", "an integer");
 }
 
 // Iterates over the data lines of a CSV text from `pos`: fn(line, line_no).

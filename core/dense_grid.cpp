@@ -96,6 +96,21 @@ void append_sum(std::vector<std::uint16_t>& out, const std::uint8_t* a, const st
   out.insert(out.end(), SumIterator{a, b}, SumIterator{a + n, b + n});
 }
 
+// sum[c] and sq[c], c < n: the sums of the `count` entries of a and of b
+// from c * step (pixel moments of cells from columns, of patches from cells).
+void window_sums(const std::uint32_t* a, const std::uint32_t* b, int n, int step, int count, std::uint32_t* sum,
+                 std::uint32_t* sq) {
+  for (int c = 0; c < n; ++c) {
+    std::uint32_t x = 0, y = 0;
+    for (int k = 0; k < count; ++k) {
+      x += a[static_cast<std::size_t>(c * step + k)];
+      y += b[static_cast<std::size_t>(c * step + k)];
+    }
+    sum[c] = x;
+    sq[c] = y;
+  }
+}
+
 // Pixel sums and sums of squares of the cells of one cell row (cell_cols
 // cells of cell x cell pixels starting at g).
 void cell_moments(const std::uint8_t* g, std::size_t stride, int cell, int cell_cols, std::uint32_t* sum,
@@ -115,15 +130,7 @@ void cell_moments(const std::uint8_t* g, std::size_t stride, int cell, int cell_
   col_sq.assign(px, 0u);
   for (int y = 0; y < cell; ++y)
     simd().add_pixel_moments(g + static_cast<std::size_t>(y) * stride, col_sum.data(), col_sq.data(), px);
-  for (int c = 0; c < cell_cols; ++c) {
-    std::uint32_t a = 0, b = 0;
-    for (int k = 0; k < cell; ++k) {
-      a += col_sum[static_cast<std::size_t>(c * cell + k)];
-      b += col_sq[static_cast<std::size_t>(c * cell + k)];
-    }
-    sum[c] = a;
-    sq[c] = b;
-  }
+  window_sums(col_sum.data(), col_sq.data(), cell_cols, cell, cell, sum, sq);
 }
 
 // Counts the census values of one cell row (`cell` CT rows from `ct_row0`)
@@ -271,15 +278,7 @@ class DenseFast {
   void horizontal_moments(std::size_t slot) {
     std::uint32_t* rs = ring_sum_.data() + slot * ncols_;
     std::uint32_t* rq = ring_sq_.data() + slot * ncols_;
-    for (int c = 0; c < d_.grid_cols; ++c) {
-      std::uint32_t s = 0, q = 0;
-      for (int k = 0; k < cpp_; ++k) {
-        s += cell_sum_[static_cast<std::size_t>(c * cps_ + k)];
-        q += cell_sq_[static_cast<std::size_t>(c * cps_ + k)];
-      }
-      rs[c] = s;
-      rq[c] = q;
-    }
+    window_sums(cell_sum_.data(), cell_sq_.data(), d_.grid_cols, cps_, cpp_, rs, rq);
   }
 
   // Patch row first / cps from the ring: histograms appended to the output, variances.

@@ -188,3 +188,14 @@ T load_object(const std::filesystem::path& file, std::string_view kind) {
 }
 
 }  // namespace centrist::core
+
+/// Explicit instantiations of `Type::serialize(Archive&, unsigned)` for the
+/// archives of every ArchiveFormat, both ways, in the .cpp file that
+/// defines it (so that the template body stays out of the header).
+#define CENTRIST_INSTANTIATE_SERIALIZE(Type)                                      \
+  template void Type::serialize(boost::archive::binary_oarchive&, unsigned int); \
+  template void Type::serialize(boost::archive::binary_iarchive&, unsigned int); \
+  template void Type::serialize(boost::archive::text_oarchive&, unsigned int);   \
+  template void Type::serialize(boost::archive::text_iarchive&, unsigned int);   \
+  template void Type::serialize(boost::archive::xml_oarchive&, unsigned int);    \
+  template void Type::serialize(boost::archive::xml_iarchive&, unsigned int);

@@ -10,11 +10,10 @@
 
 #include "kernels/sparse_kernels.hpp"
 #include "kernels/sparse_rows.hpp"
+#include "kernels/tile_rows.hpp"
 
 namespace centrist::kernels {
 namespace {
-
-constexpr Eigen::Index kTile = 64;
 
 bool negative_entry(const RowsRef& X) noexcept {
   for (Eigen::Index i = 0; i < X.rows(); ++i) {
@@ -34,46 +33,25 @@ bool take_sparse(const KernelParams& params, const RowsRef& X, GramMethod method
 }
 
 RowMatrixXf dense_gram(const KernelParams& params, const RowsRef& X) {
-  const Eigen::Index n = X.rows();
-  RowMatrixXf K(n, n);
-  // Tiles (bi, bj) with bi <= bj of the upper triangle, flattened.
-  const Eigen::Index tiles = (n + kTile - 1) / kTile;
-  std::vector<std::pair<Eigen::Index, Eigen::Index>> work;
-  work.reserve(static_cast<std::size_t>(tiles * (tiles + 1) / 2));
-  for (Eigen::Index bi = 0; bi < tiles; ++bi)
-    for (Eigen::Index bj = bi; bj < tiles; ++bj) work.emplace_back(bi, bj);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, work.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t w = r.begin(); w < r.end(); ++w) {
-      const auto [bi, bj] = work[w];
-      const Eigen::Index i_end = std::min(n, (bi + 1) * kTile);
-      const Eigen::Index j_end = std::min(n, (bj + 1) * kTile);
-      for (Eigen::Index i = bi * kTile; i < i_end; ++i) {
-        const Eigen::Index j0 = std::max(i, bj * kTile);
-        float* Ki = K.row(i).data();
-        kernel_row_range(params, X.row(i).data(), X, static_cast<std::size_t>(j0), static_cast<std::size_t>(j_end), Ki);
-        for (Eigen::Index j = j0; j < j_end; ++j) K(j, i) = Ki[j];
-      }
-    }
+  const auto n = static_cast<std::size_t>(X.rows());
+  RowMatrixXf K(X.rows(), X.rows());
+  // The upper triangle, each row range mirrored into the lower one.
+  detail::for_each_tile_row(n, n, true, [&](std::size_t i, std::size_t j0, std::size_t j1) {
+    const auto r = static_cast<Eigen::Index>(i);
+    float* Ki = K.row(r).data();
+    kernel_row_range(params, X.row(r).data(), X, j0, j1, Ki);
+    for (std::size_t j = j0; j < j1; ++j) K(static_cast<Eigen::Index>(j), r) = Ki[j];
   });
   return K;
 }
 
 RowMatrixXf dense_rectangular(const KernelParams& params, const RowsRef& A, const RowsRef& B) {
-  const Eigen::Index m = A.rows();
-  const Eigen::Index n = B.rows();
-  RowMatrixXf K(m, n);
-  const Eigen::Index ti = (m + kTile - 1) / kTile;
-  const Eigen::Index tj = (n + kTile - 1) / kTile;
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, ti * tj, 1), [&](const tbb::blocked_range<Eigen::Index>& r) {
-    for (Eigen::Index w = r.begin(); w < r.end(); ++w) {
-      const Eigen::Index bi = w / tj;
-      const Eigen::Index bj = w % tj;
-      for (Eigen::Index i = bi * kTile; i < std::min(m, (bi + 1) * kTile); ++i) {
-        kernel_row_range(params, A.row(i).data(), B, static_cast<std::size_t>(bj * kTile),
-                         static_cast<std::size_t>(std::min(n, (bj + 1) * kTile)), K.row(i).data());
-      }
-    }
-  });
+  RowMatrixXf K(A.rows(), B.rows());
+  detail::for_each_tile_row(static_cast<std::size_t>(A.rows()), static_cast<std::size_t>(B.rows()), false,
+                            [&](std::size_t i, std::size_t j0, std::size_t j1) {
+                              const auto r = static_cast<Eigen::Index>(i);
+                              kernel_row_range(params, A.row(r).data(), B, j0, j1, K.row(r).data());
+                            });
   return K;
 }
 

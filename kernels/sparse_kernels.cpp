@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 
 #include "kernels/kernel_terms.hpp"
+#include "kernels/tile_rows.hpp"
 
 namespace centrist::kernels {
 namespace {
@@ -281,28 +282,8 @@ void SparseKernelIndex::row_dense(const float* q, float* out) const {
 
 namespace {
 
-constexpr std::size_t kTile = 64;
-
-// Calls row(i, j0, j1) for every row i of an m x n result, over the columns
-// [j0, j1) of kTile x kTile tiles that stay in cache, tiles in parallel; only
-// j >= i when `upper` (a Gram matrix, a == b). Each (i, column range) is
-// visited once, so the result does not depend on the thread count.
-template <class Row>
-void for_each_tile_row(std::size_t m, std::size_t n, bool upper, const Row& row) {
-  const std::size_t ti = (m + kTile - 1) / kTile;
-  const std::size_t tj = (n + kTile - 1) / kTile;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ti * tj, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t w = r.begin(); w < r.end(); ++w) {
-      const std::size_t bi = w / tj;
-      const std::size_t bj = w % tj;
-      if (upper && bj < bi) continue;
-      for (std::size_t i = bi * kTile; i < std::min(m, (bi + 1) * kTile); ++i) {
-        const std::size_t j0 = upper ? std::max(i, bj * kTile) : bj * kTile;
-        row(i, j0, std::min(n, (bj + 1) * kTile));
-      }
-    }
-  });
-}
+using detail::for_each_tile_row;
+using detail::kTile;
 
 // K(i, j) = k(a_i, b_j) on the compact dense columns.
 void dense_tiles(KernelKind kind, const RowMatrixXf& A, const RowMatrixXf& B, bool upper, RowMatrixXf& K) {

@@ -224,11 +224,6 @@ void Model::serialize(Archive& ar, unsigned int version) {
   if constexpr (Archive::is_loading::value) resolution_.validate();
 }
 
-template void Model::serialize(boost::archive::binary_oarchive&, unsigned int);
-template void Model::serialize(boost::archive::binary_iarchive&, unsigned int);
-template void Model::serialize(boost::archive::text_oarchive&, unsigned int);
-template void Model::serialize(boost::archive::text_iarchive&, unsigned int);
-template void Model::serialize(boost::archive::xml_oarchive&, unsigned int);
-template void Model::serialize(boost::archive::xml_iarchive&, unsigned int);
+CENTRIST_INSTANTIATE_SERIALIZE(Model)
 
 }  // namespace centrist::pipeline

@@ -66,6 +66,10 @@ LimitedFiles limited_files(const core::Dataset& data, std::size_t per_class) {
   return out;
 }
 
+void add_data_option(CLI::App& command, std::string& value) {
+  command.add_option("--data", value, "dataset folder, one sub-folder per class (default ../shared/datasets/scene15)");
+}
+
 void add_common_options(CLI::App& command, CommonOptions& options) {
   command.add_option("--threads", options.threads, "worker threads (0: all cores); results do not depend on it")
       ->check(CLI::Range(0, 1024));

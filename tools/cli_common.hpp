@@ -22,6 +22,10 @@ struct CommonOptions {
   bool quiet = false;
 };
 
+/// Adds `--data DIR` (a dataset folder, one sub-folder per class; empty:
+/// resolve_data_dir's default), bound to `value`.
+void add_data_option(CLI::App& command, std::string& value);
+
 /// Adds --threads and --quiet to a subcommand.
 void add_common_options(CLI::App& command, CommonOptions& options);
 

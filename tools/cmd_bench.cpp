@@ -155,7 +155,7 @@ void add_bench_command(CLI::App& app) {
       "bench", "measure each pipeline stage on your images: throughput, latency, peak memory, thread scaling");
   // A later option overrides an earlier one (handy to adjust a saved command).
   cmd->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-  cmd->add_option("--data", o->data, "dataset folder (default ../shared/datasets/scene15)");
+  add_data_option(*cmd, o->data);
   cmd->add_option("--stages", o->stages,
                   "comma-separated stages: decode, describe, codebook, encode, train, predict, pact, deploy")
       ->capture_default_str();

@@ -79,7 +79,7 @@ int run_codebook(CodebookOptions& o, core::Collective& world) {
 void add_codebook_command(CLI::App& app, core::Collective& world) {
   auto o = std::make_shared<CodebookOptions>();
   CLI::App* cmd = app.add_subcommand("codebook", "train a visual-word codebook (k-means on dense CENTRIST patches)");
-  cmd->add_option("--data", o->data, "dataset folder, one sub-folder per class (default ../shared/datasets/scene15)");
+  add_data_option(*cmd, o->data);
   cmd->add_option("--out", o->out, "codebook file to write (atomically)")->required();
   cmd->add_option("--words,-k", o->params.kmeans.k, "codebook size K (Wu & Rehg: 200)")->capture_default_str()->check(CLI::Range(1, 100000));
   cmd->add_option("--kernel", o->kernel, "k-means space: euclidean (the paper) or hik (histogram intersection, Wu et al. 2009)")

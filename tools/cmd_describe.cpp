@@ -175,7 +175,7 @@ int run_describe(const DescribeOptions& o, core::Collective& world) {
 void add_describe_command(CLI::App& app, core::Collective& world) {
   auto options = std::make_shared<DescribeOptions>();
   CLI::App* cmd = app.add_subcommand("describe", "compute dense CENTRIST descriptors of a dataset and print their statistics");
-  cmd->add_option("--data", options->data, "dataset folder, one sub-folder per class (default ../shared/datasets/scene15)");
+  add_data_option(*cmd, options->data);
   cmd->add_option("--patch", options->dense.patch_size, "patch side in pixels")->capture_default_str()->check(CLI::Range(2, 255));
   cmd->add_option("--step", options->dense.step, "grid step in pixels")->capture_default_str()->check(CLI::Range(1, 1024));
   cmd->add_option("--limit", options->limit, "at most this many images per class (0: all)")->capture_default_str();

@@ -280,7 +280,7 @@ void add_encode_command(CLI::App& app, core::Collective& world) {
   CLI::App* cmd = app.add_subcommand(
       "encode", "encode every image of a dataset as a spatial pyramid of codeword histograms (bag of visual words)");
   cmd->add_option("--codebook", o->codebook, "codebook file (from `centrist codebook`)")->required();
-  cmd->add_option("--data", o->data, "dataset folder, one sub-folder per class (default ../shared/datasets/scene15)");
+  add_data_option(*cmd, o->data);
   cmd->add_option("--out", o->out, "features file to write (atomically)")->required();
   cmd->add_option("--format", o->format,
                   "binary (.cfeat, default), csv, or npy (+ <stem>.labels.csv); default from the --out extension")

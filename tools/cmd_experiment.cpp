@@ -241,7 +241,7 @@ int write_experiment(const ExperimentOptions& o, const ExperimentResult& result,
 void add_experiment_command(CLI::App& app, core::Collective& world) {
   auto o = std::make_shared<ExperimentOptions>();
   CLI::App* cmd = app.add_subcommand("experiment", "run the paper's evaluation protocol (random splits) and report accuracies");
-  cmd->add_option("--data", o->data, "dataset folder (default ../shared/datasets/scene15)");
+  add_data_option(*cmd, o->data);
   cmd->add_option("--out,-o", o->out, "folder for report.json, report.md, confusion.png/csv")->capture_default_str();
   cmd->add_option("--encoder,--configs", o->configs,
                   "bow, pact, all, or a comma-separated list of bow-euclidean, bow-hik, pact-rbf, pact-linear, "

@@ -112,7 +112,7 @@ int run_train(const TrainOptions& o) {
 void add_train_command(CLI::App& app) {
   auto o = std::make_shared<TrainOptions>();
   CLI::App* cmd = app.add_subcommand("train", "train a model (encoder + classifier) on a dataset and save it");
-  cmd->add_option("--data", o->data, "dataset folder, one sub-folder per class (default ../shared/datasets/scene15)");
+  add_data_option(*cmd, o->data);
   cmd->add_option("--out,-o", o->out, "model file to write")->required();
   cmd->add_option("--train-per-class", o->train_per_class,
                   "train on this many random images per class and report accuracy on the rest (0: train on all)")

@@ -11,7 +11,8 @@
 namespace centrist::classifiers {
 
 CENTRIST_ENUM_NAMES(NeighborMetric, neighbor_metric_from_string, "nearest-neighbour metric",
-                    {NeighborMetric::euclidean, "euclidean"}, {NeighborMetric::hik, "hik"})
+                    {NeighborMetric::euclidean, "euclidean"}, {NeighborMetric::hik, "hik"},
+                    {NeighborMetric::manhattan, "manhattan"})
 
 void NearestNeighbor::do_train(const RowsRef& X, const std::vector<int>& labels, int /*num_classes*/,
                                Progress& /*progress*/) {
@@ -34,8 +35,12 @@ void NearestNeighbor::check_loaded() const {
 
 float NearestNeighbor::similarity(const float* q, const float* sample) const noexcept {
   const auto d = static_cast<std::size_t>(dimension_);
-  return params_.metric == NeighborMetric::hik ? kernels::hik(q, sample, d)
-                                               : -std::sqrt(kernels::squared_distance(q, sample, d));
+  switch (params_.metric) {
+    case NeighborMetric::hik: return kernels::hik(q, sample, d);
+    case NeighborMetric::manhattan: return -kernels::l1_distance(q, sample, d);
+    case NeighborMetric::euclidean: break;
+  }
+  return -std::sqrt(kernels::squared_distance(q, sample, d));
 }
 
 void NearestNeighbor::similarities(const float* x, std::vector<float>& out) const {

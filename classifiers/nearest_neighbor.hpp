@@ -29,8 +29,8 @@
 
 namespace centrist::classifiers {
 
-enum class NeighborMetric { euclidean, hik };
-/// "euclidean", "hik".
+enum class NeighborMetric { euclidean, hik, manhattan };
+/// "euclidean", "hik", "manhattan".
 std::string to_string(NeighborMetric metric);
 /// @throws std::invalid_argument for another name.
 NeighborMetric neighbor_metric_from_string(std::string_view name);

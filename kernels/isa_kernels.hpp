@@ -51,6 +51,7 @@ struct IsaKernels {
   float (*dot)(const float* a, const float* b, std::size_t n) noexcept;
   float (*squared_distance)(const float* a, const float* b, std::size_t n) noexcept;
   float (*chi2)(const float* a, const float* b, std::size_t n) noexcept;
+  float (*l1_distance)(const float* a, const float* b, std::size_t n) noexcept;
   void (*hik_x4)(const float* a, const float* const* b, std::size_t n, float* out) noexcept;
   void (*dot_x4)(const float* a, const float* const* b, std::size_t n, float* out) noexcept;
   void (*squared_distance_x4)(const float* a, const float* const* b, std::size_t n, float* out) noexcept;

@@ -32,6 +32,10 @@ float squared_distance(const float* a, const float* b, std::size_t n) noexcept {
   return isa_kernels().squared_distance(a, b, n);
 }
 
+float l1_distance(const float* a, const float* b, std::size_t n) noexcept {
+  return isa_kernels().l1_distance(a, b, n);
+}
+
 float rbf(const float* a, const float* b, std::size_t n, double gamma) noexcept {
   return static_cast<float>(std::exp(-gamma * static_cast<double>(squared_distance(a, b, n))));
 }

@@ -63,6 +63,8 @@ float hik(const float* a, const float* b, std::size_t n) noexcept;
 float dot(const float* a, const float* b, std::size_t n) noexcept;
 /// sum_i (a_i - b_i)^2.
 float squared_distance(const float* a, const float* b, std::size_t n) noexcept;
+/// sum_i |a_i - b_i|.
+float l1_distance(const float* a, const float* b, std::size_t n) noexcept;
 /// exp(-gamma * squared_distance(a, b, n)).
 float rbf(const float* a, const float* b, std::size_t n, double gamma) noexcept;
 /// sum_i 2 a_i b_i / (a_i + b_i), terms with a_i + b_i <= 0 count 0 (meant

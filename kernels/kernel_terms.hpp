@@ -25,6 +25,11 @@ struct SquaredDifferenceTerm {
     return t * t;
   }
 };
+/// |x - y| (the L1 distance of 1-NN's manhattan metric); fabs clears the
+/// sign bit, so the loop stays branch-free.
+struct AbsoluteDifferenceTerm {
+  float operator()(float x, float y) const noexcept { return __builtin_fabsf(x - y); }
+};
 /// Additive chi-square: 2 x y / (x + y), 0 when x + y <= 0. The division
 /// runs on a safe denominator and the result is selected, so that loops
 /// stay branch-free (vectorisable under the default -ftrapping-math).

@@ -151,8 +151,11 @@ TrainParams to_train_params(const PipelineOptions& o) {
           }
         }
         if constexpr (std::is_same_v<T, classifiers::NearestNeighborParams>) {
-          // The paper's 1-NN uses PACT without the block statistics.
+          // The paper's 1-NN uses PACT without the block statistics; features
+          // scaled to [-1, 1] as the experiment's pact-1nn (chosen by
+          // cross-validation, docs/experiments.md; --protocol paper: raw).
           p.pact.block_stats = false;
+          params.scaling = classifiers::FeatureScaling::unit_range;
         }
       },
       cp);

@@ -122,6 +122,7 @@ void add_pair_kernels(IsaKernels& t) noexcept {
   t.dot = one_pair<ProductTerm>;
   t.squared_distance = one_pair<SquaredDifferenceTerm>;
   t.chi2 = one_pair<Chi2Term>;
+  t.l1_distance = one_pair<AbsoluteDifferenceTerm>;
   t.hik_x4 = four_pairs<MinTerm>;
   t.dot_x4 = four_pairs<ProductTerm>;
   t.squared_distance_x4 = four_pairs<SquaredDifferenceTerm>;

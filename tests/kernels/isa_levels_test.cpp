@@ -68,7 +68,7 @@ TEST_F(IsaLevels, FloatPairKernels) {
     const float* b[4] = {b0.data(), b1.data(), b2.data(), b3.data()};
     const auto run = [&](const IsaKernels& k) {
       std::vector<float> out;
-      for (auto f : {k.hik, k.dot, k.squared_distance, k.chi2}) out.push_back(f(a.data(), b0.data(), n));
+      for (auto f : {k.hik, k.dot, k.squared_distance, k.chi2, k.l1_distance}) out.push_back(f(a.data(), b0.data(), n));
       for (auto f : {k.hik_x4, k.dot_x4, k.squared_distance_x4, k.chi2_x4}) {
         float o[4];
         f(a.data(), b, n, o);

@@ -21,6 +21,8 @@ TEST(KernelFunctions, HandComputedValues) {
   EXPECT_EQ(dot(x.data(), y.data(), x.size()), 11.25f);
   // squared distance: 1 + 16 + 4 + 0 + 0
   EXPECT_EQ(squared_distance(x.data(), y.data(), x.size()), 21.0f);
+  // L1 distance: 1 + 4 + 2 + 0 + 0
+  EXPECT_EQ(l1_distance(x.data(), y.data(), x.size()), 7.0f);
   EXPECT_FLOAT_EQ(rbf(x.data(), y.data(), x.size(), 0.1), static_cast<float>(std::exp(-2.1)));
   // chi2: 2*1*2/3 + 0 + 2*3*1/4 + 2*2.5*2.5/5 + (0 + 0 -> 0)
   EXPECT_FLOAT_EQ(chi2(x.data(), y.data(), x.size()), 4.0f / 3.0f + 1.5f + 2.5f);

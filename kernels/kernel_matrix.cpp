@@ -1,12 +1,7 @@
 #include "kernels/kernel_matrix.hpp"
 
-#include <algorithm>
 #include <stdexcept>
 #include <string>
-#include <vector>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "kernels/sparse_kernels.hpp"
 #include "kernels/sparse_rows.hpp"

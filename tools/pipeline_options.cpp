@@ -137,7 +137,7 @@ TrainParams to_train_params(const PipelineOptions& o) {
   classifiers::ClassifierParams cp =
       o.classifier.empty() || p.auto_classifier
           ? default_classifier(p.encoder)
-          : classifiers::default_params(classifiers::classifier_kind_from_string(o.classifier));
+          : protocol_classifier(classifiers::classifier_kind_from_string(o.classifier));
   std::visit(
       [&](auto& params) {
         using T = std::decay_t<decltype(params)>;
@@ -151,11 +151,8 @@ TrainParams to_train_params(const PipelineOptions& o) {
           }
         }
         if constexpr (std::is_same_v<T, classifiers::NearestNeighborParams>) {
-          // The paper's 1-NN uses PACT without the block statistics; features
-          // scaled to [-1, 1] as the experiment's pact-1nn (chosen by
-          // cross-validation, docs/experiments.md; --protocol paper: raw).
+          // The paper's 1-NN uses PACT without the block statistics.
           p.pact.block_stats = false;
-          params.scaling = classifiers::FeatureScaling::unit_range;
         }
       },
       cp);

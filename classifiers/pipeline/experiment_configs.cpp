@@ -46,11 +46,7 @@ std::vector<ExperimentConfig> all_configs() {
   configs.push_back(make("pact-1nn", "spatial PACT L=2 without block statistics, 1-NN", {63.84, 1.21}, [](TrainParams& p) {
     p.encoder = EncoderKind::pact;
     p.pact.block_stats = false;
-    // Each dimension scaled to [-1, 1] before the Euclidean distance: chosen over raw vectors by
-    // `--select nn-scaling=none,unit-range` on the training images of every split (docs/experiments.md).
-    classifiers::NearestNeighborParams nn;
-    nn.scaling = classifiers::FeatureScaling::unit_range;
-    p.classifier = nn;
+    p.classifier = protocol_classifier(ClassifierKind::nearest_neighbor);
   }));
   configs.push_back(make("pact-l0", "spatial PACT L=0, RBF SVM", {73.29, 0.96}, [](TrainParams& p) {
     p.encoder = EncoderKind::pact;

@@ -144,10 +144,9 @@ struct ImageSink {
       std::vector<std::size_t> kept, kept_mirrored;
       for (std::size_t i = 0; i < usable.size(); ++i) {
         if (!usable[i]) continue;
-        if (k == 0) kept.push_back(v.slot[i]);
-        if (!loaded.with_views[i]) continue;
-        if (k > 0) kept.push_back(v.slot[i]);
-        kept_mirrored.push_back(v.mirrored_slot[i]);
+        const bool views = loaded.with_views[i];
+        if (k == 0 || views) kept.push_back(v.slot[i]);
+        if (views) kept_mirrored.push_back(v.mirrored_slot[i]);
       }
       v.store->select(kept);
       if (options.mirrored) v.mirrored->select(kept_mirrored);

@@ -34,7 +34,7 @@ struct SelectionAxis {
 /// patch-norm, patch-scale, min-variance, words, kmeans-tolerance, bow-norm,
 /// level-weights, mirror (on|off), svm-probability (on|off), gamma
 /// (per-dimension|fixed: TrainParams::rbf_gamma_per_dimension), C, and for
-/// the 1-NN classifier nn-metric (euclidean|hik) and nn-scaling (none|unit-range).
+/// the 1-NN classifier nn-metric (euclidean|manhattan|hik) and nn-scaling (none|unit-range).
 const std::vector<std::string>& selection_settings();
 
 /// "SETTING=V1,V2,..." with at least two values, each valid for the setting.

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <variant>
 
 #include "core/enum_names.hpp"
 #include "core/random.hpp"
@@ -22,6 +23,15 @@ classifiers::ClassifierParams default_classifier(EncoderKind encoder) {
   svm.multiclass.strategy = classifiers::MulticlassStrategy::one_vs_one;
   svm.probability = true;
   return svm;
+}
+
+classifiers::ClassifierParams protocol_classifier(classifiers::ClassifierKind kind) {
+  classifiers::ClassifierParams p = classifiers::default_params(kind);
+  // Each dimension scaled to [-1, 1] before the distance: chosen over raw vectors by
+  // `--select nn-scaling=none,unit-range` on the training images of every split
+  // (docs/experiments.md); apply_protocol(paper) goes back to raw vectors.
+  if (auto* nn = std::get_if<classifiers::NearestNeighborParams>(&p)) nn->scaling = classifiers::FeatureScaling::unit_range;
+  return p;
 }
 
 void TrainParams::validate() const {

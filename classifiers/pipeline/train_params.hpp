@@ -105,6 +105,9 @@ struct TrainParams {
 
 /// The default classifier of an encoder (see TrainParams::classifier).
 classifiers::ClassifierParams default_classifier(EncoderKind encoder);
+/// A classifier of `kind` as our protocol sets it: the library's defaults
+/// (the paper's) but for 1-NN, whose features are scaled to [-1, 1].
+classifiers::ClassifierParams protocol_classifier(classifiers::ClassifierKind kind);
 
 /// The classifier parameters for the training features X (labels 0..num_classes-1):
 /// params.classifier_params(X.cols()), chosen or checked against the memory

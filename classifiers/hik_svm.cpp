@@ -213,7 +213,7 @@ void HikSvm::do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index 
     for (Eigen::Index r = begin; r < end; ++r) {
       hik_kernel_row(support_, X.row(r).data(), k.data());
       decisions_from_kernel(k.data(), decision.data());
-      combine_decisions(tasks_, decision.data(), num_classes_, out + (r - begin) * num_classes_);
+      scores_from_decisions(decision.data(), out + (r - begin) * num_classes_);
     }
     return;
   }
@@ -224,7 +224,7 @@ void HikSvm::do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index 
     index.kernel_block(X, b0, b1, k.data());
     for (Eigen::Index r = b0; r < b1; ++r) {
       decisions_from_kernel(k.data() + static_cast<std::size_t>(r - b0) * n, decision.data());
-      combine_decisions(tasks_, decision.data(), num_classes_, out + (r - begin) * num_classes_);
+      scores_from_decisions(decision.data(), out + (r - begin) * num_classes_);
     }
   }
 }

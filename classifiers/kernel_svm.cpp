@@ -146,7 +146,7 @@ void KernelSvm::scores_from_decisions(const double* decision, float* out) const 
     for (std::size_t c = 0; c < p.size(); ++c) out[c] = static_cast<float>(p[c]);
     return;
   }
-  combine_decisions(tasks_, decision, num_classes_, out);
+  TaskClassifier::scores_from_decisions(decision, out);
 }
 
 void KernelSvm::do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index end, float* out) const {

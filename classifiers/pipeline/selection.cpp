@@ -157,7 +157,16 @@ SelectionAxis parse_selection_axis(std::string_view text) {
     throw std::invalid_argument("--select " + axis.setting + ": give at least two values to choose among");
   }
   TrainParams check;
-  for (const auto& v : axis.values) apply_setting(check, axis.setting, v);
+  for (const auto& v : axis.values) {
+    try {
+      apply_setting(check, axis.setting, v);
+    } catch (const std::invalid_argument& e) {
+      // The settings' own parsers do not know the flag they were given by.
+      const std::string what = e.what();
+      if (what.rfind("--select", 0) == 0) throw;
+      throw std::invalid_argument("--select " + axis.setting + ": " + what);
+    }
+  }
   return axis;
 }
 

@@ -77,6 +77,18 @@ TEST(Selection, AxesParseAndCandidatesVary) {
   EXPECT_THROW(parse_selection_axis("patch-norm=sqrt,cube"), std::invalid_argument);
   EXPECT_THROW(parse_selection_axis("colour=on,off"), std::invalid_argument);
   EXPECT_THROW(parse_selection_axis("kmeans-tolerance=1e-3,fast"), std::invalid_argument);
+  // A bad value names the flag and the value, whichever parser rejects it.
+  for (const char* bad : {"nn-metric=euclidean,cosine", "patch-norm=sqrt,cube"}) {
+    try {
+      parse_selection_axis(bad);
+      ADD_FAILURE() << bad << ": no exception";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      const std::string text = bad;
+      EXPECT_EQ(what.rfind("--select " + text.substr(0, text.find('=')) + ": ", 0), 0u) << what;
+      EXPECT_NE(what.find(text.substr(text.rfind(',') + 1)), std::string::npos) << what;
+    }
+  }
   const ExperimentConfig base = standard_configs("bow-euclidean").front();
   const auto c = selection_candidates(base, {a, parse_selection_axis("kmeans-tolerance=1e-3,5e-4")});
   ASSERT_EQ(c.size(), 4u);

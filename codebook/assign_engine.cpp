@@ -13,10 +13,12 @@
 namespace centrist::codebook::detail {
 
 namespace {
-// Dots per group of patches (64 KB of floats) and the largest group
-// (bench_assign, 15-scene patches, K = 200: 16 to 64 within the noise).
-constexpr std::size_t kDotGroupFloats = 16384;
-constexpr std::size_t kMaxGroup = 32;
+// Dots per group of patches (128 KB of floats, within L2) and the largest
+// group: the larger the group, the more queries read each L1-sized part of
+// the table it brings in (bench_assign, 15-scene patches, K = 200, AVX2:
+// 32 -> 128 patches 1.80 -> 1.85-1.87 M patches/s; 256 and 512 no faster).
+constexpr std::size_t kDotGroupFloats = 32768;
+constexpr std::size_t kMaxGroup = 128;
 static_assert(kernels::HikCountTables::kBlock % kernels::kDotBlock == 0, "kpad is whole blocks of sparse_dot_many");
 }  // namespace
 
@@ -104,7 +106,8 @@ void AssignEngine::nearest_euclidean(const PatchBatch& batch, int* words) const 
       int& word = words[batch.index[p]];
       if (static_cast<double>(sum) * q_max < 16777216.0) {  // every float partial sum exact
         double best = 0;
-        word = kernels::nearest_scaled(dots.data() + i * static_cast<std::size_t>(kpad), qq.data(), two_f, k, &best);
+        word = kernels::nearest_scaled(dots.data() + i * static_cast<std::size_t>(kpad), qq.data(), qq_rounded.data(), two_f,
+                                      k, &best);
       } else {
         word = nearest_by_distances(batch.bins_of(p), v, z);
       }
@@ -217,6 +220,7 @@ std::shared_ptr<AssignEngine> euclidean_engine(const std::vector<std::int32_t>& 
       e->q_max = std::max(e->q_max, static_cast<double>(v));
     }
   }
+  e->qq_rounded.assign(e->qq.begin(), e->qq.end());
   return e;
 }
 

@@ -55,6 +55,7 @@ struct AssignEngine {
   std::vector<float> qb;  // the same block-major: 16 codewords x 256 bins per block (kernels::sparse_dot_many)
   std::vector<std::int32_t> q;
   std::vector<double> qq;
+  std::vector<float> qq_rounded;  // float(qq[j]): kernels::nearest_scaled screens with them
   double two_f = 2.0;   // 2^(F+1)
   double four_f = 1.0;  // 4^F
   double q_max = 0;

@@ -4,7 +4,7 @@
 // so the order of the comparisons does not matter).
 //
 //   int j = argmin(score, k);                          // first index of the smallest
-//   int j = nearest_scaled(dots, norms, 2.0, k, &s);   // argmin norms - 2 dots
+//   int j = nearest_scaled(dots, norms, rounded, 2.0, k, &s);   // argmin norms - 2 dots
 #pragma once
 
 #include <cstdint>
@@ -26,8 +26,12 @@ inline int argmin(const double* score, int n) noexcept { return first_equal(scor
 
 /// The first m < n minimising norms[m] - scale * dots[m], computed in
 /// double (exact when the dots are integers below 2^24, scale a power of
-/// two and the norms integers below 2^52); its score in *best.
-int nearest_scaled(const float* dots, const double* norms, double scale, int n, double* best) noexcept;
+/// two and the norms integers below 2^52); its score in *best. Dots and
+/// norms must be >= 0 and rounded[m] = float(norms[m]): the scores are
+/// screened in float and only those that can be the minimum are scored in
+/// double.
+int nearest_scaled(const float* dots, const double* norms, const float* rounded, double scale, int n,
+                   double* best) noexcept;
 
 /// Running sums with their minimum (codeword maps): d[m] += sum_t plus[t][m]
 /// - sum_t minus[t][m] for m < mpad (a multiple of 16), modulo 2^32; returns

@@ -76,8 +76,10 @@ struct IsaKernels {
   /// Queries against a block-major table (block b: 256 rows x kBlock floats at table + b * 256 * kBlock):
   /// out[q * blocks * kBlock + m] for the blocks * kBlock outputs (integer sums below 2^24).
   void (*sparse_dot_many)(const DotQueries& queries, const float* table, int blocks, float* out) noexcept;
-  /// First m < n minimising norms[m] - scale * dots[m] (in double; dots exact integers), its score in *best.
-  int (*nearest_scaled)(const float* dots, const double* norms, double scale, int n, double* best) noexcept;
+  /// First m < n minimising norms[m] - scale * dots[m] (in double; dots exact integers, dots and norms >= 0),
+  /// its score in *best; rounded[m] = float(norms[m]) screens the candidates.
+  int (*nearest_scaled)(const float* dots, const double* norms, const float* rounded, double scale, int n,
+                        double* best) noexcept;
 
   // ---- HIK count tables (hik_tables.hpp)
   /// out[m] = sum_t row(bins[t], values[t])[m] for m < mpad, register-blocked like sparse_dot.

@@ -23,8 +23,9 @@ void sparse_dot_many(const DotQueries& queries, const float* table, int blocks, 
 
 double min_value(const double* v, int n) noexcept { return detail::isa_kernels().min_value(v, n); }
 
-int nearest_scaled(const float* dots, const double* norms, double scale, int n, double* best) noexcept {
-  return detail::isa_kernels().nearest_scaled(dots, norms, scale, n, best);
+int nearest_scaled(const float* dots, const double* norms, const float* rounded, double scale, int n,
+                   double* best) noexcept {
+  return detail::isa_kernels().nearest_scaled(dots, norms, rounded, scale, n, best);
 }
 
 std::int32_t add_rows_min(std::uint32_t* d, const std::uint32_t* const* plus, int n_plus,

@@ -6,7 +6,7 @@
 //
 //   std::vector<float> table(256 * mpad), out(mpad);     // 256 x mpad, row d = bin d
 //   sparse_dot(bins, values, nnz, table.data(), mpad, out.data());
-//   int j = nearest_scaled(out.data(), norms.data(), 2.0, K, &score);  // argmin ||c||^2 - 2 x.c
+//   int j = nearest_scaled(out.data(), norms.data(), rounded.data(), 2.0, K, &score);  // argmin ||c||^2 - 2 x.c
 //
 // Exactness: the caller keeps every value an integer and sum(values) x
 // max|table| below 2^24; then every partial sum is an exact float and the

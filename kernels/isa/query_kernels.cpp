@@ -17,11 +17,14 @@
 // No standard-library templates here (core/simd.hpp says why).
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <utility>
 
-#if defined(__x86_64__) && (defined(__FMA__) || defined(__AVX512F__))
+#if defined(__x86_64__)
 #include <immintrin.h>
+#endif
+#if defined(__x86_64__) && (defined(__FMA__) || defined(__AVX512F__))
 #define CENTRIST_KERNEL_FMA 1
 #endif
 
@@ -124,31 +127,41 @@ void sparse_dot_block(const std::uint8_t* bins, const std::uint16_t* values, int
   block_dots<kBlockVectors, kChains>(bins, values, nnz, table, mpad, block * kBlock, out);
 }
 
-// Many queries against the block-major table: passes of kManyBlocks
-// blocks (256 rows x kManyBlocks x kBlock floats, small enough for L1:
-// 32 KB with AVX2 and AVX-512, 16 KB with SSE), every query of the group
-// against one pass's blocks before the next, so that they are read from L1
-// by all the queries instead of the whole table from L2 by each. A query's
-// non-zeros go round-robin to kManyChains partial sums, enough independent
-// multiply-adds to hide their latency: kManyChains x kManyBlocks x
-// kBlockVectors accumulators (12 of the 16 registers without AVX-512).
-constexpr int kManyBlocks = kFloatLanes >= 8 ? 2 : 1;
-constexpr int kManyChains = kRegisters >= 32 ? 6 : 3;
+// Many queries against the block-major table: passes of up to kManyBlocks
+// blocks (256 rows x kManyBlocks x kBlock floats: 32 KB with AVX-512, 48 KB
+// with AVX2, 16 KB with SSE, about L1), every query of the group against
+// one pass's blocks before the next, so that they are read from L1 by all
+// the queries instead of the whole table from L2 by each. The passes are
+// balanced (13 blocks: 3, 3, 3, 2, 2 with AVX2). A query's non-zeros go
+// round-robin to kManyChains<B> partial sums, enough independent
+// multiply-adds to hide their latency: 12 accumulators (of 16 registers
+// without AVX-512) whatever the pass's width. With AVX2, 3 blocks per pass
+// (6 multiply-adds per broadcast value) ran 3% faster than 2 and as fast as
+// 4 (bench_assign, K = 200, AMD EPYC family 26).
+constexpr int kManyBlocks = kRegisters >= 32 ? 2 : kFloatLanes >= 8 ? 3 : 1;
+constexpr int kManyAccumulators = 12;
+template <int B>
+constexpr int kManyChains = kManyAccumulators / (B * kBlockVectors) > 0 ? kManyAccumulators / (B * kBlockVectors) : 1;
+
+// The pass's B blocks are consecutive in the table: block b of the pass is
+// at base + b * kBlockFloats, a constant offset in every load's address.
+constexpr std::ptrdiff_t kBlockFloats = 256 * kBlock;
 
 template <int B>
 [[gnu::always_inline]] inline void many_query(const std::uint8_t* bins, const float* values, int nnz,
-                                              const float* const* base, float* out) noexcept {
-  constexpr int C = kManyChains;
+                                              const float* base, float* out) noexcept {
+  constexpr int C = kManyChains<B>;
   VF acc[C][B][kBlockVectors];
   unrolled<C>([&](auto c) {
     unrolled<B>([&](auto b) { unrolled<kBlockVectors>([&](auto v) { acc[c][b][v] = VF{}; }); });
   });
   const auto add = [&](int t, auto c) {
     const VF x = splat<VF>(values[t]);
-    const std::ptrdiff_t r = static_cast<std::ptrdiff_t>(bins[t]) * kBlock;
+    const float* row = base + static_cast<std::ptrdiff_t>(bins[t]) * kBlock;
     unrolled<B>([&](auto b) {
-      unrolled<kBlockVectors>(
-          [&](auto v) { acc[c][b][v] = mul_add(x, load<VF>(base[b] + r + v * kFloatLanes), acc[c][b][v]); });
+      unrolled<kBlockVectors>([&](auto v) {
+        acc[c][b][v] = mul_add(x, load<VF>(row + b * kBlockFloats + v * kFloatLanes), acc[c][b][v]);
+      });
     });
   };
   int t = 0;
@@ -165,8 +178,7 @@ template <int B>
 
 template <int B>
 void many_pass(const DotQueries& q, const float* table, int block, int blocks, float* out) noexcept {
-  const float* base[B];
-  for (int b = 0; b < B; ++b) base[b] = table + static_cast<std::ptrdiff_t>(block + b) * 256 * kBlock;
+  const float* base = table + block * kBlockFloats;
   const auto stride = static_cast<std::size_t>(blocks) * kBlock;
   for (std::size_t i = 0; i < q.n; ++i) {
     const std::uint32_t o = q.offsets[i];
@@ -185,9 +197,12 @@ struct ManyPasses<std::integer_sequence<int, I...>> {
 };
 
 void sparse_dot_many(const DotQueries& queries, const float* table, int blocks, float* out) noexcept {
-  for (int block = 0; block < blocks; block += kManyBlocks) {
-    const int r = blocks - block < kManyBlocks ? blocks - block : kManyBlocks;
+  const int passes = (blocks + kManyBlocks - 1) / kManyBlocks;
+  int block = 0;
+  for (int p = 0; p < passes; ++p) {
+    const int r = blocks / passes + (p < blocks % passes ? 1 : 0);
     ManyPasses<std::make_integer_sequence<int, kManyBlocks>>::pass[r - 1](queries, table, block, blocks, out);
+    block += r;
   }
 }
 
@@ -230,14 +245,81 @@ template <class VecScore, class Score>
   return arg;
 }
 
-int nearest_scaled(const float* dots, const double* norms, double scale, int n, double* best) noexcept {
-  return first_minimum(
-      n,
-      [&](int j) {
-        const VD d = __builtin_convertvector(load<HF>(dots + j), VD);
-        return load<VD>(norms + j) - d * scale;
-      },
-      [&](int j) { return norms[j] - static_cast<double>(dots[j]) * scale; }, best);
+// Bit i set where a[i] <= b[i] (false for NaN).
+[[gnu::always_inline]] inline unsigned lanes_at_most(VF a, VF b) noexcept {
+#if defined(__AVX512F__)
+  return _mm512_cmp_ps_mask(reinterpret_cast<__m512>(a), reinterpret_cast<__m512>(b), _CMP_LE_OQ);
+#elif defined(__AVX__)
+  return static_cast<unsigned>(
+      _mm256_movemask_ps(_mm256_cmp_ps(reinterpret_cast<__m256>(a), reinterpret_cast<__m256>(b), _CMP_LE_OQ)));
+#elif defined(__SSE__)
+  return static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(reinterpret_cast<__m128>(a), reinterpret_cast<__m128>(b))));
+#else
+  unsigned bits = 0;
+  for (int i = 0; i < kFloatLanes; ++i) bits |= (a[i] <= b[i] ? 1u : 0u) << i;
+  return bits;
+#endif
+}
+
+// Screened in float, decided in double. With norms and dots >= 0, s'(m) =
+// rounded[m] - scale dots[m] (scale dots[m] exact) is within 2^-23 h of the
+// double score s(m), h = max(max rounded, |min s'|) bounding |rounded[m]|
+// and |s'(m)| (one rounding of the norm, one of the difference). The first
+// minimum of s is therefore among the m with s'(m) <= min s' + 2^-20 h (a
+// margin 4x the two errors), and only those are scored in double, in
+// index order: the index and score of scoring every m in double. A chunk
+// is screened against the minimum so far (never below the final one, so
+// it keeps every candidate), its scores kept for the second look.
+constexpr int kScreenVectors = 32;
+
+int nearest_scaled(const float* dots, const double* norms, const float* rounded, double scale, int n,
+                   double* best) noexcept {
+  const VF vscale = splat<VF>(static_cast<float>(scale));
+  const auto vmax = [](VF a, VF b) { return a < b ? b : a; };
+  VF low = splat<VF>(std::numeric_limits<float>::infinity()), high = VF{};
+  VF scores[kScreenVectors];
+  double m_best = std::numeric_limits<double>::infinity();
+  int arg = -1;
+  for (int first = 0; first < n; first += kScreenVectors * kFloatLanes) {
+    const int vectors = (n - first + kFloatLanes - 1) / kFloatLanes < kScreenVectors
+                            ? (n - first + kFloatLanes - 1) / kFloatLanes
+                            : kScreenVectors;
+    for (int v = 0; v < vectors; ++v) {
+      const int at = first + v * kFloatLanes;
+      VF r, d;
+      if (at + kFloatLanes <= n) {
+        r = load<VF>(rounded + at);
+        d = load<VF>(dots + at);
+      } else {  // the last n % kFloatLanes; NaN lanes are neither a minimum, a bound nor a candidate
+        for (int i = 0; i < kFloatLanes; ++i) {
+          r[i] = at + i < n ? rounded[at + i] : std::numeric_limits<float>::quiet_NaN();
+          d[i] = at + i < n ? dots[at + i] : 0.0f;
+        }
+      }
+      scores[v] = r - vscale * d;
+      low = vmin(low, scores[v]);
+      high = vmax(high, r);
+    }
+    float lo = low[0], hi = high[0];
+    for (int i = 1; i < kFloatLanes; ++i) {
+      lo = low[i] < lo ? low[i] : lo;
+      hi = high[i] > hi ? high[i] : hi;
+    }
+    hi = -lo > hi ? -lo : hi;
+    const VF limit = splat<VF>(lo + hi * 0x1p-20f);
+    for (int v = 0; v < vectors; ++v) {
+      for (unsigned hit = lanes_at_most(scores[v], limit); hit != 0; hit &= hit - 1) {
+        const int m = first + v * kFloatLanes + __builtin_ctz(hit);
+        const double s = norms[m] - static_cast<double>(dots[m]) * scale;
+        if (s < m_best) {
+          m_best = s;
+          arg = m;
+        }
+      }
+    }
+  }
+  *best = m_best;
+  return arg;
 }
 
 double min_value(const double* v, int n) noexcept {

@@ -215,8 +215,9 @@ TEST(SparseDot, EqualsDenseProducts) {
         score[static_cast<std::size_t>(m)] = norms[static_cast<std::size_t>(m)] - 2.0 * s;
       }
     }
+    const std::vector<float> rounded(norms.begin(), norms.end());
     double best = 0;
-    EXPECT_EQ(nearest_scaled(out.data(), norms.data(), 2.0, k, &best), argmin(score.data(), k));
+    EXPECT_EQ(nearest_scaled(out.data(), norms.data(), rounded.data(), 2.0, k, &best), argmin(score.data(), k));
   }
 }
 

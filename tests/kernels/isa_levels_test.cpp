@@ -132,6 +132,7 @@ TEST_F(IsaLevels, SparseDotAndNearest) {
     for (float& x : table) x = static_cast<float>(rng_() % 4096);
     std::vector<double> norms(static_cast<std::size_t>(k));
     for (double& x : norms) x = static_cast<double>(rng_() % 100000000);
+    const std::vector<float> rounded(norms.begin(), norms.end());
     const Patches p = random_patches(40, 128, rng_);
     const auto run = [&](const IsaKernels& kt) {
       std::vector<float> out;
@@ -146,7 +147,7 @@ TEST_F(IsaLevels, SparseDotAndNearest) {
         kt.sparse_dot_block(b, v, z, table.data(), mpad, mpad / kBlock - 1, block.data());
         out.insert(out.end(), block.begin(), block.end());
         double best = 0;
-        nearest.push_back(kt.nearest_scaled(dots.data(), norms.data(), 4.0, k, &best));
+        nearest.push_back(kt.nearest_scaled(dots.data(), norms.data(), rounded.data(), 4.0, k, &best));
         out.push_back(static_cast<float>(best));
       }
       return std::make_pair(out, nearest);
@@ -200,8 +201,43 @@ TEST_F(IsaLevels, NearestTakesTheFirstOfEqualScores) {
     for (int j = first; j < k; j += 4) norms[static_cast<std::size_t>(j)] = 1.0;
     for (IsaLevel l : levels_) {
       double best = 0;
-      EXPECT_EQ(isa_kernels(l).nearest_scaled(dots.data(), norms.data(), 2.0, k, &best), first) << core::to_string(l);
+      const std::vector<float> rounded(norms.begin(), norms.end());
+      EXPECT_EQ(isa_kernels(l).nearest_scaled(dots.data(), norms.data(), rounded.data(), 2.0, k, &best), first)
+          << core::to_string(l);
       EXPECT_EQ(best, 1.0);
+    }
+  }
+}
+
+// Scores that float cannot tell apart: norms near 2^45 (float keeps 24
+// bits, so neighbours 1 apart round to one float) with dots that put the
+// true minimum 1 below others; the screened selection gives the index and
+// score of scoring every codeword in double, on every level.
+TEST_F(IsaLevels, NearestDecidesNearTiesInDouble) {
+  const double big = std::ldexp(1.0, 45);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int k = 1 + static_cast<int>(rng_() % 300);
+    std::vector<float> dots(static_cast<std::size_t>(k));
+    std::vector<double> norms(static_cast<std::size_t>(k));
+    for (int m = 0; m < k; ++m) {
+      dots[static_cast<std::size_t>(m)] = static_cast<float>(rng_() % 8);
+      norms[static_cast<std::size_t>(m)] = big + static_cast<double>(rng_() % 64) + 2.0 * dots[static_cast<std::size_t>(m)];
+    }
+    const std::vector<float> rounded(norms.begin(), norms.end());
+    int expected = 0;
+    double expected_score = std::numeric_limits<double>::infinity();
+    for (int m = 0; m < k; ++m) {
+      const double s = norms[static_cast<std::size_t>(m)] - 2.0 * dots[static_cast<std::size_t>(m)];
+      if (s < expected_score) {
+        expected_score = s;
+        expected = m;
+      }
+    }
+    for (IsaLevel l : levels_) {
+      double best = 0;
+      EXPECT_EQ(isa_kernels(l).nearest_scaled(dots.data(), norms.data(), rounded.data(), 2.0, k, &best), expected)
+          << core::to_string(l) << " k " << k;
+      EXPECT_EQ(best, expected_score) << core::to_string(l);
     }
   }
 }

@@ -86,7 +86,7 @@ void AssignEngine::nearest_euclidean(const PatchBatch& batch, int* words) const 
   // the table: sparse_dot_many reuses each L1-sized part of the table
   // across the group; their values as floats once for all the passes.
   const std::size_t group = std::clamp<std::size_t>(kDotGroupFloats / static_cast<std::size_t>(kpad), 1, kMaxGroup);
-  std::vector<float> dots(group * static_cast<std::size_t>(kpad));
+  core::LargeVector<float> dots(group * static_cast<std::size_t>(kpad));  // aligned rows for the kernel's stores
   std::vector<float> values;
   std::vector<std::uint32_t> offsets;
   for (std::size_t first = 0; first < batch.size(); first += group) {
@@ -207,14 +207,12 @@ std::shared_ptr<AssignEngine> euclidean_engine(const std::vector<std::int32_t>& 
   e->four_f = std::ldexp(1.0, 2 * frac_bits);
   e->q = quantised;
   const auto kpad = static_cast<std::size_t>(e->kpad);
-  e->qt.assign(kPatchDims * kpad, 0.0f);
   e->qb.assign(kPatchDims * kpad, 0.0f);
   e->qq.assign(static_cast<std::size_t>(K), 0.0);
   for (std::size_t j = 0; j < static_cast<std::size_t>(K); ++j) {
     for (std::size_t d = 0; d < kPatchDims; ++d) {
       const std::int32_t v = quantised[j * kPatchDims + d];
       if (v < 0 || v > (1 << 24)) throw std::runtime_error("euclidean codebook value out of range");
-      e->qt[d * kpad + j] = static_cast<float>(v);
       e->qb[(j / kernels::kDotBlock * kPatchDims + d) * kernels::kDotBlock + j % kernels::kDotBlock] = static_cast<float>(v);
       e->qq[j] += static_cast<double>(v) * v;
       e->q_max = std::max(e->q_max, static_cast<double>(v));

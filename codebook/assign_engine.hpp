@@ -25,6 +25,7 @@
 #include <flann/flann.hpp>
 
 #include "codebook/codebook.hpp"
+#include "core/large_pages.hpp"
 #include "kernels/hik_tables.hpp"
 
 namespace centrist::codebook::detail {
@@ -49,10 +50,11 @@ struct AssignEngine {
   CodebookKernel kernel = CodebookKernel::euclidean;
   int k = 0;
   int kpad = 0;
-  // euclidean: quantised centres transposed (256 x kpad, exact integers as
-  // floats) and row-major (K x 256), their squared norms.
-  std::vector<float> qt;
-  std::vector<float> qb;  // the same block-major: 16 codewords x 256 bins per block (kernels::sparse_dot_many)
+  // euclidean: the quantised centres block-major, 16 codewords x 256 bins
+  // per block (exact integers as floats, kernels::sparse_dot_many; cache-line
+  // aligned, so that no vector load of a row straddles two lines), and
+  // row-major (K x 256), their squared norms.
+  core::LargeVector<float> qb;
   std::vector<std::int32_t> q;
   std::vector<double> qq;
   std::vector<float> qq_rounded;  // float(qq[j]): kernels::nearest_scaled screens with them

@@ -87,32 +87,24 @@ void serialize(Archive& ar, centrist::kernels::SparseRows& s, const unsigned int
 
 template <class Archive>
 void serialize(Archive& ar, centrist::classifiers::SmoParams& p, const unsigned int /*version*/) {
-  ar& make_nvp("tolerance", p.tolerance);
-  ar& make_nvp("max_iterations", p.max_iterations);
-  ar& make_nvp("shrinking", p.shrinking);
+  CENTRIST_ARCHIVE_FIELDS(ar, p, (tolerance)(max_iterations)(shrinking));
 }
 
 template <class Archive>
 void serialize(Archive& ar, centrist::classifiers::SmoStats& s, const unsigned int /*version*/) {
-  ar& make_nvp("iterations", s.iterations);
-  ar& make_nvp("converged", s.converged);
-  ar& make_nvp("objective", s.objective);
-  ar& make_nvp("max_violation", s.max_violation);
-  ar& make_nvp("support_vectors", s.support_vectors);
-  ar& make_nvp("bounded_support_vectors", s.bounded_support_vectors);
+  CENTRIST_ARCHIVE_FIELDS(ar, s,
+                          (iterations)(converged)(objective)(max_violation)(support_vectors)(bounded_support_vectors));
 }
 
 template <class Archive>
 void serialize(Archive& ar, centrist::classifiers::MulticlassParams& p, const unsigned int /*version*/) {
   centrist::classifiers::detail::archive_enum(ar, "strategy", p.strategy, centrist::classifiers::multiclass_strategy_from_string);
-  ar& make_nvp("class_weights", p.class_weights);
-  ar& make_nvp("balanced", p.balanced);
+  CENTRIST_ARCHIVE_FIELDS(ar, p, (class_weights)(balanced));
 }
 
 template <class Archive>
 void serialize(Archive& ar, centrist::classifiers::BinaryTask& t, const unsigned int /*version*/) {
-  ar& make_nvp("positive", t.positive);
-  ar& make_nvp("negative", t.negative);
+  CENTRIST_ARCHIVE_FIELDS(ar, t, (positive)(negative));
 }
 
 }  // namespace boost::serialization

@@ -118,9 +118,7 @@ template <class Archive>
 void serialize(Archive& ar, centrist::classifiers::HikMapParams& p, const unsigned int /*version*/) {
   namespace c = centrist::classifiers;
   c::detail::archive_enum(ar, "kind", p.kind, c::hik_map_kind_from_string);
-  ar& make_nvp("order", p.order);
-  ar& make_nvp("period", p.period);
-  ar& make_nvp("gamma", p.gamma);
+  CENTRIST_ARCHIVE_FIELDS(ar, p, (order)(period)(gamma));
   c::detail::archive_enum(ar, "window", p.window, c::hik_map_window_from_string);
   ar& make_nvp("bins", p.bins);
 }
@@ -130,13 +128,7 @@ void serialize(Archive& ar, centrist::classifiers::HikLinearSvmParams& p, const 
   namespace c = centrist::classifiers;
   ar& make_nvp("C", p.C);
   c::detail::archive_enum(ar, "loss", p.loss, c::linear_loss_from_string);
-  ar& make_nvp("tolerance", p.tolerance);
-  ar& make_nvp("max_epochs", p.max_epochs);
-  ar& make_nvp("bias", p.bias);
-  ar& make_nvp("map", p.map);
-  ar& make_nvp("multiclass", p.multiclass);
-  ar& make_nvp("seed", p.seed);
-  ar& make_nvp("cache_mb", p.cache_mb);
+  CENTRIST_ARCHIVE_FIELDS(ar, p, (tolerance)(max_epochs)(bias)(map)(multiclass)(seed)(cache_mb));
 }
 }  // namespace boost::serialization
 

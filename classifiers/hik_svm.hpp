@@ -167,12 +167,9 @@ HikSvm train_hik_svm(const RowsRef& X, const std::vector<int>& labels, int num_c
 namespace boost::serialization {
 template <class Archive>
 void serialize(Archive& ar, centrist::classifiers::HikSvmParams& p, const unsigned int /*version*/) {
-  ar& make_nvp("C", p.C);
-  ar& make_nvp("solver", p.solver);
-  ar& make_nvp("multiclass", p.multiclass);
+  CENTRIST_ARCHIVE_FIELDS(ar, p, (C)(solver)(multiclass));
   centrist::classifiers::detail::archive_enum(ar, "evaluation", p.evaluation, centrist::classifiers::hik_evaluation_from_string);
-  ar& make_nvp("table_knots", p.table_knots);
-  ar& make_nvp("cache_mb", p.cache_mb);
+  CENTRIST_ARCHIVE_FIELDS(ar, p, (table_knots)(cache_mb));
 }
 }  // namespace boost::serialization
 

@@ -125,16 +125,12 @@ class KernelSvm final : public TaskClassifier {
 namespace boost::serialization {
 template <class Archive>
 void serialize(Archive& ar, centrist::classifiers::KernelSvmParams& p, const unsigned int version) {
-  ar& make_nvp("kernel", p.kernel);
-  ar& make_nvp("C", p.C);
+  CENTRIST_ARCHIVE_FIELDS(ar, p, (kernel)(C));
   centrist::classifiers::detail::archive_enum(ar, "scaling", p.scaling, centrist::classifiers::feature_scaling_from_string);
-  ar& make_nvp("solver", p.solver);
-  ar& make_nvp("multiclass", p.multiclass);
-  ar& make_nvp("cache_mb", p.cache_mb);
+  CENTRIST_ARCHIVE_FIELDS(ar, p, (solver)(multiclass)(cache_mb));
   // Version 1: probability output (version 0 had none).
   if (version >= 1) {
-    ar& make_nvp("probability", p.probability);
-    ar& make_nvp("probability_seed", p.probability_seed);
+    CENTRIST_ARCHIVE_FIELDS(ar, p, (probability)(probability_seed));
   } else {
     p.probability = false;
     p.probability_seed = 0;

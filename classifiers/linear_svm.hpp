@@ -109,12 +109,9 @@ template <class Archive>
 void serialize(Archive& ar, centrist::classifiers::LinearSvmParams& p, const unsigned int /*version*/) {
   ar& make_nvp("C", p.C);
   centrist::classifiers::detail::archive_enum(ar, "loss", p.loss, centrist::classifiers::linear_loss_from_string);
-  ar& make_nvp("tolerance", p.tolerance);
-  ar& make_nvp("max_epochs", p.max_epochs);
-  ar& make_nvp("bias", p.bias);
+  CENTRIST_ARCHIVE_FIELDS(ar, p, (tolerance)(max_epochs)(bias));
   centrist::classifiers::detail::archive_enum(ar, "scaling", p.scaling, centrist::classifiers::feature_scaling_from_string);
-  ar& make_nvp("multiclass", p.multiclass);
-  ar& make_nvp("seed", p.seed);
+  CENTRIST_ARCHIVE_FIELDS(ar, p, (multiclass)(seed));
 }
 }  // namespace boost::serialization
 

@@ -12,6 +12,7 @@
 #include "codebook/assign_engine.hpp"
 #include "codebook/parallel_blocks.hpp"
 #include "core/enum_names.hpp"
+#include "core/serialization.hpp"
 
 namespace centrist::codebook {
 
@@ -259,15 +260,9 @@ void Codebook::serialize(Archive& ar, unsigned int version) {
   std::string normalization = to_string(patch_params_.normalization);
   ar& make_nvp("kernel", kernel);
   ar& make_nvp("normalization", normalization);
-  ar& make_nvp("scale", patch_params_.scale);
-  ar& make_nvp("min_variance", patch_params_.min_variance);
-  ar& make_nvp("patch_size", dense_params_.patch_size);
-  ar& make_nvp("step", dense_params_.step);
-  ar& make_nvp("seed", info_.seed);
-  ar& make_nvp("patches", info_.patches);
-  ar& make_nvp("iterations", info_.iterations);
-  ar& make_nvp("objective", info_.objective);
-  ar& make_nvp("converged", info_.converged);
+  CENTRIST_ARCHIVE_FIELDS(ar, patch_params_, (scale)(min_variance));
+  CENTRIST_ARCHIVE_FIELDS(ar, dense_params_, (patch_size)(step));
+  CENTRIST_ARCHIVE_FIELDS(ar, info_, (seed)(patches)(iterations)(objective)(converged));
   ar& make_nvp("k", k_);
   ar& make_nvp("centres", centres_);
   ar& make_nvp("quantised", quantised_);

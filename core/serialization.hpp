@@ -7,6 +7,9 @@
 #include <stdexcept>
 
 #include <Eigen/Core>
+#include <boost/preprocessor/seq/for_each.hpp>
+#include <boost/preprocessor/stringize.hpp>
+#include <boost/preprocessor/tuple/elem.hpp>
 #include <boost/serialization/array_wrapper.hpp>
 #include <boost/serialization/level.hpp>
 #include <boost/serialization/nvp.hpp>
@@ -16,6 +19,18 @@
 #include <opencv2/core.hpp>
 
 #include "core/large_pages.hpp"
+
+/// Archives members of `object` under their own names, in order:
+///   CENTRIST_ARCHIVE_FIELDS(ar, p, (tolerance)(max_iterations)(shrinking));
+/// is `ar & make_nvp("tolerance", p.tolerance);` and so on, each name
+/// written once. The member names are the field names of xml archives (the
+/// binary and text ones do not store names), so renaming a member renames
+/// its xml field.
+#define CENTRIST_ARCHIVE_FIELDS(ar, object, fields) \
+  BOOST_PP_SEQ_FOR_EACH(CENTRIST_ARCHIVE_FIELD_, (ar, object), fields) static_assert(true)
+#define CENTRIST_ARCHIVE_FIELD_(r, ar_and_object, field)                                 \
+  BOOST_PP_TUPLE_ELEM(2, 0, ar_and_object) & ::boost::serialization::make_nvp(BOOST_PP_STRINGIZE(field), \
+                                                                             BOOST_PP_TUPLE_ELEM(2, 1, ar_and_object).field);
 
 namespace boost::serialization {
 

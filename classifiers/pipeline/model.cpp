@@ -29,25 +29,16 @@ void serialize(Archive& ar, centrist::codebook::BowParams& p, const unsigned int
 template <class Archive>
 void serialize(Archive& ar, centrist::codebook::AssignOptions& o, const unsigned int /*version*/) {
   archive_enum(ar, "method", o.method, centrist::codebook::assign_method_from_string);
-  ar& make_nvp("checks", o.checks);
-  ar& make_nvp("branching", o.branching);
-  ar& make_nvp("candidates", o.candidates);
+  CENTRIST_ARCHIVE_FIELDS(ar, o, (checks)(branching)(candidates));
 }
 
 template <class Archive>
 void serialize(Archive& ar, centrist::pipeline::ModelProvenance& p, const unsigned int version) {
-  ar& make_nvp("data_path", p.data_path);
-  ar& make_nvp("training_images", p.training_images);
-  ar& make_nvp("skipped_images", p.skipped_images);
-  ar& make_nvp("train_per_class", p.train_per_class);
-  ar& make_nvp("seed", p.seed);
-  ar& make_nvp("library_version", p.library_version);
-  ar& make_nvp("created", p.created);
-  ar& make_nvp("training_accuracy", p.training_accuracy);
-  ar& make_nvp("stage_seconds", p.stage_seconds);
+  CENTRIST_ARCHIVE_FIELDS(ar, p,
+                          (data_path)(training_images)(skipped_images)(train_per_class)(seed)(library_version)(created)
+                          (training_accuracy)(stage_seconds));
   if (version >= 1) {
-    ar& make_nvp("mirror_training", p.mirror_training);
-    ar& make_nvp("image_size", p.image_size);
+    CENTRIST_ARCHIVE_FIELDS(ar, p, (mirror_training)(image_size));
   }
   if (version >= 2) ar& make_nvp("augment_scales", p.augment_scales);
 }

@@ -86,7 +86,7 @@ void AssignEngine::nearest_euclidean(const PatchBatch& batch, int* words) const 
   // the table: sparse_dot_many reuses each L1-sized part of the table
   // across the group; their values as floats once for all the passes.
   const std::size_t group = std::clamp<std::size_t>(kDotGroupFloats / static_cast<std::size_t>(kpad), 1, kMaxGroup);
-  core::LargeVector<float> dots(group * static_cast<std::size_t>(kpad));  // aligned rows for the kernel's stores
+  core::AlignedVector<float> dots(group * static_cast<std::size_t>(kpad));  // aligned rows for the kernel's stores
   std::vector<float> values;
   std::vector<std::uint32_t> offsets;
   for (std::size_t first = 0; first < batch.size(); first += group) {

@@ -25,7 +25,7 @@
 #include <flann/flann.hpp>
 
 #include "codebook/codebook.hpp"
-#include "core/large_pages.hpp"
+#include "core/aligned_vector.hpp"
 #include "kernels/hik_tables.hpp"
 
 namespace centrist::codebook::detail {
@@ -52,9 +52,9 @@ struct AssignEngine {
   int kpad = 0;
   // euclidean: the quantised centres block-major, 16 codewords x 256 bins
   // per block (exact integers as floats, kernels::sparse_dot_many; cache-line
-  // aligned, so that no vector load of a row straddles two lines), and
+  // aligned, core/aligned_vector.hpp), and
   // row-major (K x 256), their squared norms.
-  core::LargeVector<float> qb;
+  core::AlignedVector<float> qb;
   std::vector<std::int32_t> q;
   std::vector<double> qq;
   std::vector<float> qq_rounded;  // float(qq[j]): kernels::nearest_scaled screens with them

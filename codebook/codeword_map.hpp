@@ -42,7 +42,7 @@
 #include <opencv2/core.hpp>
 
 #include "codebook/codebook.hpp"
-#include "core/large_pages.hpp"
+#include "core/aligned_vector.hpp"
 
 namespace centrist::codebook {
 
@@ -90,7 +90,7 @@ class CodewordMapper {
   std::vector<std::int32_t> base_;       ///< A_j * 2^s, kpad_ entries (padding: INT32_MAX / 2)
   /// (bin * V + vi) * kpad_ + j: (g_j(bin, value vi) - g_j(bin, value vi-1)) * 2^s,
   /// as uint32 (modular arithmetic); row vi = 0 unused. Rows of kpad_ words start on cache lines.
-  core::LargeVector<std::uint32_t> table_;
+  core::AlignedVector<std::uint32_t> table_;
   int scale_bits_ = 0;
 };
 

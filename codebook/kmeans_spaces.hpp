@@ -26,7 +26,7 @@
 #include "codebook/codebook.hpp"
 #include "codebook/patch_set.hpp"
 #include "core/collective.hpp"
-#include "core/large_pages.hpp"
+#include "core/aligned_vector.hpp"
 #include "kernels/hik_tables.hpp"
 
 namespace centrist::codebook::detail {
@@ -106,7 +106,7 @@ class EuclideanSpace {
   double two_f_ = 2.0;  // 2^(F+1)
   std::vector<double> xx4_;          // per point: 4^F ||x||^2
   std::vector<std::int32_t> q_;      // K x 256, original order
-  core::LargeVector<float> qt_;      // 256 x kpad, slot order; rows of kpad floats start on cache lines
+  core::AlignedVector<float> qt_;     // 256 x kpad, slot order; rows of kpad floats start on cache lines
   std::vector<double> qq_;           // ||q_j||^2, slot order
   Members own_;                      // this rank's points (all points in one process)
   Members all_;                      // every rank's, once combined

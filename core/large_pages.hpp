@@ -1,8 +1,7 @@
 // Storage for large arrays that are written once and read often: model
 // tables, support vectors, a model file's bytes. From 2 MiB up, the memory
 // is mapped here, 2 MiB-aligned, with transparent huge pages requested
-// (madvise; Linux), smaller arrays come from operator new, aligned to a
-// cache line.
+// (madvise; Linux), smaller arrays come from operator new.
 //
 //   core::LargeVector<std::uint32_t> table(n);   // a std::vector otherwise
 //
@@ -12,11 +11,7 @@
 // faulted 19 000 times, most of the 0.4 s of a one-image `centrist predict`
 // (benchmarks/README.md, "Deploying a model"; bench_core's BM_FirstTouch:
 // 64 MB in 139 ms, 5.3 ms with huge pages). A 2 MiB page faults once for
-// 512 of them. Why the cache line: the vector kernels read table rows of 64
-// bytes; at malloc's 16-byte alignment every zmm load of them straddles two
-// lines (and every other ymm load), and a table's speed depended on where
-// malloc put it (bench_assign, K = 200, AVX-512: 1.6 or 2.2 M patches/s
-// from one run to the next). Header-only, so that the maths libraries (kernels/) use it without
+// 512 of them. Header-only, so that the maths libraries (kernels/) use it without
 // linking core. Where the kernel has huge pages off ("never"), the request is
 // ignored and the arrays behave as before.
 #pragma once
@@ -43,11 +38,8 @@ inline std::size_t round_up_to_large_page(std::size_t bytes) {
 
 }  // namespace detail
 
-/// Bytes of alignment of the arrays below kLargePageBytes (one cache line).
-inline constexpr std::size_t kSmallArrayAlignment = 64;
-
-/// Memory for `bytes` (2 MiB-aligned for large ones, kSmallArrayAlignment
-/// for small ones). @throws std::bad_alloc.
+/// Memory for `bytes` (2 MiB-aligned for large ones, the default new
+/// alignment for small ones). @throws std::bad_alloc.
 inline void* allocate_large(std::size_t bytes) {
 #if defined(__linux__)
   if (bytes >= kLargePageBytes) {
@@ -66,7 +58,7 @@ inline void* allocate_large(std::size_t bytes) {
     return p;
   }
 #endif
-  return ::operator new(bytes, std::align_val_t{kSmallArrayAlignment});
+  return ::operator new(bytes);
 }
 
 /// Frees what allocate_large(bytes) returned (the same `bytes`).
@@ -78,7 +70,7 @@ inline void deallocate_large(void* p, std::size_t bytes) noexcept {
     return;
   }
 #endif
-  ::operator delete(p, std::align_val_t{kSmallArrayAlignment});
+  ::operator delete(p);
 }
 
 template <class T>

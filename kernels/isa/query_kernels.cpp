@@ -17,7 +17,6 @@
 // No standard-library templates here (core/simd.hpp says why).
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <utility>
 

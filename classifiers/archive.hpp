@@ -58,10 +58,7 @@ template <class Archive>
 void save(Archive& ar, const centrist::kernels::SparseRows& s, const unsigned int /*version*/) {
   std::uint64_t cols = s.cols();
   std::vector<std::uint64_t> row_start(s.row_start().begin(), s.row_start().end());
-  ar& make_nvp("cols", cols);
-  ar& make_nvp("row_start", row_start);
-  ar& make_nvp("indices", s.indices());
-  ar& make_nvp("values", s.values());
+  centrist::core::archive_named(ar, "cols", cols, "row_start", row_start, "indices", s.indices(), "values", s.values());
 }
 
 template <class Archive>
@@ -70,10 +67,7 @@ void load(Archive& ar, centrist::kernels::SparseRows& s, const unsigned int /*ve
   std::vector<std::uint64_t> row_start;
   centrist::core::LargeVector<std::uint32_t> indices;
   centrist::core::LargeVector<float> values;
-  ar& make_nvp("cols", cols);
-  ar& make_nvp("row_start", row_start);
-  ar& make_nvp("indices", indices);
-  ar& make_nvp("values", values);
+  centrist::core::archive_named(ar, "cols", cols, "row_start", row_start, "indices", indices, "values", values);
   // from_csr checks the structure, so a damaged archive cannot index out of range.
   s = centrist::kernels::SparseRows::from_csr(static_cast<std::size_t>(cols),
                                               std::vector<std::size_t>(row_start.begin(), row_start.end()),

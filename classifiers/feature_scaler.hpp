@@ -28,6 +28,7 @@
 #include <boost/serialization/version.hpp>
 #include <boost/serialization/vector.hpp>
 
+#include "core/serialization.hpp"
 #include "kernels/matrix.hpp"
 
 namespace centrist::classifiers {
@@ -74,17 +75,11 @@ class FeatureScaler {
   template <class Archive>
   void save(Archive& ar, const unsigned int /*version*/) const {
     if (!fitted()) throw std::logic_error("FeatureScaler: saving a scaler that was not fitted");
-    ar& boost::serialization::make_nvp("lower", lower_);
-    ar& boost::serialization::make_nvp("upper", upper_);
-    ar& boost::serialization::make_nvp("minimum", min_);
-    ar& boost::serialization::make_nvp("maximum", max_);
+    core::archive_named(ar, "lower", lower_, "upper", upper_, "minimum", min_, "maximum", max_);
   }
   template <class Archive>
   void load(Archive& ar, const unsigned int /*version*/) {
-    ar& boost::serialization::make_nvp("lower", lower_);
-    ar& boost::serialization::make_nvp("upper", upper_);
-    ar& boost::serialization::make_nvp("minimum", min_);
-    ar& boost::serialization::make_nvp("maximum", max_);
+    core::archive_named(ar, "lower", lower_, "upper", upper_, "minimum", min_, "maximum", max_);
     prepare();
   }
   template <class Archive>

@@ -135,10 +135,7 @@ void serialize(Archive& ar, centrist::classifiers::HikLinearSvmParams& p, const 
 template <class Archive>
 void centrist::classifiers::HikLinearSvm::archive_fields(Archive& ar, HikLinearSvm& s) {
   s.archive_head(ar, s.params_);
-  ar& boost::serialization::make_nvp("tops", s.tops_);
-  ar& boost::serialization::make_nvp("tasks", s.tasks_);
-  ar& boost::serialization::make_nvp("weights", s.weights_);
-  ar& boost::serialization::make_nvp("epochs", s.epochs_);
+  core::archive_named(ar, "tops", s.tops_, "tasks", s.tasks_, "weights", s.weights_, "epochs", s.epochs_);
 }
 
 BOOST_CLASS_VERSION(centrist::classifiers::HikMapParams, 0)

@@ -176,11 +176,8 @@ void serialize(Archive& ar, centrist::classifiers::HikSvmParams& p, const unsign
 template <class Archive>
 void centrist::classifiers::HikSvm::archive_fields(Archive& ar, HikSvm& s) {
   s.archive_head(ar, s.params_);
-  ar& boost::serialization::make_nvp("tasks", s.tasks_);
-  ar& boost::serialization::make_nvp("support_vectors", s.support_);
-  ar& boost::serialization::make_nvp("coefficients", s.coef_);
-  ar& boost::serialization::make_nvp("bias", s.bias_);
-  ar& boost::serialization::make_nvp("solver_stats", s.stats_);
+  core::archive_named(ar, "tasks", s.tasks_, "support_vectors", s.support_, "coefficients", s.coef_, "bias", s.bias_,
+                      "solver_stats", s.stats_);
 }
 
 BOOST_CLASS_VERSION(centrist::classifiers::HikSvmParams, 0)

@@ -142,11 +142,8 @@ template <class Archive>
 void centrist::classifiers::KernelSvm::archive_fields(Archive& ar, KernelSvm& s, unsigned int version) {
   s.archive_head(ar, s.params_);
   if (s.params_.scaling == FeatureScaling::unit_range) ar& boost::serialization::make_nvp("scaler", s.scaler_);
-  ar& boost::serialization::make_nvp("tasks", s.tasks_);
-  ar& boost::serialization::make_nvp("support_vectors", s.support_);
-  ar& boost::serialization::make_nvp("coefficients", s.coef_);
-  ar& boost::serialization::make_nvp("bias", s.bias_);
-  ar& boost::serialization::make_nvp("solver_stats", s.stats_);
+  core::archive_named(ar, "tasks", s.tasks_, "support_vectors", s.support_, "coefficients", s.coef_, "bias", s.bias_,
+                      "solver_stats", s.stats_);
   // Version 1: the sigmoids of a model with probability output, as A and B per task.
   if (version >= 1 && s.params_.probability) {
     std::vector<double> A, B;
@@ -154,8 +151,7 @@ void centrist::classifiers::KernelSvm::archive_fields(Archive& ar, KernelSvm& s,
       A.push_back(sg.A);
       B.push_back(sg.B);
     }
-    ar& boost::serialization::make_nvp("sigmoid_A", A);
-    ar& boost::serialization::make_nvp("sigmoid_B", B);
+    core::archive_named(ar, "sigmoid_A", A, "sigmoid_B", B);
     if constexpr (Archive::is_loading::value) {
       if (A.size() != B.size()) throw std::runtime_error("KernelSvm archive: sigmoid_A and sigmoid_B differ in size");
       s.sigmoids_.clear();

@@ -119,9 +119,7 @@ template <class Archive>
 void centrist::classifiers::LinearSvm::archive_fields(Archive& ar, LinearSvm& s) {
   s.archive_head(ar, s.params_);
   if (s.params_.scaling == FeatureScaling::unit_range) ar& boost::serialization::make_nvp("scaler", s.scaler_);
-  ar& boost::serialization::make_nvp("tasks", s.tasks_);
-  ar& boost::serialization::make_nvp("weights", s.weights_);
-  ar& boost::serialization::make_nvp("epochs", s.epochs_);
+  core::archive_named(ar, "tasks", s.tasks_, "weights", s.weights_, "epochs", s.epochs_);
 }
 
 BOOST_CLASS_VERSION(centrist::classifiers::LinearSvmParams, 0)

@@ -94,8 +94,7 @@ template <class Archive>
 void centrist::classifiers::NearestNeighbor::archive_fields(Archive& ar, NearestNeighbor& s) {
   s.archive_head(ar, s.params_);
   if (s.params_.scaling == FeatureScaling::unit_range) ar& boost::serialization::make_nvp("scaler", s.scaler_);
-  ar& boost::serialization::make_nvp("samples", s.samples_);
-  ar& boost::serialization::make_nvp("labels", s.labels_);
+  core::archive_named(ar, "samples", s.samples_, "labels", s.labels_);
 }
 
 BOOST_CLASS_VERSION(centrist::classifiers::NearestNeighborParams, 0)

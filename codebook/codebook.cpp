@@ -258,20 +258,13 @@ void Codebook::serialize(Archive& ar, unsigned int version) {
   using boost::serialization::make_nvp;
   std::string kernel = to_string(kernel_);
   std::string normalization = to_string(patch_params_.normalization);
-  ar& make_nvp("kernel", kernel);
-  ar& make_nvp("normalization", normalization);
+  core::archive_named(ar, "kernel", kernel, "normalization", normalization);
   CENTRIST_ARCHIVE_FIELDS(ar, patch_params_, (scale)(min_variance));
   CENTRIST_ARCHIVE_FIELDS(ar, dense_params_, (patch_size)(step));
   CENTRIST_ARCHIVE_FIELDS(ar, info_, (seed)(patches)(iterations)(objective)(converged));
-  ar& make_nvp("k", k_);
-  ar& make_nvp("centres", centres_);
-  ar& make_nvp("quantised", quantised_);
-  ar& make_nvp("frac_bits", frac_bits_);
-  ar& make_nvp("cluster_sizes", cluster_sizes_);
-  ar& make_nvp("hik_offsets", hik_offsets_);
-  ar& make_nvp("hik_bins", hik_bins_);
-  ar& make_nvp("hik_values", hik_values_);
-  ar& make_nvp("hik_counts", hik_counts_);
+  core::archive_named(ar, "k", k_, "centres", centres_, "quantised", quantised_, "frac_bits", frac_bits_,
+                      "cluster_sizes", cluster_sizes_, "hik_offsets", hik_offsets_, "hik_bins", hik_bins_,
+                      "hik_values", hik_values_, "hik_counts", hik_counts_);
   if (version >= 1) ar& make_nvp("working_resolution", resolution_.side);
   if constexpr (Archive::is_loading::value) {
     resolution_.validate();

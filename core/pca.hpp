@@ -80,9 +80,7 @@ class PcaBasis {
 
 template <class Archive>
 void PcaBasis::serialize(Archive& ar, const unsigned int /*version*/) {
-  ar& boost::serialization::make_nvp("basis", basis_);
-  ar& boost::serialization::make_nvp("eigenvalues", eigenvalues_);
-  ar& boost::serialization::make_nvp("total_energy", total_energy_);
+  archive_named(ar, "basis", basis_, "eigenvalues", eigenvalues_, "total_energy", total_energy_);
   if (Archive::is_loading::value && eigenvalues_.size() != basis_.rows()) {
     throw std::runtime_error("PcaBasis: " + std::to_string(eigenvalues_.size()) + " eigenvalues for " +
                              std::to_string(basis_.rows()) + " basis vectors");

@@ -32,6 +32,20 @@
   BOOST_PP_TUPLE_ELEM(2, 0, ar_and_object) & ::boost::serialization::make_nvp(BOOST_PP_STRINGIZE(field), \
                                                                              BOOST_PP_TUPLE_ELEM(2, 1, ar_and_object).field);
 
+namespace centrist::core {
+
+/// Archives name / value pairs in order, for members whose field name is not
+/// their own (CENTRIST_ARCHIVE_FIELDS is for those whose name is):
+///   archive_named(ar, "tasks", tasks_, "support_vectors", support_);
+/// is `ar & make_nvp("tasks", tasks_); ar & make_nvp("support_vectors", support_);`.
+template <class Archive, class T, class... More>
+void archive_named(Archive& ar, const char* name, T& value, More&... more) {
+  ar & ::boost::serialization::make_nvp(name, value);
+  if constexpr (sizeof...(More) > 0) archive_named(ar, more...);
+}
+
+}  // namespace centrist::core
+
 namespace boost::serialization {
 
 // A LargeVector of numbers is archived as a std::vector of them (Boost

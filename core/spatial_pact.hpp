@@ -60,6 +60,7 @@
 #include "core/pact_levels.hpp"
 #include "core/pca.hpp"
 #include "core/progress.hpp"
+#include "core/serialization.hpp"
 
 namespace centrist::core {
 
@@ -80,11 +81,7 @@ struct PactParams {
 
   template <class Archive>
   void serialize(Archive& ar, const unsigned int /*version*/) {
-    ar& boost::serialization::make_nvp("levels", levels);
-    ar& boost::serialization::make_nvp("components", components);
-    ar& boost::serialization::make_nvp("sobel", sobel);
-    ar& boost::serialization::make_nvp("block_stats", block_stats);
-    ar& boost::serialization::make_nvp("pca_images_per_class", pca_images_per_class);
+    CENTRIST_ARCHIVE_FIELDS(ar, (*this), (levels)(components)(sobel)(block_stats)(pca_images_per_class));
   }
 };
 
@@ -189,9 +186,7 @@ void SpatialPact::serialize(Archive& ar, const unsigned int /*version*/) {
   if constexpr (Archive::is_saving::value) {
     if (!trained()) throw std::invalid_argument("SpatialPact: cannot save an untrained encoder");
   }
-  ar& boost::serialization::make_nvp("params", params_);
-  ar& boost::serialization::make_nvp("basis", basis_);
-  ar& boost::serialization::make_nvp("sobel_basis", sobel_basis_);
+  archive_named(ar, "params", params_, "basis", basis_, "sobel_basis", sobel_basis_);
   if constexpr (Archive::is_loading::value) check_loaded();
 }
 

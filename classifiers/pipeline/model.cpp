@@ -202,15 +202,12 @@ void Model::serialize(Archive& ar, unsigned int version) {
       params = bow_->params();
       assign = bow_->assign_options();
     }
-    ar& make_nvp("codebook", words);
-    ar& make_nvp("bow", params);
-    ar& make_nvp("assign", assign);
+    core::archive_named(ar, "codebook", words, "bow", params, "assign", assign);
     if constexpr (Archive::is_loading::value) bow_.emplace(words, params, assign);
   } else {
     ar& make_nvp("pact", pact_);
   }
-  ar& make_nvp("classifier", classifier_);
-  ar& make_nvp("provenance", provenance_);
+  core::archive_named(ar, "classifier", classifier_, "provenance", provenance_);
   if (version >= 1) ar& make_nvp("working_resolution", resolution_.side);
   if constexpr (Archive::is_loading::value) resolution_.validate();
 }

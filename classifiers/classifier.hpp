@@ -25,7 +25,6 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <boost/serialization/nvp.hpp>
 
 #include "core/progress.hpp"
 #include "kernels/matrix.hpp"
@@ -98,27 +97,6 @@ class Classifier {
   void set_shape(int num_classes, int dimension);
   /// @throws std::logic_error naming `what` when not trained.
   void require_trained(const char* what) const;
-
-  /// The serialize() of every classifier: an untrained one is not saved
-  /// (std::logic_error naming `what`); `fields()` archives the fields, and
-  /// after loading, `loaded()` checks them and rebuilds what derives from them.
-  template <class Archive, class Fields, class Loaded>
-  void archive_trained(const char* what, Fields fields, Loaded loaded) {
-    if constexpr (Archive::is_saving::value) require_trained(what);
-    fields();
-    if constexpr (Archive::is_loading::value) loaded();
-  }
-  /// How every classifier's archive begins: its parameters, then the shape
-  /// (restored when loading; std::runtime_error for a shape below 1).
-  template <class Archive, class Params>
-  void archive_head(Archive& ar, Params& params) {
-    int num_classes = num_classes_;
-    int dimension = dimension_;
-    ar& boost::serialization::make_nvp("params", params);
-    ar& boost::serialization::make_nvp("num_classes", num_classes);
-    ar& boost::serialization::make_nvp("dimension", dimension);
-    if constexpr (Archive::is_loading::value) set_shape(num_classes, dimension);
-  }
 
   int num_classes_ = 0;
   int dimension_ = 0;

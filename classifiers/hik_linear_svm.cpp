@@ -56,8 +56,6 @@ DcdSettings HikLinearSvmParams::dcd() const noexcept {
   return DcdSettings{loss == LinearLoss::hinge, tolerance, max_epochs, bias};
 }
 
-HikLinearSvm::HikLinearSvm(HikLinearSvmParams params) : params_(std::move(params)) { params_.validate(); }
-
 void HikLinearSvm::do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) {
   params_.validate();
   const kernels::SparseRows S = kernels::SparseRows::from_dense(X);

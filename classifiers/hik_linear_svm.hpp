@@ -31,6 +31,7 @@
 
 #include <cstdint>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <boost/serialization/nvp.hpp>
@@ -39,6 +40,7 @@
 #include <boost/serialization/version.hpp>
 
 #include "classifiers/archive.hpp"
+#include "classifiers/concrete_classifier.hpp"
 #include "classifiers/hik_feature_map.hpp"
 #include "classifiers/linear_svm.hpp"
 #include "classifiers/multiclass.hpp"
@@ -77,12 +79,11 @@ struct HikLinearSvmParams {
   bool operator==(const HikLinearSvmParams&) const = default;
 };
 
-class HikLinearSvm final : public TaskClassifier {
+class HikLinearSvm final
+    : public ConcreteClassifier<TaskClassifier, HikLinearSvm, HikLinearSvmParams, ClassifierKind::hik_linear> {
  public:
-  explicit HikLinearSvm(HikLinearSvmParams params = {});
+  explicit HikLinearSvm(HikLinearSvmParams params = {}) : ConcreteClassifier(std::move(params)) {}
 
-  ClassifierKind kind() const noexcept override { return ClassifierKind::hik_linear; }
-  const HikLinearSvmParams& params() const noexcept { return params_; }
   const HikFeatureMap& feature_map() const noexcept { return map_; }
   /// (feature_map().output_dimension() + 1) x tasks().size(): the weight of
   /// each mapped dimension per task (one row per mapped dimension, so that
@@ -91,20 +92,16 @@ class HikLinearSvm final : public TaskClassifier {
   const RowMatrixXd& weights() const noexcept { return weights_; }
   const std::vector<int>& epochs() const noexcept { return epochs_; }
 
-  template <class Archive>
-  void serialize(Archive& ar, const unsigned int /*version*/) {
-    archive_trained<Archive>("saving HikLinearSvm", [&] { archive_fields(ar, *this); }, [&] { rebuild(); });
-  }
-
  private:
   void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
   void compute_decisions(const float* x, double* out) const override;
   /// The map from params_ and tops_, and the shape checks of a loaded model.
   void rebuild();
+  friend ConcreteClassifier;
+  static constexpr const char* kName = "HikLinearSvm";
   template <class Archive>
-  static void archive_fields(Archive& ar, HikLinearSvm& s);
+  static void archive_fields(Archive& ar, HikLinearSvm& s, unsigned int version);
 
-  HikLinearSvmParams params_;
   HikFeatureMap map_;
   std::vector<float> tops_;  // the piecewise map's grid (archived); empty for homogeneous
   RowMatrixXd weights_;
@@ -133,8 +130,7 @@ void serialize(Archive& ar, centrist::classifiers::HikLinearSvmParams& p, const 
 }  // namespace boost::serialization
 
 template <class Archive>
-void centrist::classifiers::HikLinearSvm::archive_fields(Archive& ar, HikLinearSvm& s) {
-  s.archive_head(ar, s.params_);
+void centrist::classifiers::HikLinearSvm::archive_fields(Archive& ar, HikLinearSvm& s, unsigned int /*version*/) {
   core::archive_named(ar, "tops", s.tops_, "tasks", s.tasks_, "weights", s.weights_, "epochs", s.epochs_);
 }
 

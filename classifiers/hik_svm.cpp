@@ -37,8 +37,6 @@ void HikSvmParams::validate() const {
   multiclass.validate();
 }
 
-HikSvm::HikSvm(HikSvmParams params) : params_(std::move(params)) { params_.validate(); }
-
 HikSvm train_hik_svm(const RowsRef& X, const std::vector<int>& labels, int num_classes, const HikSvmParams& params,
                      Progress& progress) {
   HikSvm svm(params);

@@ -40,6 +40,7 @@
 #include <memory>
 #include <mutex>
 #include <stdexcept>
+#include <utility>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -50,6 +51,7 @@
 #include <boost/serialization/version.hpp>
 
 #include "classifiers/archive.hpp"
+#include "classifiers/concrete_classifier.hpp"
 #include "classifiers/task_classifier.hpp"
 #include "classifiers/hik_postings.hpp"
 #include "classifiers/multiclass.hpp"
@@ -95,12 +97,10 @@ struct HikSvmParams {
   bool operator==(const HikSvmParams&) const = default;
 };
 
-class HikSvm final : public TaskClassifier {
+class HikSvm final : public ConcreteClassifier<TaskClassifier, HikSvm, HikSvmParams, ClassifierKind::hik_svm> {
  public:
-  explicit HikSvm(HikSvmParams params = {});
+  explicit HikSvm(HikSvmParams params = {}) : ConcreteClassifier(std::move(params)) {}
 
-  ClassifierKind kind() const noexcept override { return ClassifierKind::hik_svm; }
-  const HikSvmParams& params() const noexcept { return params_; }
   /// Switches between exact and table prediction (builds the table if needed).
   void set_evaluation(HikEvaluation evaluation, int table_knots = 32);
 
@@ -117,11 +117,6 @@ class HikSvm final : public TaskClassifier {
   const kernels::HikSumEvaluator& evaluator() const;
   /// Bytes of the prediction structures built so far.
   std::size_t prediction_memory_bytes() const noexcept;
-
-  template <class Archive>
-  void serialize(Archive& ar, const unsigned int /*version*/) {
-    archive_trained<Archive>("saving HikSvm", [&] { archive_fields(ar, *this); }, [&] { rebuild(); });
-  }
 
  private:
   void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
@@ -145,10 +140,11 @@ class HikSvm final : public TaskClassifier {
   bool kernel_rows_from_support(std::size_t queries) const;
   static constexpr std::size_t kRowQueries = 1;
 
+  friend ConcreteClassifier;
+  static constexpr const char* kName = "HikSvm";
   template <class Archive>
-  static void archive_fields(Archive& ar, HikSvm& s);
+  static void archive_fields(Archive& ar, HikSvm& s, unsigned int version);
 
-  HikSvmParams params_;
   kernels::SparseRows support_;
   RowMatrixXd coef_;
   Eigen::VectorXd bias_;
@@ -174,8 +170,7 @@ void serialize(Archive& ar, centrist::classifiers::HikSvmParams& p, const unsign
 }  // namespace boost::serialization
 
 template <class Archive>
-void centrist::classifiers::HikSvm::archive_fields(Archive& ar, HikSvm& s) {
-  s.archive_head(ar, s.params_);
+void centrist::classifiers::HikSvm::archive_fields(Archive& ar, HikSvm& s, unsigned int /*version*/) {
   core::archive_named(ar, "tasks", s.tasks_, "support_vectors", s.support_, "coefficients", s.coef_, "bias", s.bias_,
                       "solver_stats", s.stats_);
 }

@@ -25,8 +25,6 @@ void KernelSvmParams::validate() const {
   }
 }
 
-KernelSvm::KernelSvm(KernelSvmParams params) : params_(std::move(params)) { params_.validate(); }
-
 void KernelSvm::do_train(const RowsRef& X_in, const std::vector<int>& labels, int num_classes, Progress& progress) {
   params_.validate();
   RowMatrixXf scaled;
@@ -70,7 +68,7 @@ void KernelSvm::do_train(const RowsRef& X_in, const std::vector<int>& labels, in
   sigmoids_ = std::move(dual.sigmoids);
 }
 
-void KernelSvm::check_loaded() const {
+void KernelSvm::rebuild() const {
   const auto bad = [](const std::string& what) { throw std::runtime_error("KernelSvm archive: " + what); };
   params_.validate();
   check_tasks(params_.multiclass.strategy, "KernelSvm");

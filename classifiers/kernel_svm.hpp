@@ -34,6 +34,7 @@
 
 #include <cstdint>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <boost/serialization/nvp.hpp>
@@ -42,6 +43,7 @@
 #include <boost/serialization/version.hpp>
 
 #include "classifiers/archive.hpp"
+#include "classifiers/concrete_classifier.hpp"
 #include "classifiers/task_classifier.hpp"
 #include "classifiers/feature_scaler.hpp"
 #include "classifiers/multiclass.hpp"
@@ -72,12 +74,10 @@ struct KernelSvmParams {
   bool operator==(const KernelSvmParams&) const = default;
 };
 
-class KernelSvm final : public TaskClassifier {
+class KernelSvm final
+    : public ConcreteClassifier<TaskClassifier, KernelSvm, KernelSvmParams, ClassifierKind::kernel_svm> {
  public:
-  explicit KernelSvm(KernelSvmParams params = {});
-
-  ClassifierKind kind() const noexcept override { return ClassifierKind::kernel_svm; }
-  const KernelSvmParams& params() const noexcept { return params_; }
+  explicit KernelSvm(KernelSvmParams params = {}) : ConcreteClassifier(std::move(params)) {}
 
   /// Class probabilities (num_classes() doubles, sum 1) of a model trained
   /// with probability output. @throws std::logic_error when untrained or
@@ -93,11 +93,6 @@ class KernelSvm final : public TaskClassifier {
   const FeatureScaler& scaler() const noexcept { return scaler_; }
   const std::vector<SmoStats>& solver_stats() const noexcept { return stats_; }
 
-  template <class Archive>
-  void serialize(Archive& ar, const unsigned int version) {
-    archive_trained<Archive>("saving KernelSvm", [&] { archive_fields(ar, *this, version); }, [&] { check_loaded(); });
-  }
-
  private:
   void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
   void do_scores_block(const RowsRef& X, Eigen::Index begin, Eigen::Index end, float* out) const override;
@@ -107,11 +102,13 @@ class KernelSvm final : public TaskClassifier {
   /// Probabilities (with probability output) or votes / decisions.
   void scores_from_decisions(const double* decision, float* out) const override;
   void compute_probabilities(const double* decision, double* out) const;
-  void check_loaded() const;
+
+  friend ConcreteClassifier;
+  static constexpr const char* kName = "KernelSvm";
+  void rebuild() const;
   template <class Archive>
   static void archive_fields(Archive& ar, KernelSvm& s, unsigned int version);
 
-  KernelSvmParams params_;
   FeatureScaler scaler_;  // fitted only with FeatureScaling::unit_range
   RowMatrixXf support_;
   RowMatrixXd coef_;
@@ -140,7 +137,6 @@ void serialize(Archive& ar, centrist::classifiers::KernelSvmParams& p, const uns
 
 template <class Archive>
 void centrist::classifiers::KernelSvm::archive_fields(Archive& ar, KernelSvm& s, unsigned int version) {
-  s.archive_head(ar, s.params_);
   if (s.params_.scaling == FeatureScaling::unit_range) ar& boost::serialization::make_nvp("scaler", s.scaler_);
   core::archive_named(ar, "tasks", s.tasks_, "support_vectors", s.support_, "coefficients", s.coef_, "bias", s.bias_,
                       "solver_stats", s.stats_);

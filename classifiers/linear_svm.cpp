@@ -31,8 +31,6 @@ LinearDcdResult solve_linear_dcd(const RowsRef& X, const std::vector<int>& subse
   return dual_coordinate_descent(rows, y, C, dcd_settings(params), seed);
 }
 
-LinearSvm::LinearSvm(LinearSvmParams params) : params_(std::move(params)) { params_.validate(); }
-
 void LinearSvm::do_train(const RowsRef& X_in, const std::vector<int>& labels, int num_classes, Progress& progress) {
   params_.validate();
   RowMatrixXf scaled;
@@ -57,7 +55,7 @@ void LinearSvm::do_train(const RowsRef& X_in, const std::vector<int>& labels, in
   }
 }
 
-void LinearSvm::check_loaded() const {
+void LinearSvm::rebuild() const {
   const auto bad = [](const std::string& what) { throw std::runtime_error("LinearSvm archive: " + what); };
   params_.validate();
   check_tasks(params_.multiclass.strategy, "LinearSvm");

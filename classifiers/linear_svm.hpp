@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <boost/serialization/nvp.hpp>
@@ -29,6 +30,7 @@
 #include <boost/serialization/version.hpp>
 
 #include "classifiers/archive.hpp"
+#include "classifiers/concrete_classifier.hpp"
 #include "classifiers/task_classifier.hpp"
 #include "classifiers/dual_coordinate_descent.hpp"
 #include "classifiers/feature_scaler.hpp"
@@ -72,31 +74,27 @@ DcdSettings dcd_settings(const LinearSvmParams& params) noexcept;
 LinearDcdResult solve_linear_dcd(const RowsRef& X, const std::vector<int>& subset, const std::vector<std::int8_t>& y,
                                  const std::vector<double>& C, const LinearSvmParams& params, std::uint64_t seed);
 
-class LinearSvm final : public TaskClassifier {
+class LinearSvm final
+    : public ConcreteClassifier<TaskClassifier, LinearSvm, LinearSvmParams, ClassifierKind::linear_svm> {
  public:
-  explicit LinearSvm(LinearSvmParams params = {});
+  explicit LinearSvm(LinearSvmParams params = {}) : ConcreteClassifier(std::move(params)) {}
 
-  ClassifierKind kind() const noexcept override { return ClassifierKind::linear_svm; }
-  const LinearSvmParams& params() const noexcept { return params_; }
   /// tasks().size() x (dimension() + 1): weights on the scaled features, then
   /// the bias term (bias weight times params().bias; 0 without bias).
   const RowMatrixXd& weights() const noexcept { return weights_; }
   const FeatureScaler& scaler() const noexcept { return scaler_; }
   const std::vector<int>& epochs() const noexcept { return epochs_; }
 
-  template <class Archive>
-  void serialize(Archive& ar, const unsigned int /*version*/) {
-    archive_trained<Archive>("saving LinearSvm", [&] { archive_fields(ar, *this); }, [&] { check_loaded(); });
-  }
-
  private:
   void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
   void compute_decisions(const float* x, double* out) const override;
-  void check_loaded() const;
-  template <class Archive>
-  static void archive_fields(Archive& ar, LinearSvm& s);
 
-  LinearSvmParams params_;
+  friend ConcreteClassifier;
+  static constexpr const char* kName = "LinearSvm";
+  void rebuild() const;
+  template <class Archive>
+  static void archive_fields(Archive& ar, LinearSvm& s, unsigned int version);
+
   FeatureScaler scaler_;
   RowMatrixXd weights_;
   std::vector<int> epochs_;
@@ -116,8 +114,7 @@ void serialize(Archive& ar, centrist::classifiers::LinearSvmParams& p, const uns
 }  // namespace boost::serialization
 
 template <class Archive>
-void centrist::classifiers::LinearSvm::archive_fields(Archive& ar, LinearSvm& s) {
-  s.archive_head(ar, s.params_);
+void centrist::classifiers::LinearSvm::archive_fields(Archive& ar, LinearSvm& s, unsigned int /*version*/) {
   if (s.params_.scaling == FeatureScaling::unit_range) ar& boost::serialization::make_nvp("scaler", s.scaler_);
   core::archive_named(ar, "tasks", s.tasks_, "weights", s.weights_, "epochs", s.epochs_);
 }

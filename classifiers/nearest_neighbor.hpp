@@ -25,6 +25,7 @@
 
 #include "classifiers/archive.hpp"
 #include "classifiers/classifier.hpp"
+#include "classifiers/concrete_classifier.hpp"
 #include "classifiers/feature_scaler.hpp"
 
 namespace centrist::classifiers {
@@ -42,23 +43,17 @@ struct NearestNeighborParams {
   bool operator==(const NearestNeighborParams&) const = default;
 };
 
-class NearestNeighbor final : public Classifier {
+class NearestNeighbor final
+    : public ConcreteClassifier<Classifier, NearestNeighbor, NearestNeighborParams, ClassifierKind::nearest_neighbor> {
  public:
-  explicit NearestNeighbor(NearestNeighborParams params = {}) : params_(params) {}
+  explicit NearestNeighbor(NearestNeighborParams params = {}) : ConcreteClassifier(params) {}
 
-  ClassifierKind kind() const noexcept override { return ClassifierKind::nearest_neighbor; }
-  const NearestNeighborParams& params() const noexcept { return params_; }
   const RowMatrixXf& samples() const noexcept { return samples_; }
   const std::vector<int>& labels() const noexcept { return labels_; }
 
   /// Index of the nearest training sample (ties: the lower index).
   /// @throws std::logic_error when untrained.
   int nearest(const float* x) const;
-
-  template <class Archive>
-  void serialize(Archive& ar, const unsigned int /*version*/) {
-    archive_trained<Archive>("saving NearestNeighbor", [&] { archive_fields(ar, *this); }, [&] { check_loaded(); });
-  }
 
  private:
   void do_train(const RowsRef& X, const std::vector<int>& labels, int num_classes, Progress& progress) override;
@@ -70,11 +65,13 @@ class NearestNeighbor final : public Classifier {
   void similarities(const float* x, std::vector<float>& out) const;
   /// Per class, the largest of the similarities to its samples.
   void scores_from_similarities(const float* sim, float* out) const noexcept;
-  void check_loaded() const;
-  template <class Archive>
-  static void archive_fields(Archive& ar, NearestNeighbor& s);
 
-  NearestNeighborParams params_;
+  friend ConcreteClassifier;
+  static constexpr const char* kName = "NearestNeighbor";
+  void rebuild() const;
+  template <class Archive>
+  static void archive_fields(Archive& ar, NearestNeighbor& s, unsigned int version);
+
   FeatureScaler scaler_;
   RowMatrixXf samples_;
   std::vector<int> labels_;
@@ -91,8 +88,7 @@ void serialize(Archive& ar, centrist::classifiers::NearestNeighborParams& p, con
 }  // namespace boost::serialization
 
 template <class Archive>
-void centrist::classifiers::NearestNeighbor::archive_fields(Archive& ar, NearestNeighbor& s) {
-  s.archive_head(ar, s.params_);
+void centrist::classifiers::NearestNeighbor::archive_fields(Archive& ar, NearestNeighbor& s, unsigned int /*version*/) {
   if (s.params_.scaling == FeatureScaling::unit_range) ar& boost::serialization::make_nvp("scaler", s.scaler_);
   core::archive_named(ar, "samples", s.samples_, "labels", s.labels_);
 }

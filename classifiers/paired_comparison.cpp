@@ -5,6 +5,9 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "classifiers/metrics.hpp"
 
 namespace centrist::classifiers {
 namespace {
@@ -78,25 +81,21 @@ PairedComparison paired_comparison(std::span<const double> a, std::span<const do
   }
   PairedComparison r;
   r.n = static_cast<int>(a.size());
-  double sum = 0.0;
+  std::vector<double> differences;
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (!std::isfinite(a[i]) || !std::isfinite(b[i])) throw std::invalid_argument("paired_comparison: a value is not finite");
     const double d = a[i] - b[i];
-    sum += d;
+    differences.push_back(d);
     r.wins += d > 0;
     r.losses += d < 0;
     r.ties += d == 0;
   }
   r.sign_p_value = sign_test_p(r.wins, r.losses);
   if (r.n == 0) return r;
-  r.mean_difference = sum / r.n;
+  const MeanStd spread = mean_std(differences);
+  r.mean_difference = spread.mean;
   if (r.n < 2) return r;
-  double squares = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const double e = a[i] - b[i] - r.mean_difference;
-    squares += e * e;
-  }
-  r.stddev = std::sqrt(squares / (r.n - 1));
+  r.stddev = spread.stddev;
   r.standard_error = r.stddev / std::sqrt(static_cast<double>(r.n));
   r.degrees_of_freedom = r.n - 1;
   // Identical differences leave a rounding residue; treat a spread far below

@@ -260,11 +260,10 @@ double ConfigResult::mean() const { return split_mean(splits, &SplitResult::mean
 double ConfigResult::mean_overall() const { return split_mean(splits, &SplitResult::overall_accuracy); }
 
 double ConfigResult::stddev() const {
-  if (splits.size() < 2) return 0.0;
-  const double m = mean();
-  double sum = 0.0;
-  for (const auto& s : splits) sum += (s.mean_per_class_accuracy - m) * (s.mean_per_class_accuracy - m);
-  return std::sqrt(sum / static_cast<double>(splits.size() - 1));
+  if (splits.empty()) return 0.0;
+  std::vector<double> accuracies;
+  for (const auto& s : splits) accuracies.push_back(s.mean_per_class_accuracy);
+  return classifiers::mean_std(accuracies).stddev;
 }
 
 classifiers::ConfusionMatrix ConfigResult::total_confusion() const {

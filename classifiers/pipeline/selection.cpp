@@ -1,7 +1,6 @@
 #include "classifiers/pipeline/selection.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <functional>
 #include <map>
 #include <optional>
@@ -9,22 +8,23 @@
 #include <stdexcept>
 
 #include "classifiers/feature_scaler.hpp"
+#include "classifiers/metrics.hpp"
 #include "classifiers/nearest_neighbor.hpp"
 #include "core/text_format.hpp"
 
 namespace centrist::pipeline {
 namespace {
 
-double number(const std::string& setting, const std::string& value) {
+double number(const std::string& value) {
   const std::optional<double> v = core::parse_number(value);
-  if (!v) throw std::invalid_argument("--select " + setting + ": '" + value + "' is not a number");
+  if (!v) throw std::invalid_argument("'" + value + "' is not a number");
   return *v;
 }
 
-bool on_off(const std::string& setting, const std::string& value) {
+bool on_off(const std::string& value) {
   if (value == "on") return true;
   if (value == "off") return false;
-  throw std::invalid_argument("--select " + setting + ": expected on or off, got '" + value + "'");
+  throw std::invalid_argument("expected on or off, got '" + value + "'");
 }
 
 void set_C(TrainParams& p, double C) {
@@ -55,66 +55,51 @@ void set_neighbor(TrainParams& p, F&& set) {
   p.classifier = cp;
 }
 
-using Setter = std::function<void(TrainParams&, const std::string&, const std::string&)>;
+// A setter's errors name the value only; apply_setting adds the setting.
+using Setter = std::function<void(TrainParams&, const std::string&)>;
 
 const std::map<std::string, Setter>& setters() {
   static const std::map<std::string, Setter> table = {
-      {"patch-norm", [](TrainParams& p, const std::string&, const std::string& v) {
+      {"patch-norm", [](TrainParams& p, const std::string& v) {
          p.codebook.sample.patch.normalization = codebook::patch_normalization_from_string(v);
        }},
-      {"patch-scale", [](TrainParams& p, const std::string& s, const std::string& v) {
-         p.codebook.sample.patch.scale = static_cast<int>(number(s, v));
+      {"patch-scale", [](TrainParams& p, const std::string& v) {
+         p.codebook.sample.patch.scale = static_cast<int>(number(v));
        }},
-      {"min-variance", [](TrainParams& p, const std::string& s, const std::string& v) {
-         p.codebook.sample.patch.min_variance = static_cast<float>(number(s, v));
+      {"min-variance", [](TrainParams& p, const std::string& v) {
+         p.codebook.sample.patch.min_variance = static_cast<float>(number(v));
        }},
-      {"words", [](TrainParams& p, const std::string& s, const std::string& v) {
-         p.codebook.kmeans.k = static_cast<int>(number(s, v));
+      {"words", [](TrainParams& p, const std::string& v) {
+         p.codebook.kmeans.k = static_cast<int>(number(v));
        }},
-      {"kmeans-tolerance", [](TrainParams& p, const std::string& s, const std::string& v) {
-         p.codebook.kmeans.tolerance = number(s, v);
+      {"kmeans-tolerance", [](TrainParams& p, const std::string& v) {
+         p.codebook.kmeans.tolerance = number(v);
        }},
-      {"bow-norm", [](TrainParams& p, const std::string&, const std::string& v) {
+      {"bow-norm", [](TrainParams& p, const std::string& v) {
          p.bow.normalization = codebook::bow_normalization_from_string(v);
        }},
-      {"level-weights", [](TrainParams& p, const std::string&, const std::string& v) {
+      {"level-weights", [](TrainParams& p, const std::string& v) {
          p.bow.weighting = codebook::level_weighting_from_string(v);
        }},
-      {"mirror", [](TrainParams& p, const std::string& s, const std::string& v) { p.mirror_training = on_off(s, v); }},
-      {"svm-probability", [](TrainParams& p, const std::string& s, const std::string& v) { set_probability(p, on_off(s, v)); }},
-      {"gamma", [](TrainParams& p, const std::string& s, const std::string& v) {
+      {"mirror", [](TrainParams& p, const std::string& v) { p.mirror_training = on_off(v); }},
+      {"svm-probability", [](TrainParams& p, const std::string& v) { set_probability(p, on_off(v)); }},
+      {"gamma", [](TrainParams& p, const std::string& v) {
          if (v != "per-dimension" && v != "fixed") {
-           throw std::invalid_argument("--select " + s + ": expected per-dimension or fixed, got '" + v + "'");
+           throw std::invalid_argument("expected per-dimension or fixed, got '" + v + "'");
          }
          p.rbf_gamma_per_dimension = v == "per-dimension";
        }},
-      {"C", [](TrainParams& p, const std::string& s, const std::string& v) { set_C(p, number(s, v)); }},
-      {"nn-metric", [](TrainParams& p, const std::string&, const std::string& v) {
+      {"C", [](TrainParams& p, const std::string& v) { set_C(p, number(v)); }},
+      {"nn-metric", [](TrainParams& p, const std::string& v) {
          const classifiers::NeighborMetric metric = classifiers::neighbor_metric_from_string(v);
          set_neighbor(p, [&](classifiers::NearestNeighborParams& nn) { nn.metric = metric; });
        }},
-      {"nn-scaling", [](TrainParams& p, const std::string&, const std::string& v) {
+      {"nn-scaling", [](TrainParams& p, const std::string& v) {
          const classifiers::FeatureScaling scaling = classifiers::feature_scaling_from_string(v);
          set_neighbor(p, [&](classifiers::NearestNeighborParams& nn) { nn.scaling = scaling; });
        }},
   };
   return table;
-}
-
-double sample_std(const std::vector<double>& v) {
-  if (v.size() < 2) return 0.0;
-  double mean = 0.0;
-  for (double x : v) mean += x;
-  mean /= static_cast<double>(v.size());
-  double sum = 0.0;
-  for (double x : v) sum += (x - mean) * (x - mean);
-  return std::sqrt(sum / static_cast<double>(v.size() - 1));
-}
-
-double mean_of(const std::vector<double>& v) {
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
 }
 
 }  // namespace
@@ -135,7 +120,11 @@ void apply_setting(TrainParams& params, const std::string& setting, const std::s
     for (const auto& name : selection_settings()) known += " " + name;
     throw std::invalid_argument("--select: unknown setting '" + setting + "' (known:" + known + ")");
   }
-  it->second(params, setting, value);
+  try {
+    it->second(params, value);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("--select " + setting + ": " + e.what());
+  }
 }
 
 SelectionAxis parse_selection_axis(std::string_view text) {
@@ -157,16 +146,7 @@ SelectionAxis parse_selection_axis(std::string_view text) {
     throw std::invalid_argument("--select " + axis.setting + ": give at least two values to choose among");
   }
   TrainParams check;
-  for (const auto& v : axis.values) {
-    try {
-      apply_setting(check, axis.setting, v);
-    } catch (const std::invalid_argument& e) {
-      // The settings' own parsers do not know the flag they were given by.
-      const std::string what = e.what();
-      if (what.rfind("--select", 0) == 0) throw;
-      throw std::invalid_argument("--select " + axis.setting + ": " + what);
-    }
-  }
+  for (const auto& v : axis.values) apply_setting(check, axis.setting, v);
   return axis;
 }
 
@@ -225,16 +205,18 @@ SelectionSummary summarize_one(const std::string& base, const std::vector<const 
   for (std::size_t k = 0; k < group.size(); ++k) {
     CandidateSummary c;
     c.candidate = group[k]->config.candidate;
-    c.cv_mean = mean_of(cv[k]);
-    c.test_mean = mean_of(test[k]);
-    c.test_std = sample_std(test[k]);
+    c.cv_mean = classifiers::mean_std(cv[k]).mean;
+    const classifiers::MeanStd on_test = classifiers::mean_std(test[k]);
+    c.test_mean = on_test.mean;
+    c.test_std = on_test.stddev;
     c.chosen = static_cast<int>(std::count(s.chosen.begin(), s.chosen.end(), k));
     c.cv_vs_first = classifiers::paired_comparison(cv[k], cv[0]);
     c.test_vs_first = classifiers::paired_comparison(test[k], test[0]);
     s.candidates.push_back(std::move(c));
   }
-  s.selected_mean = mean_of(s.selected_test);
-  s.selected_std = sample_std(s.selected_test);
+  const classifiers::MeanStd selected = classifiers::mean_std(s.selected_test);
+  s.selected_mean = selected.mean;
+  s.selected_std = selected.stddev;
   s.selected_vs_first = classifiers::paired_comparison(s.selected_test, test[0]);
   return s;
 }

@@ -139,8 +139,9 @@ void sparse_dot_block(const std::uint8_t* bins, const std::uint16_t* values, int
 // 4 (bench_assign, K = 200, AMD EPYC family 26).
 constexpr int kManyBlocks = kRegisters >= 32 ? 2 : kFloatLanes >= 8 ? 3 : 1;
 constexpr int kManyAccumulators = 12;
+constexpr int at_least_one(int n) { return n > 0 ? n : 1; }
 template <int B>
-constexpr int kManyChains = kManyAccumulators / (B * kBlockVectors) > 0 ? kManyAccumulators / (B * kBlockVectors) : 1;
+constexpr int kManyChains = at_least_one(kManyAccumulators / (B * kBlockVectors));
 
 // The pass's B blocks are consecutive in the table: block b of the pass is
 // at base + b * kBlockFloats, a constant offset in every load's address.

@@ -41,9 +41,10 @@ std::string paired_text(const classifiers::PairedComparison& d) {
   return s;
 }
 
-// The targets: with the paper's protocol at or within one std (ours)
-// of the published rate; with ours above it by more than the paired noise
-// (the std of the per-split differences between the two protocols).
+// The two verdicts against a published rate, each the test a reviewer would
+// apply: the paper's protocol replicates it if it is at or within one std
+// (ours) of it; ours improves on it if above it by more than the paired
+// noise (the std of the per-split differences between the two protocols).
 // Indoor/outdoor's published rate is the overall accuracy (paper IV-C).
 double published_measure(const ConfigResult& c) { return c.config.indoor_outdoor ? c.mean_overall() : c.mean(); }
 

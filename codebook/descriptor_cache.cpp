@@ -3,8 +3,6 @@
 #include <bit>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -14,6 +12,7 @@
 #include "core/atomic_file.hpp"
 #include "core/checksum.hpp"
 #include "core/errors.hpp"
+#include "core/file_bytes.hpp"
 #include "core/image.hpp"
 
 namespace centrist::codebook {
@@ -72,13 +71,6 @@ class Reader {
   std::size_t end_;
   std::size_t pos_ = 0;
 };
-
-bool read_file(const fs::path& file, std::string& bytes) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return false;
-  bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  return !in.bad();
-}
 
 }  // namespace
 
@@ -212,8 +204,14 @@ struct DescriptorCache::Lookup {
 namespace {
 
 bool read_cache_file(const fs::path& file, const DescriptorKey& key, std::shared_ptr<const PackedDescriptors>& out) {
+  std::error_code ec;
+  if (file.empty() || !fs::is_regular_file(file, ec)) return false;  // not described before
   std::string bytes;
-  if (file.empty() || !read_file(file, bytes)) return false;
+  try {
+    bytes = core::read_file_text(file, "a descriptor cache entry");
+  } catch (const InputError&) {
+    return false;  // an unreadable entry is a miss: the image is described again
+  }
   out = decode_cache_entry(bytes, key);
   return out != nullptr;
 }

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "codebook/parallel_blocks.hpp"
+#include "core/clock.hpp"
 #include "kernels/argmin.hpp"
 
 namespace centrist::codebook::detail {
@@ -382,7 +383,7 @@ KMeansResult Lloyd<Space>::run(Progress& progress) {
     it.objective = space_.objective();
     it.changed = changed;
     it.distance_fraction = static_cast<double>(evaluations) / (static_cast<double>(n_) * params_.k);
-    it.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    it.seconds = core::seconds_since(start);
     const double previous = result.history.empty() ? kInf : result.history.back().objective;
     result.history.push_back(it);
     task.note(format_iteration(it));

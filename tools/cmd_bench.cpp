@@ -14,6 +14,7 @@
 #include <tbb/info.h>
 
 #include "core/atomic_file.hpp"
+#include "core/clock.hpp"
 #include "core/dataset.hpp"
 #include "core/errors.hpp"
 #include "tools/bench_chart.hpp"
@@ -123,7 +124,7 @@ void run_bench_command(const BenchOptions& o) {
 
   load_average(context.load_after);
   context.command = command_line(o, params, root);
-  context.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  context.total_seconds = core::seconds_since(start);
   const nlohmann::json json = bench_json(result, sample, params, context);
   if (o.format == "json") {
     std::printf("%s\n", json.dump(2).c_str());

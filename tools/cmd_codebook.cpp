@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "codebook/train_codebook.hpp"
+#include "core/clock.hpp"
 #include "core/dataset.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/commands.hpp"
@@ -63,7 +64,7 @@ int run_codebook(CodebookOptions& o, core::Collective& world) {
   // Skipped images are warnings: printed even with --quiet, and exit code 3.
   if (world.rank() == 0)
     for (const auto& f : failures) std::fprintf(stderr, "centrist: skipped %s\n", f.message.c_str());
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = core::seconds_since(start);
   core::run_stage(world, [&] {
     if (world.rank() == 0) r.codebook.save(o.out, archive);
   });

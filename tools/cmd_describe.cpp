@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "classifiers/pipeline/memory_plan.hpp"
+#include "core/clock.hpp"
 #include "core/dataset.hpp"
 #include "core/describe.hpp"
 #include "tools/cli_common.hpp"
@@ -163,7 +164,7 @@ int run_describe(const DescribeOptions& o, core::Collective& world) {
     describe_in_batches(files, labels, core::shard_of(files.size(), world), image, o.dense, batch, counts, progress);
   });
   counts.combine(world);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = core::seconds_since(start);
   if (world.rank() != 0) return 0;  // rank 0 prints and sets the job's status
   print_describe(o, root, data.class_names, counts, seconds);
   for (const auto& f : counts.failures) std::fprintf(stderr, "centrist: skipped %s\n", f.message.c_str());

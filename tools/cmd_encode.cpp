@@ -16,6 +16,7 @@
 #include "codebook/bow_encoder.hpp"
 #include "codebook/descriptor_cache.hpp"
 #include "codebook/feature_file.hpp"
+#include "core/clock.hpp"
 #include "core/dataset.hpp"
 #include "core/errors.hpp"
 #include "tools/cli_common.hpp"
@@ -261,7 +262,7 @@ int run_encode(EncodeOptions o, core::Collective& world) {
     if (writer) writer->finish();
   });
   if (world.rank() != 0) return 0;  // rank 0 reports for the job
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = core::seconds_since(start);
   const std::size_t images = writer->rows();
   std::printf("encoded %zu images (%zu classes) into %zu-dimensional vectors in %.2f s (%.0f images/s, decode included)\n",
               images, data.class_names.size(), encoder.dimension(), seconds, seconds > 0 ? images / seconds : 0.0);

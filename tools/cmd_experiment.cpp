@@ -14,6 +14,7 @@
 #include "classifiers/pipeline/memory_plan.hpp"
 #include "classifiers/pipeline/selection.hpp"
 #include "core/atomic_file.hpp"
+#include "core/clock.hpp"
 #include "core/dataset.hpp"
 #include "core/random.hpp"
 #include "tools/cli_common.hpp"
@@ -189,7 +190,7 @@ int run_experiment_command(ExperimentOptions o, core::Collective& world) {
     merge_results(result, run_experiment(data, runs[p], params, progress, world));
   }
   if (world.rank() != 0) return 0;  // rank 0 reports for the job
-  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double total = core::seconds_since(start);
   return write_experiment(o, result, root, data, total);
 }
 

@@ -9,6 +9,7 @@
 #include "classifiers/pipeline/pact_features.hpp"
 #include "classifiers/pipeline/protocol.hpp"
 #include "classifiers/pipeline/train_model.hpp"
+#include "core/clock.hpp"
 #include "core/dataset.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/commands.hpp"
@@ -76,7 +77,7 @@ int run_train(const TrainOptions& o) {
   const Model model = train_model(images, train, params, provenance, progress, &cv);
   model.save(o.out, archive);
 
-  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double total = core::seconds_since(start);
   std::printf("trained %s model on %llu images of %d classes -> %s\n", to_string(model.encoder()).c_str(),
               static_cast<unsigned long long>(model.provenance().training_images), model.num_classes(), o.out.c_str());
   if (params.auto_C) {

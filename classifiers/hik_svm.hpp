@@ -73,12 +73,11 @@ std::string to_string(HikEvaluation evaluation);
 HikEvaluation hik_evaluation_from_string(std::string_view name);
 
 struct HikSvmParams {
-  /// Our choice; the paper does not give one for HIK. Measured by 5-fold
-  /// cross-validation (`--C auto`) on 15-scene BoW pyramids (per-level L1,
-  /// the encoder's default): accuracy rises up to C = 8 and is flat above
-  /// (81.6% for every C in 8..256), while LIBSVM's C = 1 loses 2.3 points on
-  /// the test set. HIK values grow with the histogram mass, so re-tune C (or
-  /// use --C auto) for unnormalised counts.
+  /// Our choice; the paper does not give one for HIK. On the plateau of the
+  /// cross-validated accuracy of 15-scene BoW pyramids (per-level L1, the
+  /// encoder's default), where LIBSVM's C = 1 is still on the rise
+  /// (docs/experiments.md, "The SVM's C"). HIK values grow with the
+  /// histogram mass, so re-tune C (or use --C auto) for unnormalised counts.
   double C = 8.0;
   SmoParams solver;             ///< LIBSVM defaults (tolerance 1e-3, shrinking)
   MulticlassParams multiclass;  ///< one-vs-rest, no class weights

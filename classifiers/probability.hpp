@@ -20,9 +20,9 @@
 //    max_t |(Qp)_t - p^T Q p| < 0.005 / k).
 //
 // Why: Wu & Rehg's RBF setting, (C, gamma) = (8, 2^-7), is "recommended for
-// RBF kernels with probability output"; predicting the class of highest
-// coupled probability instead of the most votes measured +0.15 point at
-// L = 2 and +0.57 at L = 0 on 15-scene with LIBSVM (docs/pact-accuracy.md).
+// RBF kernels with probability output", so the class of highest coupled
+// probability is predicted instead of the one with most votes (what it
+// changes on 15-scene: docs/pact-accuracy.md).
 //
 //   Sigmoid s = sigmoid_train(decision_values, labels);   // labels +1 / -1
 //   double r = sigmoid_predict(f, s);                     // P(+1 | f)

@@ -79,11 +79,9 @@ struct KMeansParams {
   int k = 200;                                    ///< Wu & Rehg IV-E: 200 visual words
   CodebookKernel kernel = CodebookKernel::euclidean;  ///< the paper's choice (SPEC 4)
   int max_iterations = 100;                       ///< our choice (convergence comes first in practice)
-  /// Relative decrease of J below which we stop (our choice). On 15-scene
-  /// (docs/experiments.md): 1e-3 stops after ~9 Euclidean iterations with a
-  /// J 0.18% above 5e-4's 12 iterations, and the 5-split BoW accuracies are
-  /// 83.85 / 83.58 against 83.69 / 83.46 (within the spread) for 5% less
-  /// codebook time; 1e-4 takes twice as long as 5e-4 for a 0.5% lower J.
+  /// Relative decrease of J below which we stop (our choice): cross-validation
+  /// on the training images cannot tell 1e-3 from 5e-4, and 1e-3 stops
+  /// earlier (docs/experiments.md, "k-means tolerance").
   double tolerance = 1e-3;
   std::uint64_t seed = 0;
   std::size_t init_sample = 0;                    ///< k-means++ subsample; 0: min(N, 50 K) (our choice)

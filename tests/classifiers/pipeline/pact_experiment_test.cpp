@@ -1,6 +1,6 @@
 // The spatial PACT classifier settings of the paper (LIBSVM's one-vs-one
 // C-SVC) and the indoor/outdoor protocol (14 scene classes trained, scored
-// by group). Measurements behind them: docs/pact-accuracy.md.
+// by group). Why: docs/pact-accuracy.md.
 #include <numeric>
 #include <string>
 #include <variant>

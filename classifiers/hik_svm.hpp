@@ -40,9 +40,9 @@
 #include <memory>
 #include <mutex>
 #include <stdexcept>
-#include <utility>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <boost/serialization/nvp.hpp>

@@ -3,6 +3,8 @@
 // bytes; scores bit-identical before and after; untrained objects refuse to
 // be saved; damaged content is a ModelFileError.
 #include <stdexcept>
+#include <string>
+#include <type_traits>
 
 #include <gtest/gtest.h>
 
@@ -131,6 +133,39 @@ TEST(ClassifierSerialization, SavingAnUntrainedClassifierThrows) {
   testing::ScratchDir dir("classifier-untrained");
   EXPECT_THROW(core::save_object(dir / "x", "hik-svm", AnyClassifier{}), std::logic_error);
   EXPECT_FALSE(std::filesystem::exists(dir / "x"));
+}
+
+// What ConcreteClassifier gives every classifier: its kind, parameters
+// checked when it is made, and an error that names the class when an
+// untrained one is saved.
+template <class C>
+void expect_concrete_classifier(ClassifierKind kind, const char* name, const typename std::decay_t<decltype(C{}.params())>& bad) {
+  EXPECT_EQ(C{}.kind(), kind) << name;
+  EXPECT_THROW(C{bad}, std::invalid_argument) << name;
+  try {
+    (void)core::serialize_to_string(C{});
+    ADD_FAILURE() << name << ": saving an untrained classifier did not throw";
+  } catch (const std::logic_error& e) {
+    EXPECT_EQ(std::string(e.what()), std::string("saving ") + name + ": the " + to_string(kind) + " classifier is not trained");
+  }
+}
+
+TEST(ClassifierSerialization, EveryClassifierChecksItsParametersAndNamesItselfWhenUntrained) {
+  HikSvmParams hik;
+  hik.C = -1.0;
+  expect_concrete_classifier<HikSvm>(ClassifierKind::hik_svm, "HikSvm", hik);
+  KernelSvmParams kernel;
+  kernel.cache_mb = 0.0;
+  expect_concrete_classifier<KernelSvm>(ClassifierKind::kernel_svm, "KernelSvm", kernel);
+  LinearSvmParams linear;
+  linear.max_epochs = 0;
+  expect_concrete_classifier<LinearSvm>(ClassifierKind::linear_svm, "LinearSvm", linear);
+  HikLinearSvmParams hik_linear;
+  hik_linear.tolerance = 0.0;
+  expect_concrete_classifier<HikLinearSvm>(ClassifierKind::hik_linear, "HikLinearSvm", hik_linear);
+  // NearestNeighborParams has no invalid value: its validate() accepts every metric and scaling.
+  EXPECT_EQ(NearestNeighbor{}.kind(), ClassifierKind::nearest_neighbor);
+  EXPECT_NO_THROW(NearestNeighbor{NearestNeighborParams{}});
 }
 
 TEST(ClassifierSerialization, InconsistentContentIsAModelFileError) {

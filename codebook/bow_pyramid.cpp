@@ -16,7 +16,7 @@ CENTRIST_ENUM_NAMES(BowNormalization, bow_normalization_from_string, "BoW normal
 
 CENTRIST_ENUM_NAMES(LevelWeighting, level_weighting_from_string, "level weighting",
                     {LevelWeighting::uniform, "uniform"}, {LevelWeighting::spm, "spm"},
-                    {LevelWeighting::power2, "power2"})
+                    {LevelWeighting::power2, "power2"}, {LevelWeighting::libhik, "libhik"})
 
 void BowParams::validate() const {
   if (levels < 0 || levels > 4) {
@@ -32,7 +32,8 @@ void BowParams::validate() const {
   switch (weighting) {
     case LevelWeighting::uniform:
     case LevelWeighting::spm:
-    case LevelWeighting::power2: break;
+    case LevelWeighting::power2:
+    case LevelWeighting::libhik: break;
     default: throw std::invalid_argument("BowParams: invalid weighting value");
   }
 }
@@ -43,6 +44,7 @@ double level_weight(LevelWeighting weighting, int level, int top_level) {
     case LevelWeighting::spm:
       return level == 0 ? std::ldexp(1.0, -top_level) : std::ldexp(1.0, -(top_level - level + 1));
     case LevelWeighting::power2: return std::ldexp(1.0, -(top_level - level));
+    case LevelWeighting::libhik: return std::ldexp(1.0, level);
   }
   throw std::invalid_argument("level_weight: invalid weighting value");
 }

@@ -25,7 +25,9 @@
 // with L the top level, LevelWeighting::spm gives level 0 the weight 1/2^L
 // and level l >= 1 the weight 1/2^(L-l+1) (1/4, 1/4, 1/2 for L = 2), which
 // makes the HIK of two pyramids the pyramid match kernel; power2 gives
-// 1/2^(L-l) (1/4, 1/2, 1), uniform gives 1 everywhere.
+// 1/2^(L-l) (1/4, 1/2, 1), libhik 2^l (1, 2, 4: the authors' code, libHIK's
+// CodeBook::TranslateOneImage with ratio = 2, on raw counts), uniform gives 1
+// everywhere.
 #pragma once
 
 #include <cstddef>
@@ -53,6 +55,7 @@ enum class LevelWeighting {
   uniform,  ///< every level weighs 1
   spm,      ///< Lazebnik et al. 2006: 1/2^L for level 0, 1/2^(L-l+1) for level l >= 1
   power2,   ///< 1/2^(L-l): the finest level weighs 1, each coarser one half as much
+  libhik,   ///< 2^l: level 0 weighs 1, each finer one twice as much (libHIK's ratio = 2)
 };
 std::string to_string(LevelWeighting weighting);
 /// @throws std::invalid_argument naming the accepted values.

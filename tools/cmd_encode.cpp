@@ -291,9 +291,9 @@ void add_encode_command(CLI::App& app, core::Collective& world) {
                   "L1 normalisation: none, block (each block), level (each level), global (whole vector)")
       ->capture_default_str()
       ->check(CLI::IsMember({"none", "block", "level", "global"}));
-  cmd->add_option("--weighting", o->weighting, "level weights: uniform, spm (Lazebnik et al. 2006), power2 (1/2^(L-l))")
+  cmd->add_option("--weighting", o->weighting, "level weights: uniform, spm (Lazebnik et al. 2006), power2 (1/2^(L-l)), libhik (2^l, the authors' code)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"uniform", "spm", "power2"}));
+      ->check(CLI::IsMember({"uniform", "spm", "power2", "libhik"}));
   cmd->add_option("--assign", o->assign, "nearest-codeword search: exact or flann (approximate)")
       ->capture_default_str()
       ->check(CLI::IsMember({"exact", "flann"}));

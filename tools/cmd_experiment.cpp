@@ -258,7 +258,7 @@ void add_experiment_command(CLI::App& app, core::Collective& world) {
   cmd->add_option("--patch-scale", o->patch_scale, "override: patch histogram total (bow)")->check(CLI::Range(1, 4096));
   cmd->add_option("--min-variance", o->min_variance, "override: low-variance patch threshold (bow)")->check(CLI::Range(0.0, 1e9));
   cmd->add_option("--bow-norm", o->bow_norm, "override: none, block, level or global")->check(CLI::IsMember({"none", "block", "level", "global"}));
-  cmd->add_option("--level-weights", o->level_weights, "override: uniform, spm or power2")->check(CLI::IsMember({"uniform", "spm", "power2"}));
+  cmd->add_option("--level-weights", o->level_weights, "override: uniform, spm, power2 or libhik")->check(CLI::IsMember({"uniform", "spm", "power2", "libhik"}));
   cmd->add_option("--bow-C", o->bow_C, "override: C of the HIK SVM")->check(CLI::Range(1e-9, 1e9));
   cmd->add_option("--C,--c", o->C,
                   "override: C of every configuration's SVM, a number or auto (cross-validation on each split's "

@@ -33,8 +33,8 @@ void add_pipeline_options(CLI::App& c, PipelineOptions& o) {
   c.add_option("--levels", o.levels, "spatial pyramid levels 0..L (L = 2: 31 blocks)")->check(CLI::Range(0, 3))->capture_default_str();
   c.add_option("--bow-norm", o.bow_norm, "pyramid normalisation: none, block, level or global (default level)")
       ->check(CLI::IsMember({"none", "block", "level", "global"}));
-  c.add_option("--level-weights", o.level_weights, "pyramid level weights: uniform, spm or power2 (default spm)")
-      ->check(CLI::IsMember({"uniform", "spm", "power2"}));
+  c.add_option("--level-weights", o.level_weights, "pyramid level weights: uniform, spm, power2 or libhik (default spm)")
+      ->check(CLI::IsMember({"uniform", "spm", "power2", "libhik"}));
   c.add_option("--assign", o.assign, "nearest-codeword search: exact or flann (approximate, for large K)")
       ->check(CLI::IsMember({"exact", "flann"}))->capture_default_str();
   c.add_flag("--sobel", o.sobel, "pact: also describe the Sobel magnitude image (paper: +1.9 points)");

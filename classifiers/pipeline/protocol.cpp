@@ -52,8 +52,11 @@ void apply_protocol(Protocol protocol, TrainParams& p) {
   patch.normalization = codebook::PatchNormalization::l1;
   patch.scale = 128;
   patch.min_variance = 5.0f;
-  p.bow.normalization = codebook::BowNormalization::level;
-  p.bow.weighting = codebook::LevelWeighting::spm;
+  // The paper names no pyramid normalisation; the authors' code (libHIK,
+  // CodeBook::TranslateOneImage with its 15-scene settings normalize = false,
+  // ratio = 2) counts raw codewords and weighs level l by 2^l.
+  p.bow.normalization = codebook::BowNormalization::none;
+  p.bow.weighting = codebook::LevelWeighting::libhik;
   classifiers::ClassifierParams cp = p.classifier_params();
   paper_classifier(p.encoder, cp);
   p.classifier = cp;

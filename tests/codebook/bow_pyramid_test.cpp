@@ -15,7 +15,7 @@ TEST(BowPyramid, NamesRoundTrip) {
   for (auto n : {BowNormalization::none, BowNormalization::block, BowNormalization::level, BowNormalization::global}) {
     EXPECT_EQ(bow_normalization_from_string(to_string(n)), n);
   }
-  for (auto w : {LevelWeighting::uniform, LevelWeighting::spm, LevelWeighting::power2}) {
+  for (auto w : {LevelWeighting::uniform, LevelWeighting::spm, LevelWeighting::power2, LevelWeighting::libhik}) {
     EXPECT_EQ(level_weighting_from_string(to_string(w)), w);
   }
   EXPECT_THROW(bow_normalization_from_string("l2"), std::invalid_argument);
@@ -30,6 +30,9 @@ TEST(BowPyramid, LevelWeights) {
   EXPECT_DOUBLE_EQ(level_weight(LevelWeighting::power2, 0, 2), 0.25);
   EXPECT_DOUBLE_EQ(level_weight(LevelWeighting::power2, 1, 2), 0.5);
   EXPECT_DOUBLE_EQ(level_weight(LevelWeighting::power2, 2, 2), 1.0);
+  EXPECT_DOUBLE_EQ(level_weight(LevelWeighting::libhik, 0, 2), 1.0);  // libHIK: ratio 2 per level
+  EXPECT_DOUBLE_EQ(level_weight(LevelWeighting::libhik, 1, 2), 2.0);
+  EXPECT_DOUBLE_EQ(level_weight(LevelWeighting::libhik, 2, 2), 4.0);
   EXPECT_DOUBLE_EQ(level_weight(LevelWeighting::spm, 0, 0), 1.0);
   EXPECT_DOUBLE_EQ(level_weight(LevelWeighting::uniform, 1, 3), 1.0);
 }
@@ -120,6 +123,29 @@ TEST(BowPyramid, RawCountsPerBlockAreThePatchesInsideIt) {
     const int regular = 1 << (2 * level);
     const float sum = std::accumulate(v.begin() + first * K, v.begin() + (first + regular) * K, 0.0f);
     EXPECT_EQ(sum, static_cast<float>(valid)) << level;
+  }
+}
+
+// libHIK's weighting on raw counts (the paper protocol's pyramid): each
+// block's counts times 2^level, exactly (powers of two).
+TEST(BowPyramid, LibhikWeightingDoublesTheCountsPerLevel) {
+  const int K = 7, W = 273, H = 245;
+  const Patches p = grid_patches(W, H, K, 3, true);
+  BowParams raw;
+  raw.normalization = BowNormalization::none;
+  raw.weighting = LevelWeighting::uniform;
+  BowParams libhik = raw;
+  libhik.weighting = LevelWeighting::libhik;
+  const std::vector<float> counts = bow_pyramid(p.words, p.centres, K, W, H, raw);
+  const std::vector<float> weighted = bow_pyramid(p.words, p.centres, K, W, H, libhik);
+  const auto blocks = core::pyramid_blocks(2, W, H);
+  ASSERT_EQ(weighted.size(), blocks.size() * K);
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const float factor = static_cast<float>(1 << blocks[b].level);
+    for (int k = 0; k < K; ++k) {
+      const std::size_t i = b * K + static_cast<std::size_t>(k);
+      ASSERT_EQ(weighted[i], factor * counts[i]) << "block " << b << " word " << k;
+    }
   }
 }
 

@@ -24,6 +24,8 @@ TEST(Protocol, PaperSetsWhatThePaperStates) {
       EXPECT_EQ(p.codebook.sample.patch.normalization, codebook::PatchNormalization::l1);
       EXPECT_EQ(p.codebook.sample.patch.scale, 128);
       EXPECT_EQ(p.codebook.sample.patch.min_variance, 5.0f);
+      EXPECT_EQ(p.bow.normalization, codebook::BowNormalization::none);  // libHIK: raw codeword counts
+      EXPECT_EQ(p.bow.weighting, codebook::LevelWeighting::libhik);      // weighted 1, 2, 4
     } else if (const auto* svm = std::get_if<classifiers::KernelSvmParams>(&cp)) {
       EXPECT_EQ(svm->C, 8.0) << c.name;
       EXPECT_EQ(svm->kernel.gamma, 0x1p-7) << c.name;

@@ -67,7 +67,9 @@ struct BowParams {
   /// the spatial pyramid matching papers that Wu & Rehg follow (Lazebnik et
   /// al. normalise every level by the number of features); it makes vectors
   /// of images of different sizes comparable under HIK while keeping the
-  /// within-level spatial distribution, which per-block L1 discards.
+  /// within-level spatial distribution, which per-block L1 discards. (The
+  /// authors' code counts raw codewords weighted by LevelWeighting::libhik:
+  /// the paper protocol, classifiers/pipeline/protocol.cpp.)
   /// Comparison of the normalisations: benchmarks/README.md.
   BowNormalization normalization = BowNormalization::level;
   LevelWeighting weighting = LevelWeighting::spm;  ///< Lazebnik et al. 2006 (see the file comment)

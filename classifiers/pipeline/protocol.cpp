@@ -52,9 +52,6 @@ void apply_protocol(Protocol protocol, TrainParams& p) {
   patch.normalization = codebook::PatchNormalization::l1;
   patch.scale = 128;
   patch.min_variance = 5.0f;
-  // The paper names no pyramid normalisation; the authors' code (libHIK,
-  // CodeBook::TranslateOneImage with its 15-scene settings normalize = false,
-  // ratio = 2) counts raw codewords and weighs level l by 2^l.
   p.bow.normalization = codebook::BowNormalization::none;
   p.bow.weighting = codebook::LevelWeighting::libhik;
   classifiers::ClassifierParams cp = p.classifier_params();

@@ -14,10 +14,11 @@
 //     300 x 250" as they are; resizing to a working size is ours);
 //   - bag of words: libHIK's patch preprocessing, the authors' code (paper
 //     footnote 8; SPEC 4): L1 to integers summing to about 128, patches of
-//     pixel variance < 5 left out; per-level L1 pyramid with the spatial
-//     pyramid matching level weights (Lazebnik et al., which the paper
-//     follows); the HIK SVM as LIBSVM runs it: one-vs-one, C = 1 (LIBSVM's
-//     default: the paper names no C for it);
+//     pixel variance < 5 left out; libHIK's pyramid of raw codeword counts,
+//     level l weighted 2^l (its 15-scene settings normalize = false,
+//     ratio = 2: the paper names no pyramid normalisation); the HIK SVM as
+//     LIBSVM runs it: one-vs-one, C = 1 (LIBSVM's default: the paper names
+//     no C for it);
 //   - PACT: RBF (C, gamma) = (8, 2^-7) fixed, "with probability output"
 //     (paper IV-C: LIBSVM's -b 1), one-vs-one, features scaled to [-1, 1]
 //     (svm-scale, the practice those values come from: SPEC 3); linear SVM

@@ -8,6 +8,7 @@
 
 #include "classifiers/paired_comparison.hpp"
 #include "classifiers/pipeline/selection.hpp"
+#include "kernels/kernel_functions.hpp"
 
 namespace centrist::tools {
 using namespace centrist::pipeline;
@@ -92,8 +93,11 @@ nlohmann::json settings_json(const TrainParams& p) {
       },
       classifier);
   if (const auto* svm = std::get_if<classifiers::KernelSvmParams>(&classifier)) {
+    s["kernel"] = to_string(svm->kernel.kind);
     s["probability_output"] = svm->probability;
-    s["gamma"] = p.rbf_gamma_per_dimension ? nlohmann::json("2^-7 * 1302 / feature length") : nlohmann::json(svm->kernel.gamma);
+    if (svm->kernel.kind == kernels::KernelKind::rbf) {
+      s["gamma"] = p.rbf_gamma_per_dimension ? nlohmann::json("2^-7 * 1302 / feature length") : nlohmann::json(svm->kernel.gamma);
+    }
   }
   if (p.auto_C) {
     s["C"] = "auto";

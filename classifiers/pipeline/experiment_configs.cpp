@@ -37,8 +37,7 @@ std::vector<ExperimentConfig> all_configs() {
                          [](TrainParams& p) { p.encoder = EncoderKind::pact; }));
   configs.push_back(make("pact-linear", "spatial PACT L=2, linear SVM (C=2^-5), one-vs-one", {81.78, 0.0}, [](TrainParams& p) {
     p.encoder = EncoderKind::pact;
-    // The paper's linear SVM is LIBSVM's (one-vs-one): +2.5 points over
-    // one-vs-rest on 15-scene (docs/pact-accuracy.md).
+    // The paper's linear SVM is LIBSVM's, whose multi-class scheme is one-vs-one.
     classifiers::LinearSvmParams linear;
     linear.multiclass.strategy = classifiers::MulticlassStrategy::one_vs_one;
     p.classifier = linear;

@@ -16,6 +16,17 @@ namespace {
 // LIBSVM's multi-class scheme and the paper's fixed values per classifier.
 void paper_classifier(EncoderKind encoder, classifiers::ClassifierParams& cp) {
   using classifiers::MulticlassStrategy;
+  if (std::holds_alternative<classifiers::LinearSvmParams>(cp)) {
+    // LIBSVM's linear kernel (-t 0 -c 2^-5): its C-SVC, whose bias is not
+    // regularised, where LinearSvm (LIBLINEAR's solver) regularises it.
+    classifiers::KernelSvmParams linear;
+    linear.kernel = kernels::KernelParams{kernels::KernelKind::linear, 0.0};
+    linear.C = 0x1p-5;
+    linear.scaling = classifiers::FeatureScaling::unit_range;
+    linear.multiclass.strategy = MulticlassStrategy::one_vs_one;
+    cp = linear;
+    return;
+  }
   std::visit(
       [encoder](auto& q) {
         using T = std::decay_t<decltype(q)>;
@@ -28,10 +39,6 @@ void paper_classifier(EncoderKind encoder, classifiers::ClassifierParams& cp) {
           q.scaling = classifiers::FeatureScaling::unit_range;
           q.multiclass.strategy = MulticlassStrategy::one_vs_one;
           q.probability = encoder == EncoderKind::pact;  // "with probability output" (paper IV-C)
-        } else if constexpr (std::is_same_v<T, classifiers::LinearSvmParams>) {
-          q.C = 0x1p-5;
-          q.scaling = classifiers::FeatureScaling::unit_range;
-          q.multiclass.strategy = MulticlassStrategy::one_vs_one;
         } else if constexpr (std::is_same_v<T, classifiers::NearestNeighborParams>) {
           q = classifiers::NearestNeighborParams{};  // Euclidean on the raw PACT vectors
         }

@@ -62,8 +62,11 @@ TEST_F(ProtocolCli, BothProtocolsSideBySideWithoutPublishedColumnOnOtherData) {
       EXPECT_EQ(s["multiclass"], "one-vs-one");
       if (c["name"] == "bow-hik") {
         EXPECT_EQ(s["patch_normalization"], "l1");
+        EXPECT_EQ(s["pyramid_normalization"], "none");  // libHIK's raw counts
+        EXPECT_EQ(s["level_weighting"], "libhik");
         EXPECT_EQ(s["C"], 1.0);
       } else {
+        EXPECT_EQ(s["kernel"], "rbf");
         EXPECT_EQ(s["probability_output"], true);
         EXPECT_EQ(s["gamma"], 0x1p-7);
         EXPECT_EQ(s["C"], 8.0);

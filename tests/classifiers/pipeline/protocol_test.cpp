@@ -26,15 +26,21 @@ TEST(Protocol, PaperSetsWhatThePaperStates) {
       EXPECT_EQ(p.codebook.sample.patch.min_variance, 5.0f);
       EXPECT_EQ(p.bow.normalization, codebook::BowNormalization::none);  // libHIK: raw codeword counts
       EXPECT_EQ(p.bow.weighting, codebook::LevelWeighting::libhik);      // weighted 1, 2, 4
-    } else if (const auto* svm = std::get_if<classifiers::KernelSvmParams>(&cp)) {
+    } else if (const auto* svm = std::get_if<classifiers::KernelSvmParams>(&cp); svm && c.name == "pact-linear") {
+      // LIBSVM's linear kernel, as the paper's C = 2^-5 was chosen with.
+      EXPECT_EQ(svm->kernel.kind, kernels::KernelKind::linear);
+      EXPECT_EQ(svm->C, 0x1p-5);
+      EXPECT_FALSE(svm->probability);
+      EXPECT_EQ(svm->scaling, classifiers::FeatureScaling::unit_range);
+      EXPECT_EQ(svm->multiclass.strategy, classifiers::MulticlassStrategy::one_vs_one);
+    } else if (svm) {
       EXPECT_EQ(svm->C, 8.0) << c.name;
+      EXPECT_EQ(svm->kernel.kind, kernels::KernelKind::rbf) << c.name;
       EXPECT_EQ(svm->kernel.gamma, 0x1p-7) << c.name;
       EXPECT_TRUE(svm->probability) << c.name;
       EXPECT_EQ(svm->multiclass.strategy, classifiers::MulticlassStrategy::one_vs_one);
-    } else if (const auto* linear = std::get_if<classifiers::LinearSvmParams>(&cp)) {
-      EXPECT_EQ(linear->C, 0x1p-5);
-      EXPECT_EQ(linear->multiclass.strategy, classifiers::MulticlassStrategy::one_vs_one);
     } else {
+      EXPECT_FALSE(std::holds_alternative<classifiers::LinearSvmParams>(cp)) << c.name;
       EXPECT_EQ(c.name, "pact-1nn");
       EXPECT_FALSE(p.pact.block_stats);
       const auto* nn = std::get_if<classifiers::NearestNeighborParams>(&cp);

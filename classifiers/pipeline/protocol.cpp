@@ -19,12 +19,12 @@ void paper_classifier(EncoderKind encoder, classifiers::ClassifierParams& cp) {
   if (std::holds_alternative<classifiers::LinearSvmParams>(cp)) {
     // LIBSVM's linear kernel (-t 0 -c 2^-5): its C-SVC, whose bias is not
     // regularised, where LinearSvm (LIBLINEAR's solver) regularises it.
-    classifiers::KernelSvmParams linear;
-    linear.kernel = kernels::KernelParams{kernels::KernelKind::linear, 0.0};
-    linear.C = 0x1p-5;
-    linear.scaling = classifiers::FeatureScaling::unit_range;
-    linear.multiclass.strategy = MulticlassStrategy::one_vs_one;
-    cp = linear;
+    classifiers::KernelSvmParams libsvm_linear;
+    libsvm_linear.kernel = kernels::KernelParams{kernels::KernelKind::linear, 0.0};
+    libsvm_linear.C = 0x1p-5;
+    libsvm_linear.scaling = classifiers::FeatureScaling::unit_range;
+    libsvm_linear.multiclass.strategy = MulticlassStrategy::one_vs_one;
+    cp = libsvm_linear;
     return;
   }
   std::visit(

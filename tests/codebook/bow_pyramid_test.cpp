@@ -97,13 +97,18 @@ Patches grid_patches(int width, int height, int K, std::uint64_t seed, bool with
   return p;
 }
 
+// Unnormalised counts with the given level weights.
+BowParams raw_counts(LevelWeighting weighting) {
+  BowParams p;
+  p.normalization = BowNormalization::none;
+  p.weighting = weighting;
+  return p;
+}
+
 TEST(BowPyramid, RawCountsPerBlockAreThePatchesInsideIt) {
   const int K = 7, W = 273, H = 245;
   const Patches p = grid_patches(W, H, K, 3, true);
-  BowParams raw;
-  raw.normalization = BowNormalization::none;
-  raw.weighting = LevelWeighting::uniform;
-  const std::vector<float> v = bow_pyramid(p.words, p.centres, K, W, H, raw);
+  const std::vector<float> v = bow_pyramid(p.words, p.centres, K, W, H, raw_counts(LevelWeighting::uniform));
   ASSERT_EQ(v.size(), bow_dimension(K, 2));
   const auto blocks = core::pyramid_blocks(2, W, H);
   std::size_t valid = 0;
@@ -131,13 +136,8 @@ TEST(BowPyramid, RawCountsPerBlockAreThePatchesInsideIt) {
 TEST(BowPyramid, LibhikWeightingDoublesTheCountsPerLevel) {
   const int K = 7, W = 273, H = 245;
   const Patches p = grid_patches(W, H, K, 3, true);
-  BowParams raw;
-  raw.normalization = BowNormalization::none;
-  raw.weighting = LevelWeighting::uniform;
-  BowParams libhik = raw;
-  libhik.weighting = LevelWeighting::libhik;
-  const std::vector<float> counts = bow_pyramid(p.words, p.centres, K, W, H, raw);
-  const std::vector<float> weighted = bow_pyramid(p.words, p.centres, K, W, H, libhik);
+  const std::vector<float> counts = bow_pyramid(p.words, p.centres, K, W, H, raw_counts(LevelWeighting::uniform));
+  const std::vector<float> weighted = bow_pyramid(p.words, p.centres, K, W, H, raw_counts(LevelWeighting::libhik));
   const auto blocks = core::pyramid_blocks(2, W, H);
   ASSERT_EQ(weighted.size(), blocks.size() * K);
   for (std::size_t b = 0; b < blocks.size(); ++b) {

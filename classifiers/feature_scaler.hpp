@@ -24,7 +24,6 @@
 #include <vector>
 
 #include <boost/serialization/nvp.hpp>
-#include <boost/serialization/split_member.hpp>
 #include <boost/serialization/version.hpp>
 #include <boost/serialization/vector.hpp>
 
@@ -73,18 +72,12 @@ class FeatureScaler {
   }
 
   template <class Archive>
-  void save(Archive& ar, const unsigned int /*version*/) const {
-    if (!fitted()) throw std::logic_error("FeatureScaler: saving a scaler that was not fitted");
+  void serialize(Archive& ar, const unsigned int /*version*/) {
+    if constexpr (Archive::is_saving::value) {
+      if (!fitted()) throw std::logic_error("FeatureScaler: saving a scaler that was not fitted");
+    }
     core::archive_named(ar, "lower", lower_, "upper", upper_, "minimum", min_, "maximum", max_);
-  }
-  template <class Archive>
-  void load(Archive& ar, const unsigned int /*version*/) {
-    core::archive_named(ar, "lower", lower_, "upper", upper_, "minimum", min_, "maximum", max_);
-    prepare();
-  }
-  template <class Archive>
-  void serialize(Archive& ar, const unsigned int version) {
-    boost::serialization::split_member(ar, *this, version);
+    if constexpr (Archive::is_loading::value) prepare();
   }
 
  private:

@@ -96,7 +96,7 @@ void HikLinearSvm::do_train(const RowsRef& X, const std::vector<int>& labels, in
 }
 
 void HikLinearSvm::rebuild() {
-  const auto bad = [](const std::string& what) { throw std::runtime_error("HikLinearSvm archive: " + what); };
+  const auto bad = [](const std::string& what) { throw std::runtime_error(std::string(kName) + " archive: " + what); };
   params_.validate();
   const auto d = static_cast<std::size_t>(dimension_);
   if (params_.map.kind == HikMapKind::piecewise) {
@@ -106,7 +106,7 @@ void HikLinearSvm::rebuild() {
     if (!tops_.empty()) bad("grid tops for a homogeneous map");
     map_ = HikFeatureMap(params_.map, d);
   }
-  check_tasks(params_.multiclass.strategy, "HikLinearSvm");
+  check_tasks(params_.multiclass.strategy, kName);
   if (static_cast<std::size_t>(weights_.rows()) != map_.output_dimension() + 1 ||
       static_cast<std::size_t>(weights_.cols()) != tasks_.size()) {
     bad("weights of the wrong shape");

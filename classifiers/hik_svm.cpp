@@ -112,8 +112,8 @@ void HikSvm::do_train(const RowsRef& X, const std::vector<int>& labels, int num_
 }
 
 void HikSvm::rebuild() {
-  const auto bad = [](const std::string& what) { throw std::runtime_error("HikSvm archive: " + what); };
-  check_tasks(params_.multiclass.strategy, "HikSvm");
+  const auto bad = [](const std::string& what) { throw std::runtime_error(std::string(kName) + " archive: " + what); };
+  check_tasks(params_.multiclass.strategy, kName);
   if (support_.cols() != static_cast<std::size_t>(dimension_)) bad("support vectors of another dimension");
   if (static_cast<std::size_t>(coef_.rows()) != support_.rows() || static_cast<std::size_t>(coef_.cols()) != tasks_.size()) {
     bad("coefficient matrix of the wrong shape");

@@ -69,9 +69,9 @@ void KernelSvm::do_train(const RowsRef& X_in, const std::vector<int>& labels, in
 }
 
 void KernelSvm::rebuild() const {
-  const auto bad = [](const std::string& what) { throw std::runtime_error("KernelSvm archive: " + what); };
+  const auto bad = [](const std::string& what) { throw std::runtime_error(std::string(kName) + " archive: " + what); };
   params_.validate();
-  check_tasks(params_.multiclass.strategy, "KernelSvm");
+  check_tasks(params_.multiclass.strategy, kName);
   if (support_.cols() != dimension_ && support_.rows() > 0) bad("support vectors of another dimension");
   if (coef_.rows() != support_.rows() || static_cast<std::size_t>(coef_.cols()) != tasks_.size()) bad("coefficients of the wrong shape");
   if (static_cast<std::size_t>(bias_.size()) != tasks_.size()) bad("bias of the wrong size");

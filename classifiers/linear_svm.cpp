@@ -56,9 +56,9 @@ void LinearSvm::do_train(const RowsRef& X_in, const std::vector<int>& labels, in
 }
 
 void LinearSvm::rebuild() const {
-  const auto bad = [](const std::string& what) { throw std::runtime_error("LinearSvm archive: " + what); };
+  const auto bad = [](const std::string& what) { throw std::runtime_error(std::string(kName) + " archive: " + what); };
   params_.validate();
-  check_tasks(params_.multiclass.strategy, "LinearSvm");
+  check_tasks(params_.multiclass.strategy, kName);
   if (static_cast<std::size_t>(weights_.rows()) != tasks_.size() || weights_.cols() != dimension_ + 1) bad("weights of the wrong shape");
   if (epochs_.size() != tasks_.size()) bad("epochs of the wrong size");
   if (params_.scaling == FeatureScaling::unit_range && scaler_.dimension() != static_cast<std::size_t>(dimension_)) {

@@ -22,7 +22,7 @@ void NearestNeighbor::do_train(const RowsRef& X, const std::vector<int>& labels,
 }
 
 void NearestNeighbor::rebuild() const {
-  const auto bad = [](const std::string& what) { throw std::runtime_error("NearestNeighbor archive: " + what); };
+  const auto bad = [](const std::string& what) { throw std::runtime_error(std::string(kName) + " archive: " + what); };
   if (samples_.rows() < 1 || samples_.cols() != dimension_) bad("samples of the wrong shape");
   if (labels_.size() != static_cast<std::size_t>(samples_.rows())) bad("one label per sample expected");
   for (int l : labels_) {
